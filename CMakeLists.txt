@@ -1,0 +1,55 @@
+cmake_minimum_required(VERSION 3.25)
+project(drumix VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(DRUMIX_WERROR "Treat compiler warnings as errors" OFF)
+option(DRUMIX_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(DRUMIX_BUILD_TESTS "Build the test suite" ON)
+option(DRUMIX_BUILD_BENCH "Build the benchmarks under bench/" ON)
+
+# Every dependency is a Debian package (scripts/setup.sh installs them all).
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nanoflann REQUIRED)
+find_package(valijson REQUIRED)
+find_package(fmt REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(SQLite3 REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(MPI REQUIRED COMPONENTS CXX)
+find_package(Threads REQUIRED)
+
+# Warnings and sanitizers apply to drumix's own targets only, through this interface library.
+add_library(drumix_build_flags INTERFACE)
+target_compile_options(drumix_build_flags INTERFACE -Wall -Wextra -Wpedantic)
+if(DRUMIX_WERROR)
+  target_compile_options(drumix_build_flags INTERFACE -Werror)
+endif()
+if(DRUMIX_SANITIZE)
+  target_compile_options(drumix_build_flags INTERFACE -fsanitize=address,undefined
+                                                      -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  target_link_options(drumix_build_flags INTERFACE -fsanitize=address,undefined)
+endif()
+
+include(cmake/DrumixModule.cmake)
+add_subdirectory(src)
+
+if(DRUMIX_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  add_subdirectory(tests)
+endif()
+
+if(DRUMIX_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

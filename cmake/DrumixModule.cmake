@@ -1,0 +1,31 @@
+# drumix_module(NAME SOURCES ... DEPENDS ...)
+#
+# Declares the static library drumix_<NAME> for the folder src/<NAME>. Its headers are reachable as
+# "<NAME>/header.h" only by targets that link it: each module gets a private include root holding a
+# single link to its own folder, so an #include of a module that DESIGN.md does not allow fails to
+# build instead of silently crossing a boundary.
+function(drumix_module name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPENDS" ${ARGN})
+  set(root ${PROJECT_BINARY_DIR}/module-includes/${name})
+  file(MAKE_DIRECTORY ${root})
+  if(NOT EXISTS ${root}/${name})
+    file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR} ${root}/${name} SYMBOLIC)
+  endif()
+  add_library(drumix_${name} STATIC ${ARG_SOURCES})
+  target_include_directories(drumix_${name} PUBLIC ${root})
+  target_link_libraries(drumix_${name} PUBLIC ${ARG_DEPENDS} PRIVATE drumix_build_flags)
+endfunction()
+
+# drumix_test(NAME SOURCES ... DEPENDS ... [LABELS ...])
+# One GoogleTest executable, its tests registered with CTest one by one.
+function(drumix_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPENDS;LABELS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPENDS} GTest::gtest_main GTest::gmock drumix_build_flags)
+  target_compile_definitions(${name} PRIVATE DRUMIX_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
+                                             DRUMIX_BINARY="$<TARGET_FILE:drumix>")
+  if(NOT ARG_LABELS)
+    set(ARG_LABELS unit)
+  endif()
+  gtest_discover_tests(${name} PROPERTIES LABELS "${ARG_LABELS}" DISCOVERY_TIMEOUT 60)
+endfunction()

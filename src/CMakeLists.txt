@@ -1,0 +1,5 @@
+# One static library per folder; each links only what ../shared/DESIGN.md allows, so a
+# forbidden #include fails to build (include paths come only through target_link_libraries).
+add_subdirectory(core)
+add_subdirectory(mixing)
+add_subdirectory(cli)

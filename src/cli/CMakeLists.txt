@@ -1,0 +1,7 @@
+drumix_module(cli
+  SOURCES index_command.cpp option_parsing.cpp
+  DEPENDS drumix_core drumix_mixing CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
+
+add_executable(drumix main.cpp)
+target_link_libraries(drumix PRIVATE drumix_cli drumix_build_flags)
+set_target_properties(drumix PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -1,0 +1,35 @@
+#include <CLI/CLI.hpp>
+#include <iostream>
+
+#include "cli/index_command.h"
+#include "core/error.h"
+#include "core/version.h"
+
+// Exit codes (../shared/DESIGN.md): 0 success, 1 a run with failed jobs or an internal error,
+// 2 bad input or usage.
+int main(int argc, char** argv) {
+  CLI::App app{"drumix: DEM simulation and mixing analysis of rotating drum mixers", "drumix"};
+  app.set_version_flag("--version", drumix::kVersion);
+  app.require_subcommand(1);
+  cli::add_index_command(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "drumix: " << e.what() << "\n"
+              << "Run 'drumix --help' for the commands and their options.\n";
+    return 2;
+  } catch (const drumix::Error& e) {
+    std::cerr << "drumix: " << e.what() << "\n";
+    return e.kind() == drumix::Error::Kind::kInput ? 2 : 1;
+  } catch (const std::exception& e) {
+    std::cerr << "drumix: internal error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,1 @@
+drumix_module(core SOURCES error.cpp DEPENDS Eigen3::Eigen)

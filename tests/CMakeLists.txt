@@ -1,0 +1,2 @@
+add_subdirectory(mixing)
+add_subdirectory(cli)
