@@ -1,1 +1,8 @@
+# Benchmarks: separate executables, outside the test run. Each prints its figures and the
+# process's peak resident memory.
+add_library(drumix_bench_support INTERFACE)
+target_include_directories(drumix_bench_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 
+add_executable(mixing_bench mixing_bench.cpp)
+target_link_libraries(mixing_bench PRIVATE drumix_mixing drumix_bench_support benchmark::benchmark
+                                           drumix_build_flags)

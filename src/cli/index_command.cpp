@@ -85,7 +85,8 @@ Measurement plan_measurement(const IndexOptions& o) {
   } else {
     throw drumix::Error("--radial-spacing", "use width or area, not '" + o.radial_spacing + "'");
   }
-  for (const auto& g : o.grids) m.grids.push_back(mixing::CartesianGrid{parse_cells("--grid", g), {}});
+  for (const auto& g : o.grids)
+    m.grids.push_back(mixing::CartesianGrid{parse_cells("--grid", g), {}});
   for (const auto& g : o.cylindrical_grids) {
     m.grids.push_back(mixing::CylindricalGrid{parse_cells("--cyl-grid", g), axis, {}, spacing});
   }
@@ -123,10 +124,9 @@ FrameResult measure_frame(const std::string& file, const mixing::ParticleFrame& 
   FrameResult result;
   result.timestep = frame.timestep;
   const auto locate = [&](const std::string& region, const drumix::Error& e) {
-    const std::string when = frame.timestep ? "timestep " + std::to_string(*frame.timestep) + ", "
-                                            : std::string();
-    return drumix::Error::at_line(file, frame.line,
-                                  when + "region '" + region + "': " + e.what());
+    const std::string when =
+        frame.timestep ? "timestep " + std::to_string(*frame.timestep) + ", " : std::string();
+    return drumix::Error::at_line(file, frame.line, when + "region '" + region + "': " + e.what());
   };
   try {
     result.regions.push_back(measure_region(frame.bed, "all", mixing::select_all(frame.bed), m));
@@ -263,8 +263,7 @@ void add_index_command(CLI::App& app) {
                   "box:X0,Y0,Z0,X1,Y1,Z1; repeatable, each measured besides the whole bed");
   cmd->add_option("--min-per-cell", options->min_per_cell,
                   "Lacey cells with fewer particles are left out (default: 10)");
-  cmd->add_option("--basis", options->basis,
-                  "Lacey concentration by volume (default) or count");
+  cmd->add_option("--basis", options->basis, "Lacey concentration by volume (default) or count");
   cmd->add_option("--species", options->species,
                   "Type-to-species map, e.g. 1=0,2=1,3=1 (default: lowest type 0, next 1)");
   cmd->add_flag("--json", options->json, "JSON output: an array, one object per timestep");

@@ -34,8 +34,8 @@ std::array<int, 3> parse_cells(const std::string& option, const std::string& tex
   std::array<int, 3> cells{};
   for (int d = 0; d < 3; ++d) {
     if (values[d] < 1 || values[d] > 100000 || values[d] != std::floor(values[d])) {
-      throw drumix::Error(option, "cell counts must be whole numbers from 1 to 100000, got '" +
-                                      text + "'");
+      throw drumix::Error(option,
+                          "cell counts must be whole numbers from 1 to 100000, got '" + text + "'");
     }
     cells[d] = static_cast<int>(values[d]);
   }
@@ -81,8 +81,8 @@ mixing::Region parse_region(const std::string& text, const mixing::Axis& axis) {
     const auto v = parse_numbers(option, params, 6);
     region.shape = mixing::Box{drumix::Vec3(v[0], v[1], v[2]), drumix::Vec3(v[3], v[4], v[5])};
   } else {
-    throw drumix::Error(option,
-                        "unknown region kind '" + kind + "' (use shell, wall, slab, middle or box)");
+    throw drumix::Error(
+        option, "unknown region kind '" + kind + "' (use shell, wall, slab, middle or box)");
   }
   mixing::validate_region(region);
   return region;

@@ -53,8 +53,8 @@ std::vector<int> assign_cells(const ParticleBed& bed, const Selection& selection
   std::vector<int> cell(selection.size());
   for (std::size_t j = 0; j < selection.size(); ++j) {
     const Vec3& p = bed.positions[selection[j]];
-    if (grid.bounds && ((p.array() < box.lower.array()).any() ||
-                        (p.array() > box.upper.array()).any())) {
+    if (grid.bounds &&
+        ((p.array() < box.lower.array()).any() || (p.array() > box.upper.array()).any())) {
       cell[j] = -1;
       continue;
     }
@@ -114,8 +114,7 @@ std::string grid_name(const Grid& grid) {
   return std::visit(
       [](const auto& g) {
         using T = std::decay_t<decltype(g)>;
-        const std::string prefix =
-            std::is_same_v<T, CartesianGrid> ? "cartesian " : "cylindrical ";
+        const std::string prefix = std::is_same_v<T, CartesianGrid> ? "cartesian " : "cylindrical ";
         return prefix + std::to_string(g.cells[0]) + "x" + std::to_string(g.cells[1]) + "x" +
                std::to_string(g.cells[2]);
       },
@@ -135,8 +134,8 @@ LaceyResult lacey_index(const ParticleBed& bed, const Selection& selection, cons
 
   const std::vector<int> cell =
       std::visit([&](const auto& g) { return assign_cells(bed, selection, g); }, grid);
-  const std::size_t total_cells = static_cast<std::size_t>(cells_per_dim[0]) * cells_per_dim[1] *
-                                  cells_per_dim[2];
+  const std::size_t total_cells =
+      static_cast<std::size_t>(cells_per_dim[0]) * cells_per_dim[1] * cells_per_dim[2];
 
   std::vector<std::size_t> count(total_cells, 0);
   std::vector<double> weight(total_cells, 0.0);

@@ -33,8 +33,9 @@ struct NearestNeighbourOptions {
 // where E_random is the expected value of `index` when species are assigned at random with the
 // bed's composition: a particle of species s has on average N_other(s) / (N - 1) neighbours of the
 // other species per neighbour, so E_random = (1/N_sel) sum_i 2 N_other(s_i) / (N - 1). For a whole
-// bed this is 4 N0 N1 / (N (N - 1)), i.e. 4x(1-x): the raw index reaches 1 for a random mixture only
-// at 50/50 composition, the normalised one at every composition. Both are ~0 when fully segregated.
+// bed this is 4 N0 N1 / (N (N - 1)), i.e. 4x(1-x): the raw index reaches 1 for a random mixture
+// only at 50/50 composition, the normalised one at every composition. Both are ~0 when fully
+// segregated.
 struct NearestNeighbourResult {
   double index = 0.0;
   double normalised = 0.0;

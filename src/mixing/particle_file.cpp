@@ -282,8 +282,8 @@ std::vector<RawFrame> read_dump(LineReader& reader) {
       frame.positions.reserve(static_cast<std::size_t>(atom_count));
       for (long long a = 0; a < atom_count; ++a) {
         if (!reader.next(line) || starts_with(trim(line), "ITEM:")) {
-          reader.fail("timestep " + std::to_string(*timestep) + " ends after " +
-                      std::to_string(a) + " of " + std::to_string(atom_count) + " atoms");
+          reader.fail("timestep " + std::to_string(*timestep) + " ends after " + std::to_string(a) +
+                      " of " + std::to_string(atom_count) + " atoms");
         }
         split_whitespace(line, fields);
         if (fields.size() != names.size()) {
@@ -328,7 +328,8 @@ ParticleFileFormat detect(const std::string& text) {
 ParticleFileFormat parse_particle_file_format(const std::string& name) {
   if (name == "auto") return ParticleFileFormat::kAuto;
   if (name == "csv") return ParticleFileFormat::kCsv;
-  if (name == "liggghts" || name == "lammps" || name == "dump") return ParticleFileFormat::kLiggghts;
+  if (name == "liggghts" || name == "lammps" || name == "dump")
+    return ParticleFileFormat::kLiggghts;
   throw drumix::Error("--format", "unknown format '" + name + "' (use csv, liggghts or auto)");
 }
 

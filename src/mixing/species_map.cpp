@@ -30,8 +30,8 @@ SpeciesMap SpeciesMap::parse(const std::string& text) {
     int species = 0;
     if (eq == std::string::npos || !parse_int(item.substr(0, eq), type) ||
         !parse_int(item.substr(eq + 1), species)) {
-      throw drumix::Error("--species", "expected TYPE=SPECIES pairs such as 1=0,2=1, got '" +
-                                           item + "'");
+      throw drumix::Error("--species",
+                          "expected TYPE=SPECIES pairs such as 1=0,2=1, got '" + item + "'");
     }
     if (species != 0 && species != 1) {
       throw drumix::Error("--species", "species must be 0 or 1, got " + std::to_string(species) +
@@ -60,8 +60,9 @@ SpeciesMap SpeciesMap::resolved_for(const std::vector<int>& types_present,
   if (types.size() > 2) {
     std::string list;
     for (int type : types) list += (list.empty() ? "" : ", ") + std::to_string(type);
-    throw drumix::Error(where, "the file has " + std::to_string(types.size()) + " particle types (" +
-                                   list + "); map them to species 0 and 1 with --species");
+    throw drumix::Error(where, "the file has " + std::to_string(types.size()) +
+                                   " particle types (" + list +
+                                   "); map them to species 0 and 1 with --species");
   }
   std::map<int, int> mapping;
   int species = 0;
