@@ -1,2 +1,3 @@
 add_subdirectory(mixing)
 add_subdirectory(cli)
+add_subdirectory(contact)

@@ -1,0 +1,80 @@
+#pragma once
+
+#include <cmath>
+#include <optional>
+
+#include "contact/pair_quantities.h"
+#include "core/vec3.h"
+
+namespace contact {
+
+// What the contact models need of one sphere.
+struct ParticleState {
+  drumix::Vec3 position = drumix::Vec3::Zero();          // x [m]
+  drumix::Vec3 velocity = drumix::Vec3::Zero();          // v [m/s]
+  drumix::Vec3 angular_velocity = drumix::Vec3::Zero();  // ω [rad/s]
+  double radius = 0.0;                                   // R [m]
+};
+
+// Geometry and relative motion of one contact, seen from particle i.
+//
+// Pair: n = (x_i − x_j)/|x_i − x_j| (from j to i), δ = R_i + R_j − |x_i − x_j|, v = v_i − v_j,
+//   v_n = v·n (< 0 approaching), v_t = v − v_n n, v_tr = v_t + n × (c_i ω_i + c_j ω_j),
+//   ω_r = ω_i − ω_j.
+// Wall (j is the wall): n from the closest wall point p to the centre, δ = R_i − |x_i − p|,
+//   v = v_i − v_wall(p), v_tr = v_t + c_i n × ω_i, c_j = 0, and ω_r = (c_i/r) ω_i with
+//   r = R_i − δ = |x_i − p| (LIGGGHTS' w_r, read by the rolling models).
+struct PairKinematics {
+  drumix::Vec3 n = drumix::Vec3::UnitX();       // unit normal [-]
+  double delta = 0.0;                           // δ, overlap [m], > 0
+  double v_n = 0.0;                             // normal relative velocity [m/s]
+  drumix::Vec3 v_tr = drumix::Vec3::Zero();     // tangential slip velocity [m/s]
+  double c_i = 0.0;                             // lever arm R_i − δ/2 [m]
+  double c_j = 0.0;                             // lever arm R_j − δ/2 [m] (0 for a wall)
+  drumix::Vec3 omega_r = drumix::Vec3::Zero();  // relative angular velocity [rad/s]
+};
+
+// Kinematics of the pair (i, j), or nothing when they do not overlap (δ <= 0) or their centres
+// coincide (no normal defined).
+inline std::optional<PairKinematics> pair_kinematics(const ParticleState& i,
+                                                     const ParticleState& j) noexcept {
+  const drumix::Vec3 d = i.position - j.position;
+  const double r_sq = d.squaredNorm();
+  const double contact_distance = i.radius + j.radius;
+  if (r_sq >= contact_distance * contact_distance || r_sq == 0.0) return std::nullopt;
+  const double r = std::sqrt(r_sq);
+  PairKinematics k;
+  k.n = d / r;
+  k.delta = contact_distance - r;
+  const drumix::Vec3 v = i.velocity - j.velocity;
+  k.v_n = v.dot(k.n);
+  k.c_i = lever_arm(i.radius, k.delta);
+  k.c_j = lever_arm(j.radius, k.delta);
+  k.v_tr = v - k.v_n * k.n + k.n.cross(k.c_i * i.angular_velocity + k.c_j * j.angular_velocity);
+  k.omega_r = i.angular_velocity - j.angular_velocity;
+  return k;
+}
+
+// Kinematics of particle i against a wall whose closest point to the centre is `wall_point` [m],
+// moving there with `wall_velocity` [m/s]; nothing when not overlapping or when the centre lies
+// on the wall.
+inline std::optional<PairKinematics> wall_kinematics(const ParticleState& i,
+                                                     const drumix::Vec3& wall_point,
+                                                     const drumix::Vec3& wall_velocity) noexcept {
+  const drumix::Vec3 d = i.position - wall_point;
+  const double r_sq = d.squaredNorm();
+  if (r_sq >= i.radius * i.radius || r_sq == 0.0) return std::nullopt;
+  const double r = std::sqrt(r_sq);
+  PairKinematics k;
+  k.n = d / r;
+  k.delta = i.radius - r;
+  const drumix::Vec3 v = i.velocity - wall_velocity;
+  k.v_n = v.dot(k.n);
+  k.c_i = lever_arm(i.radius, k.delta);
+  k.c_j = 0.0;
+  k.v_tr = v - k.v_n * k.n + k.c_i * k.n.cross(i.angular_velocity);
+  k.omega_r = (k.c_i / r) * i.angular_velocity;
+  return k;
+}
+
+}  // namespace contact

@@ -1,0 +1,61 @@
+#pragma once
+
+#include <cmath>
+#include <string>
+
+#include "contact/normal_force.h"
+#include "contact/pair_material.h"
+#include "contact/pair_quantities.h"
+
+namespace contact {
+
+// LIGGGHTS normal_model hertz (src/normal_model_hertz.h; the EDEM/Tsuji form), SI units. All
+// coefficients are recomputed every step from the current overlap δ > 0 [m], with s = √(R* δ):
+//   Sn = 2 Y* s                      [N/m]   (dFn/dδ of the elastic force)
+//   St = 8 G* s                      [N/m]
+//   kn = (4/3) Y* s                  [N/m]
+//   kt = St                          [N/m]
+//   γn = −2 √(5/6) β √(Sn m*)        [N s/m], β = ln e / √((ln e)² + π²) <= 0
+//   γt = −2 √(5/6) β √(St m*)        [N s/m], 0 without tangential_damping
+//   Fn = kn δ − γn v_n = (4/3) Y* √R* δ^(3/2) − γn v_n   [N]; max(Fn, 0) with limit_force.
+// There is no √(5/3) factor anywhere. Precondition δ > 0 (LIGGGHTS stops on δ < 0).
+struct NormalHertz {
+  struct Params {
+    bool tangential_damping = true;  // γt as above, else 0
+    bool limit_force = false;        // Fn = max(Fn, 0)
+  };
+
+  // Nothing to check; kept so that every normal model has the same setup interface.
+  static void check(const Params&, const std::string& = "") {}
+
+  // Sn = 2 Y* √(R* δ) [N/m].
+  static double normal_stiffness(double youngs_modulus, double r_eff, double delta) noexcept {
+    return 2.0 * youngs_modulus * std::sqrt(r_eff * delta);
+  }
+
+  // St = kt = 8 G* √(R* δ) [N/m].
+  static double tangential_stiffness(double shear_modulus, double r_eff, double delta) noexcept {
+    return 8.0 * shear_modulus * std::sqrt(r_eff * delta);
+  }
+
+  static NormalForce force(const Params& params, const PairMaterial& material,
+                           const PairQuantities& pair, double delta, double v_n) noexcept {
+    // 2√(5/6)
+    constexpr double kDampingFactor = 1.8257418583505538;
+    const double s = std::sqrt(pair.r_eff * delta);
+    const double sn = 2.0 * material.youngs_modulus * s;
+    const double st = 8.0 * material.shear_modulus * s;
+    NormalForce f;
+    f.kn = 4.0 / 3.0 * material.youngs_modulus * s;
+    f.kt = st;
+    f.gamma_n = -kDampingFactor * material.beta * std::sqrt(sn * pair.m_eff);
+    f.gamma_t = params.tangential_damping
+                    ? -kDampingFactor * material.beta * std::sqrt(st * pair.m_eff)
+                    : 0.0;
+    f.fn = f.kn * delta - f.gamma_n * v_n;
+    if (params.limit_force && f.fn < 0.0) f.fn = 0.0;
+    return f;
+  }
+};
+
+}  // namespace contact

@@ -1,0 +1,94 @@
+#pragma once
+
+#include <cmath>
+#include <numbers>
+#include <string>
+
+#include "contact/normal_force.h"
+#include "contact/pair_material.h"
+#include "contact/pair_quantities.h"
+
+namespace contact {
+
+// LIGGGHTS normal_model hooke (src/normal_model_hooke.h), SI units.
+//
+// Stiffness, constant over the whole contact, with V the characteristic velocity [m/s]:
+//   kn = (16/15) √R* Y* [15 m* V² / (16 √R* Y*)]^(1/5)        [N/m]
+//      = (16/15) Y* √(R* δ_H),  δ_H = [15 m* V² / (16 √R* Y*)]^(2/5) the peak Hertz overlap at V.
+// Damping: γn = √[4 m* kn (ln e)² / ((ln e)² + π²)] = 2|β| √(m* kn)   [N s/m]
+// Tangential: kt = kn, or kt = 0.285714286 kn with ktToKnUser; γt = γn with tangential_damping
+//   (the default), else 0.
+// Force on i along n: Fn = kn δ − γn v_n [N]; with limit_force, Fn = max(Fn, 0). Without it Fn
+//   may turn attractive near the end of unloading.
+// `viscous` is not supported.
+struct NormalHooke {
+  struct Params {
+    double characteristic_velocity = 0.0;  // V [m/s], >= 0.01 (LIGGGHTS' SI check)
+    bool tangential_damping = true;        // γt = γn, else 0
+    bool limit_force = false;              // Fn = max(Fn, 0)
+    bool kt_to_kn_user = false;            // kt = 2/7 kn (as 0.285714286, like LIGGGHTS)
+  };
+
+  static constexpr double kKtToKnUser = 0.285714286;
+  static constexpr double kMinCharacteristicVelocity = 1e-2;  // [m/s]
+
+  // Setup-time check; throws drumix::Error.
+  static void check(const Params& params, const std::string& where = "");
+
+  // kn [N/m] from V [m/s], R* [m], m* [kg], Y* [Pa].
+  static double stiffness(double characteristic_velocity, double r_eff, double m_eff,
+                          double youngs_modulus) noexcept {
+    const double sqrt_r = std::sqrt(r_eff);
+    const double v = characteristic_velocity;
+    return 16.0 / 15.0 * sqrt_r * youngs_modulus *
+           std::pow(15.0 * m_eff * v * v / (16.0 * sqrt_r * youngs_modulus), 0.2);
+  }
+
+  // δ_H [m]: peak overlap of an elastic Hertz impact at V, where the spring kn stores the same
+  // energy as Hertz.
+  static double hertz_overlap(double characteristic_velocity, double r_eff, double m_eff,
+                              double youngs_modulus) noexcept {
+    const double v = characteristic_velocity;
+    return std::pow(15.0 * m_eff * v * v / (16.0 * std::sqrt(r_eff) * youngs_modulus), 0.4);
+  }
+
+  // γn [N s/m] from β (damping_beta), m* [kg] and kn [N/m].
+  static double damping(double beta, double m_eff, double kn) noexcept {
+    return 2.0 * std::abs(beta) * std::sqrt(m_eff * kn);
+  }
+
+  // Closed-form contact duration without limit_force: t_c = π / √(kn/m* − (γn/2m*)²) [s].
+  static double contact_time(double kn, double gamma_n, double m_eff) noexcept {
+    const double half_rate = gamma_n / (2.0 * m_eff);
+    return std::numbers::pi / std::sqrt(kn / m_eff - half_rate * half_rate);
+  }
+
+  // kn, kt, γn, γt of one contact (fn = 0). They depend on the pair only, so an engine may cache
+  // them per contact or per (type, radius) pair.
+  static NormalForce coefficients(const Params& params, const PairMaterial& material,
+                                  const PairQuantities& pair) noexcept {
+    NormalForce c;
+    c.kn =
+        stiffness(params.characteristic_velocity, pair.r_eff, pair.m_eff, material.youngs_modulus);
+    c.kt = params.kt_to_kn_user ? kKtToKnUser * c.kn : c.kn;
+    c.gamma_n = damping(material.beta, pair.m_eff, c.kn);
+    c.gamma_t = params.tangential_damping ? c.gamma_n : 0.0;
+    return c;
+  }
+
+  // Fn from cached coefficients, overlap δ [m] and normal velocity v_n [m/s].
+  static NormalForce force(const Params& params, const NormalForce& coefficients, double delta,
+                           double v_n) noexcept {
+    NormalForce f = coefficients;
+    f.fn = f.kn * delta - f.gamma_n * v_n;
+    if (params.limit_force && f.fn < 0.0) f.fn = 0.0;
+    return f;
+  }
+
+  static NormalForce force(const Params& params, const PairMaterial& material,
+                           const PairQuantities& pair, double delta, double v_n) noexcept {
+    return force(params, coefficients(params, material, pair), delta, v_n);
+  }
+};
+
+}  // namespace contact

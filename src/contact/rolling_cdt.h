@@ -1,0 +1,42 @@
+#pragma once
+
+#include <string>
+
+#include "contact/kinematics.h"
+#include "contact/normal_force.h"
+#include "contact/pair_material.h"
+#include "contact/pair_quantities.h"
+#include "core/vec3.h"
+
+namespace contact {
+
+// LIGGGHTS rolling_friction cdt (src/rolling_model_cdt.h), constant directional torque, SI units,
+// no history. With ω_r from the kinematics (pair ω_i − ω_j, wall (c_i/r) ω_i) and μ_r:
+//   T = μ_r (kn δ) R* ω_r/|ω_r|   [N m]   (0 when ω_r = 0)
+//   then, unless torsion_torque: T ← T − (T·n) n.
+// kn δ is the elastic normal force only, without damping (hertz: (4/3) Y* √R* δ^1.5).
+// As coded, T is normalised by the full |ω_r| before the projection, so |T| = μ_r kn δ R*
+// |ω_r,t|/|ω_r|; the LIGGGHTS doc describes the unit vector of the projected ω_r instead.
+// Particle i receives −T, j receives +T.
+struct RollingCdt {
+  struct Params {
+    bool torsion_torque = false;  // keep the component of T along n
+  };
+  struct History {};
+
+  static void check(const Params&, const std::string& = "") {}
+
+  static drumix::Vec3 torque(const Params& params, const PairMaterial& material,
+                             const PairQuantities& pair, const NormalForce& normal,
+                             const PairKinematics& k, double, bool, History&) noexcept {
+    const double omega_magnitude = k.omega_r.norm();
+    if (omega_magnitude == 0.0) return drumix::Vec3::Zero();
+    drumix::Vec3 t =
+        (material.rolling_friction * normal.kn * k.delta * pair.r_eff / omega_magnitude) *
+        k.omega_r;
+    if (!params.torsion_torque) t -= t.dot(k.n) * k.n;
+    return t;
+  }
+};
+
+}  // namespace contact
