@@ -37,6 +37,12 @@ if(DRUMIX_SANITIZE)
   target_compile_options(drumix_build_flags INTERFACE -fsanitize=address,undefined
                                                       -fno-sanitize-recover=all -fno-omit-frame-pointer)
   target_link_options(drumix_build_flags INTERFACE -fsanitize=address,undefined)
+  # GCC 12's flow analysis under -fsanitize reports std::variant/std::optional members as "maybe
+  # uninitialized" where they are not (GCC bug 105562 and relatives); the Release build keeps
+  # the warning.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    target_compile_options(drumix_build_flags INTERFACE -Wno-maybe-uninitialized)
+  endif()
 endif()
 
 include(cmake/DrumixModule.cmake)
