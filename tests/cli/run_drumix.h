@@ -1,6 +1,7 @@
 #pragma once
 
 #include <sys/wait.h>
+#include <unistd.h>
 #include <array>
 #include <cstdio>
 #include <filesystem>
@@ -24,10 +25,17 @@ inline std::string slurp(const std::filesystem::path& path) {
 }
 
 // Runs the drumix binary under test with `args` (already shell-quoted where needed).
+// A folder of this test process: CTest runs the tests of one binary in parallel processes.
+inline std::filesystem::path scratch_dir() {
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("drumix-cli-test-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
 inline RunResult run_drumix(const std::string& args) {
   static int counter = 0;
-  const auto dir = std::filesystem::temp_directory_path() / "drumix-cli-test";
-  std::filesystem::create_directories(dir);
+  const auto dir = scratch_dir();
   const auto out = dir / ("out" + std::to_string(counter) + ".txt");
   const auto err = dir / ("err" + std::to_string(counter++) + ".txt");
   const std::string command = std::string(DRUMIX_BINARY) + " " + args + " >" + out.string() +
@@ -41,9 +49,7 @@ inline RunResult run_drumix(const std::string& args) {
 }
 
 inline std::string write_temp_file(const std::string& name, const std::string& text) {
-  const auto dir = std::filesystem::temp_directory_path() / "drumix-cli-test";
-  std::filesystem::create_directories(dir);
-  const auto path = (dir / name).string();
+  const auto path = (scratch_dir() / name).string();
   std::ofstream(path, std::ios::binary) << text;
   return path;
 }

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <unistd.h>
 
 #include "core/error.h"
 
@@ -12,7 +13,8 @@ namespace {
 
 // Writes `text` to a fresh file in the test's temporary folder and returns its path.
 std::string write_file(const std::string& name, const std::string& text) {
-  const auto dir = std::filesystem::temp_directory_path() / "drumix-particle-file-test";
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("drumix-particle-file-test-" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   const auto path = (dir / name).string();
   std::ofstream(path, std::ios::binary) << text;
