@@ -1,3 +1,6 @@
 add_subdirectory(mixing)
 add_subdirectory(cli)
 add_subdirectory(contact)
+add_subdirectory(geometry)
+add_subdirectory(dem)
+add_subdirectory(verification)

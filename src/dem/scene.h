@@ -1,0 +1,92 @@
+#pragma once
+
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "contact/materials.h"
+#include "contact/model_names.h"
+#include "contact/normal_hertz.h"
+#include "contact/normal_hooke.h"
+#include "contact/pair_material.h"
+#include "core/vec3.h"
+#include "geometry/element.h"
+#include "geometry/motion.h"
+
+namespace dem {
+
+// Everything the engine needs to start a run, in SI units. Built by the job layer from a JSON
+// scene or a drum job; the engine itself knows no file format.
+
+struct Species {
+  std::string name;
+  contact::Material material;  // density [kg/m3], Young's modulus [Pa], Poisson ratio [-]
+};
+
+// A rigid wall: elements in its body frame, moved as one body by `motion` (the pose at time t is
+// motion.to_world(body point, t)).
+struct Wall {
+  std::string name;
+  std::vector<geometry::WallElement> elements;
+  // Contact-history key of each element; elements of one flat surface share a key so that a bead
+  // sliding from one triangle to the next keeps its tangential history. Empty: one key each.
+  std::vector<std::uint32_t> history_groups;
+  geometry::WallMotion motion;
+  std::size_t material = 0;  // index into Scene::wall_materials
+  // The wall acts for t < removal_time (the splitter of the filling is removed at the end of it).
+  double removal_time = std::numeric_limits<double>::infinity();
+};
+
+struct ParticleInit {
+  drumix::Vec3 position = drumix::Vec3::Zero();          // [m]
+  drumix::Vec3 velocity = drumix::Vec3::Zero();          // [m/s]
+  drumix::Vec3 angular_velocity = drumix::Vec3::Zero();  // [rad/s]
+  double radius = 0.0;                                   // [m]
+  std::uint8_t species = 0;
+};
+
+// What happens to a pair's tangential (and rolling) history when the beads separate.
+enum class SeparatedHistory {
+  // Cleared at once: a new contact always starts from zero. The physical choice, the default.
+  kClear,
+  // Kept until the next neighbour rebuild, as LIGGGHTS 3.8.0 does with contact_distance_factor 1
+  // (spec §6): a pair that touches again before the rebuild reuses the stale history.
+  kKeepUntilRebuild,
+};
+
+struct NeighbourSettings {
+  double skin = 0.001;  // Verlet skin [m]; LIGGGHTS' SI default
+  bool reorder = true;  // sort particles along the cell grid at rebuilds (memory locality)
+  bool reference_search = false;  // O(N^2) pair search instead of the cell grid (tests only)
+  SeparatedHistory separated_history = SeparatedHistory::kClear;
+};
+
+struct ContactSettings {
+  contact::ModelSelection models;
+  contact::NormalHooke::Params hooke{2.0};  // characteristic velocity 2 m/s as the anchors
+  contact::NormalHertz::Params hertz;
+  bool torsion_torque = false;  // rolling models keep the torque component along n
+  contact::MaterialCheckOptions material_checks;
+};
+
+struct Scene {
+  std::vector<Species> species;
+  std::vector<contact::Material> wall_materials;
+  // Pair coefficients (restitution, friction, rolling friction, rolling damping):
+  // particle_pairs[s][t] for species s, t (symmetric), wall_pairs[s][w] for species s and wall
+  // material w.
+  std::vector<std::vector<contact::PairCoefficients>> particle_pairs;
+  std::vector<std::vector<contact::PairCoefficients>> wall_pairs;
+  ContactSettings contact;
+  drumix::Vec3 gravity = drumix::Vec3(0.0, 0.0, -9.81);  // [m/s2]
+  // Time step [s]; 0 means rayleigh_fraction of the Rayleigh time of the smallest bead.
+  double time_step = 0.0;
+  double rayleigh_fraction = 0.2;
+  NeighbourSettings neighbours;
+  std::vector<ParticleInit> particles;
+  std::vector<Wall> walls;
+  std::uint64_t seed = 0;  // the engine's random generator (insertion); fixed seed, same run
+};
+
+}  // namespace dem

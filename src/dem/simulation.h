@@ -1,0 +1,837 @@
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <type_traits>
+
+#include "contact/contact_model.h"
+#include "contact/kinematics.h"
+#include "contact/normal_hertz.h"
+#include "contact/normal_hooke.h"
+#include "contact/rolling_none.h"
+#include "contact/tangential_history.h"
+#include "core/error.h"
+#include "core/random.h"
+#include "dem/cell_grid.h"
+#include "dem/contact_tables.h"
+#include "dem/engine.h"
+#include "geometry/element.h"
+
+namespace dem {
+
+namespace detail {
+
+// One contact of model `Model` with the pair-constant coefficients taken from the tables: the
+// same composition as contact::ContactModel::force, except that hooke's kn, kt, γn, γt come from
+// the cache instead of a pow() per contact and step.
+template <class Model>
+inline contact::ContactForces contact_forces(const typename Model::Params& params,
+                                             const ContactCoefficients& c,
+                                             const contact::PairKinematics& k, double dt,
+                                             bool update_history,
+                                             typename Model::History& history) noexcept {
+  using Normal = typename Model::NormalModelType;
+  using Tangential = typename Model::TangentialModelType;
+  using Rolling = typename Model::RollingModelType;
+  contact::NormalForce normal;
+  if constexpr (std::is_same_v<Normal, contact::NormalHooke>) {
+    normal = Normal::force(params.normal, c.hooke_coefficients, k.delta, k.v_n);
+  } else {
+    normal = Normal::force(params.normal, c.material, c.quantities, k.delta, k.v_n);
+  }
+  const contact::TangentialForce tangential = Tangential::force(
+      params.tangential, c.material, normal, k, dt, update_history, history.tangential);
+  const drumix::Vec3 rolling = Rolling::torque(params.rolling, c.material, c.quantities, normal, k,
+                                               dt, update_history, history.rolling);
+  contact::ContactForces f;
+  f.fn = normal.fn;
+  f.force_i = normal.fn * k.n + tangential.force;
+  f.torque_i = tangential.torque_i - rolling;
+  f.torque_j = tangential.torque_j + rolling;
+  return f;
+}
+
+// Elastic energy stored in one contact [J].
+template <class Model>
+inline double contact_energy(const ContactCoefficients& c, const contact::PairKinematics& k,
+                             const typename Model::History& history) noexcept {
+  using Normal = typename Model::NormalModelType;
+  double kn = c.hooke_coefficients.kn;
+  double kt = c.hooke_coefficients.kt;
+  double normal_factor = 0.5;
+  if constexpr (std::is_same_v<Normal, contact::NormalHertz>) {
+    const double s = std::sqrt(c.quantities.r_eff * k.delta);
+    kn = 4.0 / 3.0 * c.material.youngs_modulus * s;
+    kt = 8.0 * c.material.shear_modulus * s;
+    normal_factor = 0.4;  // ∫ (4/3)Y*√R* δ^1.5 dδ = (2/5) kn(δ) δ²
+  }
+  double energy = normal_factor * kn * k.delta * k.delta;
+  if constexpr (requires { history.tangential.xi; }) {
+    energy += 0.5 * kt * history.tangential.xi.squaredNorm();
+  }
+  return energy;
+}
+
+// History <-> six plain numbers (ξ, then the rolling spring torque), for the engine state.
+template <class History>
+std::array<double, 6> pack_history(const History& h) {
+  std::array<double, 6> v{};
+  if constexpr (requires { h.tangential.xi; }) {
+    for (int d = 0; d < 3; ++d) v[d] = h.tangential.xi[d];
+  }
+  if constexpr (requires { h.rolling.torque; }) {
+    for (int d = 0; d < 3; ++d) v[3 + d] = h.rolling.torque[d];
+  }
+  return v;
+}
+template <class History>
+History unpack_history(const std::array<double, 6>& v) {
+  History h{};
+  if constexpr (requires { h.tangential.xi; }) {
+    h.tangential.xi = drumix::Vec3(v[0], v[1], v[2]);
+  }
+  if constexpr (requires { h.rolling.torque; }) {
+    h.rolling.torque = drumix::Vec3(v[3], v[4], v[5]);
+  }
+  return h;
+}
+template <class History>
+bool is_zero(const History& h) {
+  const auto v = pack_history(h);
+  return std::all_of(v.begin(), v.end(), [](double x) { return x == 0.0; });
+}
+
+}  // namespace detail
+
+template <class Model>
+class Simulation final : public Engine {
+ public:
+  using History = typename Model::History;
+  using Params = typename Model::Params;
+
+  Simulation(const Scene& scene, const Params& params)
+      : scene_(scene), params_(params), random_(scene.seed) {
+    load_particles_from_scene();
+    setup();
+    rebuild();
+    compute_forces(/*update_history=*/false);
+    initial_energy_ = energy().total();
+  }
+
+  Simulation(const Scene& scene, const Params& params, const EngineState& state)
+      : scene_(scene), params_(params) {
+    load_particles_from_state(state);
+    setup();
+    restore_from_state(state);
+  }
+
+  void run(std::uint64_t steps) override {
+    for (std::uint64_t s = 0; s < steps; ++s) step();
+  }
+
+  double time() const override { return time_; }
+  double time_step() const override { return dt_; }
+  std::uint64_t step_count() const override { return step_; }
+  const Particles& particles() const override { return p_; }
+  std::size_t index_of(std::uint32_t id) const override { return index_of_id_.at(id); }
+  std::uint64_t neighbour_builds() const override { return builds_; }
+  std::size_t neighbour_pairs() const override { return partner_.size(); }
+  const std::vector<std::string>& warnings() const override { return warnings_; }
+
+  EngineState state() const override {
+    EngineState s;
+    s.step = step_;
+    s.time = time_;
+    s.id = p_.id;
+    s.species = p_.species;
+    s.radius = p_.radius;
+    s.position = p_.position;
+    s.velocity = p_.velocity;
+    s.angular_velocity = p_.angular_velocity;
+    s.force = p_.force;
+    s.torque = p_.torque;
+    s.position_at_build = p_.position_at_build;
+    for (std::uint32_t i = 0; i < p_.size(); ++i) {
+      for (std::uint32_t q = row_start_[i]; q < row_start_[i + 1]; ++q) {
+        if (detail::is_zero(history_[q])) continue;
+        const std::uint32_t a = p_.id[i];
+        const std::uint32_t b = p_.id[partner_[q]];
+        s.pair_histories.push_back(
+            {std::min(a, b), std::max(a, b), detail::pack_history(history_[q])});
+      }
+      for (std::uint32_t q = slot_start_[i]; q < slot_start_[i + 1]; ++q) {
+        if (detail::is_zero(wall_history_[q])) continue;
+        const auto& g = groups_[slot_group_[q]];
+        s.wall_histories.push_back(
+            {p_.id[i], g.first, g.second, detail::pack_history(wall_history_[q])});
+      }
+    }
+    s.time_at_build = time_at_build_;
+    s.neighbour_builds = builds_;
+    s.work_by_walls = work_by_walls_;
+    s.initial_energy = initial_energy_;
+    s.random = random_.state();
+    return s;
+  }
+
+  EnergyBudget energy() const override {
+    EnergyBudget e;
+    for (std::size_t i = 0; i < p_.size(); ++i) {
+      e.translational += 0.5 * p_.mass[i] * p_.velocity[i].squaredNorm();
+      e.rotational += 0.5 / p_.inverse_inertia[i] * p_.angular_velocity[i].squaredNorm();
+      e.gravitational -= p_.mass[i] * scene_.gravity.dot(p_.position[i]);
+    }
+    for_each_pair_contact(
+        [&](std::uint32_t i, std::uint32_t j, std::uint32_t q, const contact::PairKinematics& k) {
+          e.elastic += detail::contact_energy<Model>(
+              tables_.pair(p_.particle_class[i], p_.particle_class[j]), k, history_[q]);
+        });
+    for_each_wall_contact([&](std::uint32_t i, std::uint32_t slot, const ElementRef& element,
+                              const contact::PairKinematics& k, const drumix::Vec3&) {
+      e.elastic += detail::contact_energy<Model>(
+          tables_.wall(p_.particle_class[i], scene_.walls[element.wall].material), k,
+          wall_history_[slot]);
+    });
+    e.work_by_walls = work_by_walls_;
+    e.dissipated = initial_energy_ + work_by_walls_ - e.total();
+    return e;
+  }
+
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> contacts() const override {
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> out;
+    for_each_pair_contact(
+        [&](std::uint32_t i, std::uint32_t j, std::uint32_t, const contact::PairKinematics&) {
+          out.emplace_back(std::min(p_.id[i], p_.id[j]), std::max(p_.id[i], p_.id[j]));
+        });
+    std::sort(out.begin(), out.end());
+    return out;
+  }
+
+  std::size_t wall_contact_count() const override {
+    std::size_t n = 0;
+    for_each_wall_contact([&](std::uint32_t, std::uint32_t, const ElementRef&,
+                              const contact::PairKinematics&, const drumix::Vec3&) { ++n; });
+    return n;
+  }
+
+ private:
+  // A wall element with what the loops need to find its wall and its history key.
+  struct ElementRef {
+    geometry::WallElement element;
+    std::uint32_t wall = 0;
+    std::uint32_t group = 0;  // index into groups_
+    geometry::Aabb body_bounds;
+    bool invariant = false;  // the wall's motion leaves its surface in place
+  };
+  // Where each wall is at the current time.
+  struct WallPose {
+    Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
+    double angular_speed = 0.0;
+    bool active = true;
+    bool moving = false;
+  };
+
+  // ---- setup ----
+
+  void load_particles_from_scene() {
+    const auto n = scene_.particles.size();
+    p_.id.resize(n);
+    std::iota(p_.id.begin(), p_.id.end(), 0u);
+    for (const auto& init : scene_.particles) {
+      p_.species.push_back(init.species);
+      p_.radius.push_back(init.radius);
+      p_.position.push_back(init.position);
+      p_.velocity.push_back(init.velocity);
+      p_.angular_velocity.push_back(init.angular_velocity);
+    }
+    p_.force.assign(n, drumix::Vec3::Zero());
+    p_.torque.assign(n, drumix::Vec3::Zero());
+    p_.position_at_build = p_.position;
+  }
+
+  void load_particles_from_state(const EngineState& s) {
+    const auto n = s.id.size();
+    if (s.species.size() != n || s.radius.size() != n || s.position.size() != n ||
+        s.velocity.size() != n || s.angular_velocity.size() != n || s.force.size() != n ||
+        s.torque.size() != n || s.position_at_build.size() != n) {
+      throw drumix::Error("engine state", "particle arrays of different lengths");
+    }
+    p_.id = s.id;
+    p_.species = s.species;
+    p_.radius = s.radius;
+    p_.position = s.position;
+    p_.velocity = s.velocity;
+    p_.angular_velocity = s.angular_velocity;
+    p_.force = s.force;
+    p_.torque = s.torque;
+    p_.position_at_build = s.position_at_build;
+  }
+
+  void setup() {
+    const std::size_t n = p_.size();
+    tables_ = ContactTables(scene_, p_);
+    p_.mass.resize(n);
+    p_.inverse_mass.resize(n);
+    p_.inverse_inertia.resize(n);
+    max_radius_ = 0.0;
+    min_radius_ = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < n; ++i) {
+      const double r = p_.radius[i];
+      const double m = contact::sphere_mass(scene_.species[p_.species[i]].material.density, r);
+      p_.mass[i] = m;
+      p_.inverse_mass[i] = 1.0 / m;
+      p_.inverse_inertia[i] = 1.0 / (0.4 * m * r * r);
+      max_radius_ = std::max(max_radius_, r);
+      min_radius_ = std::min(min_radius_, r);
+    }
+    if (n == 0) min_radius_ = max_radius_ = 0.0;
+    index_of_id_.assign(n, 0);
+    for (std::size_t i = 0; i < n; ++i) {
+      if (p_.id[i] >= n) throw drumix::Error("engine state", "particle ids must be 0..N-1");
+      index_of_id_[p_.id[i]] = i;
+    }
+
+    skin_ = scene_.neighbours.skin;
+    if (!(skin_ > 0.0)) throw drumix::Error("scene", "the neighbour skin must be positive");
+    dt_ = scene_time_step(scene_);
+    if (!(dt_ > 0.0) || !std::isfinite(dt_)) {
+      throw drumix::Error("scene", "the time step must be positive");
+    }
+    const double tc = tables_.shortest_contact_time();
+    if (std::isfinite(tc) && dt_ > tc / 20.0) {
+      warnings_.push_back("time step " + std::to_string(dt_) + " s exceeds 1/20 of the shortest " +
+                          "contact duration (" + std::to_string(tc) + " s)");
+    }
+
+    elements_.clear();
+    groups_.clear();
+    for (std::uint32_t w = 0; w < scene_.walls.size(); ++w) {
+      const Wall& wall = scene_.walls[w];
+      if (!wall.history_groups.empty() && wall.history_groups.size() != wall.elements.size()) {
+        throw drumix::Error("wall '" + wall.name + "'", "one history group per element needed");
+      }
+      std::vector<std::pair<std::uint32_t, std::uint32_t>> local_groups;
+      for (std::uint32_t e = 0; e < wall.elements.size(); ++e) {
+        const std::uint32_t local = wall.history_groups.empty() ? e : wall.history_groups[e];
+        ElementRef ref{wall.elements[e], w, 0, geometry::body_bounds(wall.elements[e]),
+                       geometry::invariant_under(wall.elements[e], wall.motion)};
+        const auto key = std::make_pair(w, local);
+        const auto it = std::find(groups_.begin(), groups_.end(), key);
+        ref.group = static_cast<std::uint32_t>(it - groups_.begin());
+        if (it == groups_.end()) groups_.push_back(key);
+        elements_.push_back(ref);
+      }
+    }
+    poses_.assign(scene_.walls.size(), WallPose{});
+    update_wall_poses();
+  }
+
+  void restore_from_state(const EngineState& s) {
+    step_ = s.step;
+    time_ = s.time;
+    random_.set_state(s.random);
+    work_by_walls_ = s.work_by_walls;
+    initial_energy_ = s.initial_energy;
+    // Rebuild exactly as at the last build: same positions, same wall poses, no reordering
+    // (the arrays are already in the order that build produced).
+    const double now = time_;
+    const std::vector<drumix::Vec3> current = p_.position;
+    p_.position = p_.position_at_build;
+    time_ = s.time_at_build;
+    update_wall_poses();
+    build_lists(/*reorder=*/false, /*keep_history=*/false);
+    p_.position = current;
+    time_ = now;
+    time_at_build_ = s.time_at_build;
+    builds_ = s.neighbour_builds;
+    update_wall_poses();
+
+    for (const auto& h : s.pair_histories) {
+      const std::uint32_t i = static_cast<std::uint32_t>(index_of_id_.at(h.id_a));
+      const std::uint32_t j = static_cast<std::uint32_t>(index_of_id_.at(h.id_b));
+      const std::uint32_t a = std::min(i, j);
+      const std::uint32_t b = std::max(i, j);
+      const auto first = partner_.begin() + row_start_[a];
+      const auto last = partner_.begin() + row_start_[a + 1];
+      const auto it = std::lower_bound(first, last, b);
+      if (it == last || *it != b) {
+        throw drumix::Error("engine state", "a pair history has no neighbour-list entry");
+      }
+      const auto q = static_cast<std::size_t>(it - partner_.begin());
+      history_[q] = detail::unpack_history<History>(h.values);
+      touching_[q] = 1;
+    }
+    for (const auto& h : s.wall_histories) {
+      const std::size_t i = index_of_id_.at(h.id);
+      bool found = false;
+      for (std::uint32_t q = slot_start_[i]; q < slot_start_[i + 1]; ++q) {
+        if (groups_[slot_group_[q]] == std::make_pair(h.wall, h.group)) {
+          wall_history_[q] = detail::unpack_history<History>(h.values);
+          slot_touching_[q] = 1;
+          found = true;
+        }
+      }
+      if (!found) throw drumix::Error("engine state", "a wall history has no candidate entry");
+    }
+  }
+
+  // ---- stepping ----
+
+  void step() {
+    const double half = 0.5 * dt_;
+    const std::size_t n = p_.size();
+    for (std::size_t i = 0; i < n; ++i) {
+      p_.velocity[i] += half * p_.inverse_mass[i] * p_.force[i];
+      p_.position[i] += dt_ * p_.velocity[i];
+      p_.angular_velocity[i] += half * p_.inverse_inertia[i] * p_.torque[i];
+    }
+    ++step_;
+    time_ = static_cast<double>(step_) * dt_;
+    update_wall_poses();
+    if (needs_rebuild()) rebuild();
+    compute_forces(/*update_history=*/true);
+    for (std::size_t i = 0; i < n; ++i) {
+      p_.velocity[i] += half * p_.inverse_mass[i] * p_.force[i];
+      p_.angular_velocity[i] += half * p_.inverse_inertia[i] * p_.torque[i];
+    }
+  }
+
+  void update_wall_poses() {
+    for (std::size_t w = 0; w < scene_.walls.size(); ++w) {
+      const auto& wall = scene_.walls[w];
+      WallPose& pose = poses_[w];
+      pose.active = time_ < wall.removal_time;
+      pose.moving = !wall.motion.is_static();
+      if (pose.moving) {
+        pose.rotation = wall.motion.rotation(time_);
+        pose.angular_speed = wall.motion.spin.angular_speed(time_);
+      }
+    }
+  }
+
+  bool needs_rebuild() const {
+    double max_sq = 0.0;
+    for (std::size_t i = 0; i < p_.size(); ++i) {
+      max_sq = std::max(max_sq, (p_.position[i] - p_.position_at_build[i]).squaredNorm());
+    }
+    if (!std::isfinite(max_sq)) {
+      throw drumix::Error("simulation", "a particle position became non-finite at step " +
+                                            std::to_string(step_) +
+                                            " (t = " + std::to_string(time_) +
+                                            " s): the time step is too large for the contacts");
+    }
+    double wall_shift = 0.0;
+    for (const auto& e : elements_) {
+      if (e.invariant || !poses_[e.wall].active) continue;
+      wall_shift = std::max(wall_shift, scene_.walls[e.wall].motion.max_displacement(
+                                            e.body_bounds, time_at_build_, time_));
+    }
+    return std::sqrt(max_sq) + wall_shift > 0.5 * skin_;
+  }
+
+  void rebuild() { build_lists(scene_.neighbours.reorder, /*keep_history=*/true); }
+
+  // Neighbour list and wall candidates from the current positions and wall poses; with
+  // keep_history the histories of the old lists move to the new ones (keyed by particle ids).
+  void build_lists(bool reorder, bool keep_history) {
+    const std::size_t n = p_.size();
+    const double cell_size = 2.0 * min_radius_ + skin_;
+    const CellGrid grid(p_.position, std::max(cell_size, 1e-9), 8 * n + 64);
+
+    std::vector<std::uint32_t> order(n);
+    std::iota(order.begin(), order.end(), 0u);
+    if (reorder) {
+      std::vector<std::uint64_t> keys(n);
+      for (std::size_t i = 0; i < n; ++i) {
+        keys[i] = (static_cast<std::uint64_t>(grid.cell_of(p_.position[i])) << 32) | p_.id[i];
+      }
+      std::sort(order.begin(), order.end(),
+                [&](std::uint32_t a, std::uint32_t b) { return keys[a] < keys[b]; });
+      p_.permute(order);
+      for (std::size_t i = 0; i < n; ++i) index_of_id_[p_.id[i]] = i;
+    }
+
+    // Old lists, indexed by the old slots: new slot i was old slot order[i].
+    std::vector<std::uint32_t> old_row = std::move(row_start_);
+    std::vector<std::uint32_t> old_partner = std::move(partner_);
+    std::vector<History> old_history = std::move(history_);
+    std::vector<std::uint8_t> old_touching = std::move(touching_);
+    std::vector<std::uint32_t> old_slot_start = std::move(slot_start_);
+    std::vector<std::uint32_t> old_slot_group = std::move(slot_group_);
+    std::vector<History> old_wall_history = std::move(wall_history_);
+    std::vector<std::uint8_t> old_slot_touching = std::move(slot_touching_);
+
+    if (scene_.neighbours.reference_search) {
+      build_pairs_reference();
+    } else {
+      build_pairs_grid(grid);
+    }
+    history_.assign(partner_.size(), History{});
+    touching_.assign(partner_.size(), 0);
+    const bool keep_only_overlapping =
+        scene_.neighbours.separated_history == SeparatedHistory::kKeepUntilRebuild;
+    if (keep_history && !old_row.empty()) {
+      for (std::uint32_t i = 0; i < n; ++i) {
+        for (std::uint32_t q = row_start_[i]; q < row_start_[i + 1]; ++q) {
+          const std::uint32_t j = partner_[q];
+          std::uint32_t a = order[i];
+          std::uint32_t b = order[j];
+          if (a > b) std::swap(a, b);
+          for (std::uint32_t r = old_row[a]; r < old_row[a + 1]; ++r) {
+            if (old_partner[r] != b) continue;
+            // LIGGGHTS keeps a history over a rebuild only for pairs that overlap then (§6).
+            const double sum = p_.radius[i] + p_.radius[j];
+            if (keep_only_overlapping &&
+                (p_.position[i] - p_.position[j]).squaredNorm() >= sum * sum) {
+              break;
+            }
+            history_[q] = old_history[r];
+            touching_[q] = old_touching[r];
+            break;
+          }
+        }
+      }
+    }
+
+    build_wall_candidates(grid);
+    if (keep_history && !old_slot_start.empty()) {
+      for (std::uint32_t i = 0; i < n; ++i) {
+        const std::uint32_t a = order[i];
+        for (std::uint32_t q = slot_start_[i]; q < slot_start_[i + 1]; ++q) {
+          for (std::uint32_t r = old_slot_start[a]; r < old_slot_start[a + 1]; ++r) {
+            if (old_slot_group[r] != slot_group_[q]) continue;
+            wall_history_[q] = old_wall_history[r];
+            slot_touching_[q] = old_slot_touching[r];
+            break;
+          }
+        }
+      }
+    }
+
+    p_.position_at_build = p_.position;
+    time_at_build_ = time_;
+    ++builds_;
+  }
+
+  bool listed(std::uint32_t i, std::uint32_t j) const {
+    const double cutoff = p_.radius[i] + p_.radius[j] + skin_;
+    return (p_.position[i] - p_.position[j]).squaredNorm() <= cutoff * cutoff;
+  }
+
+  // Half list, rows sorted by partner: pairs (i, j > i) within R_i + R_j + skin.
+  void build_pairs_grid(const CellGrid& grid) {
+    const std::size_t n = p_.size();
+    const std::size_t cells = grid.cell_count();
+    std::vector<std::uint32_t> cell_start(cells + 1, 0);
+    std::vector<std::uint32_t> cell_of(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      cell_of[i] = grid.cell_of(p_.position[i]);
+      ++cell_start[cell_of[i] + 1];
+    }
+    for (std::size_t c = 0; c < cells; ++c) cell_start[c + 1] += cell_start[c];
+    std::vector<std::uint32_t> members(n);
+    {
+      std::vector<std::uint32_t> fill(cell_start.begin(), cell_start.end() - 1);
+      for (std::uint32_t i = 0; i < n; ++i) members[fill[cell_of[i]]++] = i;
+    }
+    row_start_.assign(n + 1, 0);
+    partner_.clear();
+    partner_.reserve(8 * n);
+    const auto& dims = grid.dims();
+    for (std::uint32_t i = 0; i < n; ++i) {
+      const auto c = grid.coordinates(p_.position[i]);
+      // Bi-disperse beds: the cells fit the small beads, and each bead searches as far as its
+      // own reach, so a small bead does not scan the volume a large one needs.
+      const double reach = p_.radius[i] + max_radius_ + skin_;
+      const int span = static_cast<int>(std::ceil(reach / grid.cell_size()));
+      const std::size_t row_begin = partner_.size();
+      for (int z = std::max(0, c[2] - span); z <= std::min(dims[2] - 1, c[2] + span); ++z) {
+        for (int y = std::max(0, c[1] - span); y <= std::min(dims[1] - 1, c[1] + span); ++y) {
+          const int x0 = std::max(0, c[0] - span);
+          const int x1 = std::min(dims[0] - 1, c[0] + span);
+          const std::uint32_t first = grid.index({x0, y, z});
+          const std::uint32_t last = grid.index({x1, y, z});
+          for (std::uint32_t m = cell_start[first]; m < cell_start[last + 1]; ++m) {
+            const std::uint32_t j = members[m];
+            if (j > i && listed(i, j)) partner_.push_back(j);
+          }
+        }
+      }
+      std::sort(partner_.begin() + static_cast<std::ptrdiff_t>(row_begin), partner_.end());
+      row_start_[i + 1] = static_cast<std::uint32_t>(partner_.size());
+    }
+  }
+
+  // The oracle: every pair checked.
+  void build_pairs_reference() {
+    const std::uint32_t n = static_cast<std::uint32_t>(p_.size());
+    row_start_.assign(n + 1, 0);
+    partner_.clear();
+    for (std::uint32_t i = 0; i < n; ++i) {
+      for (std::uint32_t j = i + 1; j < n; ++j) {
+        if (listed(i, j)) partner_.push_back(j);
+      }
+      row_start_[i + 1] = static_cast<std::uint32_t>(partner_.size());
+    }
+  }
+
+  drumix::Vec3 to_body(const ElementRef& e, const drumix::Vec3& x) const {
+    const auto& motion = scene_.walls[e.wall].motion;
+    if (!poses_[e.wall].moving) return x;
+    return motion.origin + poses_[e.wall].rotation.transpose() * (x - motion.origin);
+  }
+
+  // Per particle, the wall elements within R_i + skin; elements are binned into the particle
+  // grid by their inflated world bounds, so each particle looks only at its own cell's list.
+  void build_wall_candidates(const CellGrid& grid) {
+    const std::size_t n = p_.size();
+    const std::size_t cells = grid.cell_count();
+    const double inflate = max_radius_ + skin_;
+    const auto& dims = grid.dims();
+    const drumix::Vec3 grid_lower = grid.lower();
+    const drumix::Vec3 grid_upper =
+        grid_lower + grid.cell_size() * drumix::Vec3(dims[0], dims[1], dims[2]);
+    std::vector<std::pair<std::array<int, 3>, std::array<int, 3>>> ranges(elements_.size());
+    std::vector<std::uint8_t> binned(elements_.size(), 0);
+    std::vector<std::uint32_t> cell_start(cells + 1, 0);
+    for (std::size_t e = 0; e < elements_.size(); ++e) {
+      const auto& ref = elements_[e];
+      if (!poses_[ref.wall].active) continue;
+      geometry::Aabb box =
+          geometry::transformed(ref.body_bounds, scene_.walls[ref.wall].motion, time_);
+      box.lower -= drumix::Vec3::Constant(inflate);
+      box.upper += drumix::Vec3::Constant(inflate);
+      if ((box.upper.array() < grid_lower.array()).any() ||
+          (box.lower.array() > grid_upper.array()).any()) {
+        continue;
+      }
+      ranges[e] = {grid.coordinates(box.lower.cwiseMax(grid_lower)),
+                   grid.coordinates(box.upper.cwiseMin(grid_upper))};
+      binned[e] = 1;
+      const auto& [lo, hi] = ranges[e];
+      for (int z = lo[2]; z <= hi[2]; ++z)
+        for (int y = lo[1]; y <= hi[1]; ++y)
+          for (int x = lo[0]; x <= hi[0]; ++x) ++cell_start[grid.index({x, y, z}) + 1];
+    }
+    for (std::size_t c = 0; c < cells; ++c) cell_start[c + 1] += cell_start[c];
+    std::vector<std::uint32_t> cell_elements(cell_start[cells]);
+    {
+      std::vector<std::uint32_t> fill(cell_start.begin(), cell_start.end() - 1);
+      for (std::uint32_t e = 0; e < elements_.size(); ++e) {
+        if (!binned[e]) continue;
+        const auto& [lo, hi] = ranges[e];
+        for (int z = lo[2]; z <= hi[2]; ++z)
+          for (int y = lo[1]; y <= hi[1]; ++y)
+            for (int x = lo[0]; x <= hi[0]; ++x) cell_elements[fill[grid.index({x, y, z})]++] = e;
+      }
+    }
+
+    candidate_start_.assign(n + 1, 0);
+    candidate_element_.clear();
+    candidate_slot_.clear();
+    slot_start_.assign(n + 1, 0);
+    slot_group_.clear();
+    std::vector<std::uint32_t> found;
+    for (std::uint32_t i = 0; i < n; ++i) {
+      found.clear();
+      const std::uint32_t c = grid.cell_of(p_.position[i]);
+      for (std::uint32_t m = cell_start[c]; m < cell_start[c + 1]; ++m) {
+        const std::uint32_t e = cell_elements[m];
+        const auto& ref = elements_[e];
+        if (geometry::closest_point(ref.element, to_body(ref, p_.position[i]),
+                                    p_.radius[i] + skin_)) {
+          found.push_back(e);
+        }
+      }
+      // Group order, then element order: one history slot per group.
+      std::sort(found.begin(), found.end(), [&](std::uint32_t a, std::uint32_t b) {
+        return std::make_pair(elements_[a].group, a) < std::make_pair(elements_[b].group, b);
+      });
+      for (const std::uint32_t e : found) {
+        if (slot_group_.size() == slot_start_[i] || slot_group_.back() != elements_[e].group) {
+          slot_group_.push_back(elements_[e].group);
+        }
+        candidate_element_.push_back(e);
+        candidate_slot_.push_back(static_cast<std::uint32_t>(slot_group_.size() - 1));
+      }
+      candidate_start_[i + 1] = static_cast<std::uint32_t>(candidate_element_.size());
+      slot_start_[i + 1] = static_cast<std::uint32_t>(slot_group_.size());
+    }
+    wall_history_.assign(slot_group_.size(), History{});
+    slot_touching_.assign(slot_group_.size(), 0);
+    slot_now_.assign(slot_group_.size(), 0);
+  }
+
+  // ---- forces ----
+
+  void compute_forces(bool update_history) {
+    const std::size_t n = p_.size();
+    std::fill(p_.force.begin(), p_.force.end(), drumix::Vec3::Zero());
+    std::fill(p_.torque.begin(), p_.torque.end(), drumix::Vec3::Zero());
+    const bool clear_separated = scene_.neighbours.separated_history == SeparatedHistory::kClear;
+
+    for (std::uint32_t i = 0; i < n; ++i) {
+      const contact::ParticleState pi{p_.position[i], p_.velocity[i], p_.angular_velocity[i],
+                                      p_.radius[i]};
+      const std::uint16_t class_i = p_.particle_class[i];
+      drumix::Vec3 force_i = drumix::Vec3::Zero();
+      drumix::Vec3 torque_i = drumix::Vec3::Zero();
+      for (std::uint32_t q = row_start_[i]; q < row_start_[i + 1]; ++q) {
+        const std::uint32_t j = partner_[q];
+        const double sum = pi.radius + p_.radius[j];
+        if ((pi.position - p_.position[j]).squaredNorm() >= sum * sum) {
+          if (touching_[q]) {
+            if (clear_separated) history_[q] = History{};
+            touching_[q] = 0;
+          }
+          continue;
+        }
+        const contact::ParticleState pj{p_.position[j], p_.velocity[j], p_.angular_velocity[j],
+                                        p_.radius[j]};
+        const auto k = contact::pair_kinematics(pi, pj);
+        if (!k) continue;  // coincident centres: no normal
+        touching_[q] = 1;
+        const auto f =
+            detail::contact_forces<Model>(params_, tables_.pair(class_i, p_.particle_class[j]), *k,
+                                          dt_, update_history, history_[q]);
+        force_i += f.force_i;
+        torque_i += f.torque_i;
+        p_.force[j] -= f.force_i;
+        p_.torque[j] += f.torque_j;
+      }
+      p_.force[i] += force_i;
+      p_.torque[i] += torque_i;
+    }
+
+    for (std::size_t i = 0; i < n; ++i) p_.force[i] += p_.mass[i] * scene_.gravity;
+
+    double power = 0.0;
+    for (std::uint32_t i = 0; i < n; ++i) {
+      if (candidate_start_[i] == candidate_start_[i + 1]) continue;
+      const contact::ParticleState pi{p_.position[i], p_.velocity[i], p_.angular_velocity[i],
+                                      p_.radius[i]};
+      for (std::uint32_t c = candidate_start_[i]; c < candidate_start_[i + 1]; ++c) {
+        const ElementRef& ref = elements_[candidate_element_[c]];
+        const WallPose& pose = poses_[ref.wall];
+        if (!pose.active) continue;
+        drumix::Vec3 point;
+        drumix::Vec3 wall_velocity;
+        if (!wall_contact_point(ref, pose, pi, point, wall_velocity)) continue;
+        const auto k = contact::wall_kinematics(pi, point, wall_velocity);
+        if (!k) continue;
+        const std::uint32_t slot = candidate_slot_[c];
+        slot_now_[slot] = 1;
+        const auto f = detail::contact_forces<Model>(
+            params_, tables_.wall(p_.particle_class[i], scene_.walls[ref.wall].material), *k, dt_,
+            update_history, wall_history_[slot]);
+        p_.force[i] += f.force_i;
+        p_.torque[i] += f.torque_i;
+        power += f.force_i.dot(wall_velocity);
+      }
+      // Primitive and mesh wall histories end as soon as the contact does (spec §6).
+      for (std::uint32_t s = slot_start_[i]; s < slot_start_[i + 1]; ++s) {
+        if (slot_touching_[s] && !slot_now_[s]) wall_history_[s] = History{};
+        slot_touching_[s] = slot_now_[s];
+        slot_now_[s] = 0;
+      }
+    }
+    if (update_history) work_by_walls_ += power * dt_;
+  }
+
+  // Closest point of a wall element to particle i in the world frame and the wall's velocity
+  // there; false when farther than the radius.
+  bool wall_contact_point(const ElementRef& ref, const WallPose& pose,
+                          const contact::ParticleState& pi, drumix::Vec3& point,
+                          drumix::Vec3& wall_velocity) const {
+    const auto& motion = scene_.walls[ref.wall].motion;
+    if (!pose.moving) {
+      const auto cp = geometry::closest_point(ref.element, pi.position, pi.radius);
+      if (!cp) return false;
+      point = cp->point;
+      wall_velocity = drumix::Vec3::Zero();
+      return true;
+    }
+    const drumix::Vec3 body =
+        motion.origin + pose.rotation.transpose() * (pi.position - motion.origin);
+    const auto cp = geometry::closest_point(ref.element, body, pi.radius);
+    if (!cp) return false;
+    point = motion.origin + pose.rotation * (cp->point - motion.origin);
+    wall_velocity = pose.angular_speed * motion.axis.cross(point - motion.origin);
+    return true;
+  }
+
+  template <class Visit>
+  void for_each_pair_contact(Visit visit) const {
+    for (std::uint32_t i = 0; i < p_.size(); ++i) {
+      const contact::ParticleState pi{p_.position[i], p_.velocity[i], p_.angular_velocity[i],
+                                      p_.radius[i]};
+      for (std::uint32_t q = row_start_[i]; q < row_start_[i + 1]; ++q) {
+        const std::uint32_t j = partner_[q];
+        const contact::ParticleState pj{p_.position[j], p_.velocity[j], p_.angular_velocity[j],
+                                        p_.radius[j]};
+        if (const auto k = contact::pair_kinematics(pi, pj)) visit(i, j, q, *k);
+      }
+    }
+  }
+
+  template <class Visit>
+  void for_each_wall_contact(Visit visit) const {
+    for (std::uint32_t i = 0; i < p_.size(); ++i) {
+      const contact::ParticleState pi{p_.position[i], p_.velocity[i], p_.angular_velocity[i],
+                                      p_.radius[i]};
+      for (std::uint32_t c = candidate_start_[i]; c < candidate_start_[i + 1]; ++c) {
+        const ElementRef& ref = elements_[candidate_element_[c]];
+        const WallPose& pose = poses_[ref.wall];
+        drumix::Vec3 point;
+        drumix::Vec3 wall_velocity;
+        if (!pose.active || !wall_contact_point(ref, pose, pi, point, wall_velocity)) continue;
+        if (const auto k = contact::wall_kinematics(pi, point, wall_velocity)) {
+          visit(i, candidate_slot_[c], ref, *k, wall_velocity);
+        }
+      }
+    }
+  }
+
+  Scene scene_;
+  Params params_;
+  Particles p_;
+  ContactTables tables_;
+  drumix::Random random_;
+  double dt_ = 0.0;
+  double time_ = 0.0;
+  std::uint64_t step_ = 0;
+  double skin_ = 0.001;
+  double max_radius_ = 0.0;
+  double min_radius_ = 0.0;
+  std::vector<std::size_t> index_of_id_;
+  std::vector<std::string> warnings_;
+
+  // Pair neighbour list (CSR half list) with the contact history stored beside it.
+  std::vector<std::uint32_t> row_start_;
+  std::vector<std::uint32_t> partner_;
+  std::vector<History> history_;
+  std::vector<std::uint8_t> touching_;
+
+  // Walls: elements, history groups (wall, local group), current poses, per-particle candidates
+  // and history slots (one per group a particle is near).
+  std::vector<ElementRef> elements_;
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> groups_;
+  std::vector<WallPose> poses_;
+  std::vector<std::uint32_t> candidate_start_;
+  std::vector<std::uint32_t> candidate_element_;
+  std::vector<std::uint32_t> candidate_slot_;
+  std::vector<std::uint32_t> slot_start_;
+  std::vector<std::uint32_t> slot_group_;
+  std::vector<History> wall_history_;
+  std::vector<std::uint8_t> slot_touching_;
+  std::vector<std::uint8_t> slot_now_;
+
+  double time_at_build_ = 0.0;
+  std::uint64_t builds_ = 0;
+  double work_by_walls_ = 0.0;
+  double initial_energy_ = 0.0;
+};
+
+}  // namespace dem

@@ -1,0 +1,1 @@
+drumix_test(dem_tests SOURCES engine_test.cpp DEPENDS drumix_dem)

@@ -1,0 +1,95 @@
+// The cell grid against the O(N^2) reference search (issue 3, verification 8), and the complete
+// state copied out and restored (verification 10).
+#include <gtest/gtest.h>
+
+#include "core/random.h"
+#include "scene_builder.h"
+
+namespace verification {
+namespace {
+
+// A dense random bi-disperse bed (10 mm and 5 mm) falling into a box under gravity.
+dem::Scene bidisperse_scene(bool reference) {
+  dem::Scene scene = basic_scene(0.67, 0.5, 0.01);
+  scene.contact.models.rolling = contact::RollingModel::kEpsd2;
+  scene.species.push_back({"small", glass()});
+  const contact::PairCoefficients c{0.67, 0.5, 0.01, 0.0};
+  scene.particle_pairs = {{c, c}, {c, c}};
+  scene.wall_pairs = {{c}, {c}};
+  scene.gravity = Vec3(0, 0, -9.81);
+  drumix::Random random(42);
+  for (int i = 0; i < 8; ++i)
+    for (int j = 0; j < 8; ++j)
+      for (int k = 0; k < 8; ++k) {
+        const bool large = (i + j + k) % 3 == 0;
+        const Vec3 x =
+            0.0105 * Vec3(i + 0.5, j + 0.5, k + 0.5) +
+            Vec3(random.uniform(-1, 1), random.uniform(-1, 1), random.uniform(-1, 1)) * 2e-4;
+        scene.particles.push_back(bead(x, large ? 0.005 : 0.0025,
+                                       Vec3(random.normal(), random.normal(), 0) * 0.1,
+                                       Vec3::Zero(), large ? 0 : 1));
+      }
+  for (int d = 0; d < 3; ++d) {
+    scene.walls.push_back(plane_wall(Vec3::Zero(), Vec3::Unit(d)));
+    if (d < 2) scene.walls.push_back(plane_wall(Vec3::Constant(0.084), -Vec3::Unit(d)));
+  }
+  scene.neighbours.reference_search = reference;
+  return scene;
+}
+
+TEST(NeighbourGrid, SameContactsAndBitIdenticalForcesAsTheReferenceSearch) {
+  auto grid = dem::make_engine(bidisperse_scene(false));
+  auto reference = dem::make_engine(bidisperse_scene(true));
+  for (int block = 0; block < 30; ++block) {  // 0.13 s: the bed falls and piles up
+    grid->run(100);
+    reference->run(100);
+    ASSERT_EQ(grid->contacts(), reference->contacts()) << "after " << grid->step_count();
+    const auto& a = grid->particles();
+    const auto& b = reference->particles();
+    ASSERT_EQ(a.id, b.id);
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      ASSERT_EQ(a.force[i], b.force[i]) << "particle " << a.id[i];
+      ASSERT_EQ(a.torque[i], b.torque[i]) << "particle " << a.id[i];
+      ASSERT_EQ(a.position[i], b.position[i]) << "particle " << a.id[i];
+    }
+  }
+  EXPECT_GT(grid->contacts().size(), 250u);
+  EXPECT_GT(grid->neighbour_builds(), 5u);  // several rebuilds, each with a reorder
+  EXPECT_EQ(grid->neighbour_builds(), reference->neighbour_builds());
+}
+
+TEST(EngineState, RestoredEngineContinuesBitIdentically) {
+  const dem::Scene scene = bidisperse_scene(false);
+  auto straight = dem::make_engine(scene);
+  auto first = dem::make_engine(scene);
+  straight->run(1500);
+  first->run(700);
+  const dem::EngineState state = first->state();
+  first.reset();
+  auto resumed = dem::restore_engine(scene, state);
+  EXPECT_EQ(resumed->step_count(), 700u);
+  resumed->run(800);
+  const auto& a = straight->particles();
+  const auto& b = resumed->particles();
+  ASSERT_EQ(a.id, b.id);
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    ASSERT_EQ(a.position[i], b.position[i]) << "particle " << a.id[i];
+    ASSERT_EQ(a.velocity[i], b.velocity[i]);
+    ASSERT_EQ(a.angular_velocity[i], b.angular_velocity[i]);
+    ASSERT_EQ(a.force[i], b.force[i]);
+  }
+  EXPECT_EQ(straight->state().pair_histories.size(), resumed->state().pair_histories.size());
+  EXPECT_EQ(straight->energy().dissipated, resumed->energy().dissipated);
+  EXPECT_EQ(straight->neighbour_builds(), resumed->neighbour_builds());
+}
+
+TEST(EngineState, SameSceneGivesBitIdenticalRuns) {
+  auto a = dem::make_engine(bidisperse_scene(false));
+  auto b = dem::make_engine(bidisperse_scene(false));
+  a->run(500);
+  b->run(500);
+  EXPECT_EQ(a->particles().position, b->particles().position);
+}
+
+}  // namespace
+}  // namespace verification
