@@ -6,3 +6,7 @@ target_include_directories(drumix_bench_support INTERFACE ${CMAKE_CURRENT_SOURCE
 add_executable(mixing_bench mixing_bench.cpp)
 target_link_libraries(mixing_bench PRIVATE drumix_mixing drumix_bench_support benchmark::benchmark
                                            drumix_build_flags)
+
+add_executable(engine_drum_bench engine_drum_bench.cpp)
+target_link_libraries(engine_drum_bench PRIVATE drumix_dem drumix_mixing drumix_bench_support
+                                                drumix_build_flags)

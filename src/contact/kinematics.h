@@ -4,6 +4,7 @@
 #include <optional>
 
 #include "contact/pair_quantities.h"
+#include "core/inline.h"
 #include "core/vec3.h"
 
 namespace contact {
@@ -34,33 +35,44 @@ struct PairKinematics {
   drumix::Vec3 omega_r = drumix::Vec3::Zero();  // relative angular velocity [rad/s]
 };
 
-// Kinematics of the pair (i, j), or nothing when they do not overlap (δ <= 0) or their centres
-// coincide (no normal defined).
-inline std::optional<PairKinematics> pair_kinematics(const ParticleState& i,
-                                                     const ParticleState& j) noexcept {
-  const drumix::Vec3 d = i.position - j.position;
-  const double r_sq = d.squaredNorm();
-  const double contact_distance = i.radius + j.radius;
-  if (r_sq >= contact_distance * contact_distance || r_sq == 0.0) return std::nullopt;
+// Kinematics of the pair (i, j) from their centre difference d = x_i − x_j and r² = |d|², for
+// an engine that has already tested the overlap (0 < r² < (R_i + R_j)²).
+DRUMIX_ALWAYS_INLINE PairKinematics pair_kinematics_at(const drumix::Vec3& d, double r_sq,
+                                                       const ParticleState& i,
+                                                       const ParticleState& j) noexcept {
   const double r = std::sqrt(r_sq);
   PairKinematics k;
-  k.n = d / r;
-  k.delta = contact_distance - r;
+  k.n = d * (1.0 / r);
+  k.delta = i.radius + j.radius - r;
   const drumix::Vec3 v = i.velocity - j.velocity;
   k.v_n = v.dot(k.n);
   k.c_i = lever_arm(i.radius, k.delta);
   k.c_j = lever_arm(j.radius, k.delta);
-  k.v_tr = v - k.v_n * k.n + k.n.cross(k.c_i * i.angular_velocity + k.c_j * j.angular_velocity);
+  // The lever-arm sum is evaluated first: Eigen's cross() of an unevaluated expression is not
+  // inlined by GCC, which cost 7 % of the drum benchmark.
+  const drumix::Vec3 surface_spin = k.c_i * i.angular_velocity + k.c_j * j.angular_velocity;
+  k.v_tr = v - k.v_n * k.n + k.n.cross(surface_spin);
   k.omega_r = i.angular_velocity - j.angular_velocity;
   return k;
+}
+
+// Kinematics of the pair (i, j), or nothing when they do not overlap (δ <= 0) or their centres
+// coincide (no normal defined).
+DRUMIX_ALWAYS_INLINE std::optional<PairKinematics> pair_kinematics(
+    const ParticleState& i, const ParticleState& j) noexcept {
+  const drumix::Vec3 d = i.position - j.position;
+  const double r_sq = d.squaredNorm();
+  const double contact_distance = i.radius + j.radius;
+  if (r_sq >= contact_distance * contact_distance || r_sq == 0.0) return std::nullopt;
+  return pair_kinematics_at(d, r_sq, i, j);
 }
 
 // Kinematics of particle i against a wall whose closest point to the centre is `wall_point` [m],
 // moving there with `wall_velocity` [m/s]; nothing when not overlapping or when the centre lies
 // on the wall.
-inline std::optional<PairKinematics> wall_kinematics(const ParticleState& i,
-                                                     const drumix::Vec3& wall_point,
-                                                     const drumix::Vec3& wall_velocity) noexcept {
+DRUMIX_ALWAYS_INLINE std::optional<PairKinematics> wall_kinematics(
+    const ParticleState& i, const drumix::Vec3& wall_point,
+    const drumix::Vec3& wall_velocity) noexcept {
   const drumix::Vec3 d = i.position - wall_point;
   const double r_sq = d.squaredNorm();
   if (r_sq >= i.radius * i.radius || r_sq == 0.0) return std::nullopt;

@@ -6,6 +6,7 @@
 #include "contact/normal_force.h"
 #include "contact/pair_material.h"
 #include "contact/pair_quantities.h"
+#include "core/inline.h"
 
 namespace contact {
 
@@ -38,8 +39,9 @@ struct NormalHertz {
     return 8.0 * shear_modulus * std::sqrt(r_eff * delta);
   }
 
-  static NormalForce force(const Params& params, const PairMaterial& material,
-                           const PairQuantities& pair, double delta, double v_n) noexcept {
+  DRUMIX_ALWAYS_INLINE static NormalForce force(const Params& params, const PairMaterial& material,
+                                                const PairQuantities& pair, double delta,
+                                                double v_n) noexcept {
     // 2√(5/6)
     constexpr double kDampingFactor = 1.8257418583505538;
     const double s = std::sqrt(pair.r_eff * delta);

@@ -7,6 +7,7 @@
 #include "contact/normal_force.h"
 #include "contact/pair_material.h"
 #include "contact/pair_quantities.h"
+#include "core/inline.h"
 
 namespace contact {
 
@@ -77,8 +78,9 @@ struct NormalHooke {
   }
 
   // Fn from cached coefficients, overlap δ [m] and normal velocity v_n [m/s].
-  static NormalForce force(const Params& params, const NormalForce& coefficients, double delta,
-                           double v_n) noexcept {
+  DRUMIX_ALWAYS_INLINE static NormalForce force(const Params& params,
+                                                const NormalForce& coefficients, double delta,
+                                                double v_n) noexcept {
     NormalForce f = coefficients;
     f.fn = f.kn * delta - f.gamma_n * v_n;
     if (params.limit_force && f.fn < 0.0) f.fn = 0.0;

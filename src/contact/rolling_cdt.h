@@ -6,6 +6,7 @@
 #include "contact/normal_force.h"
 #include "contact/pair_material.h"
 #include "contact/pair_quantities.h"
+#include "core/inline.h"
 #include "core/vec3.h"
 
 namespace contact {
@@ -26,9 +27,9 @@ struct RollingCdt {
 
   static void check(const Params&, const std::string& = "") {}
 
-  static drumix::Vec3 torque(const Params& params, const PairMaterial& material,
-                             const PairQuantities& pair, const NormalForce& normal,
-                             const PairKinematics& k, double, bool, History&) noexcept {
+  DRUMIX_ALWAYS_INLINE static drumix::Vec3 torque(
+      const Params& params, const PairMaterial& material, const PairQuantities& pair,
+      const NormalForce& normal, const PairKinematics& k, double, bool, History&) noexcept {
     const double omega_magnitude = k.omega_r.norm();
     if (omega_magnitude == 0.0) return drumix::Vec3::Zero();
     drumix::Vec3 t =

@@ -7,6 +7,7 @@
 #include "contact/normal_force.h"
 #include "contact/pair_material.h"
 #include "contact/pair_quantities.h"
+#include "core/inline.h"
 #include "core/vec3.h"
 
 namespace contact {
@@ -29,10 +30,12 @@ struct RollingEpsd2 {
 
   static void check(const Params&, const std::string& = "") {}
 
-  static drumix::Vec3 torque(const Params& params, const PairMaterial& material,
-                             const PairQuantities& pair, const NormalForce& normal,
-                             const PairKinematics& k, double dt, bool update_history,
-                             History& history) noexcept {
+  DRUMIX_ALWAYS_INLINE static drumix::Vec3 torque(const Params& params,
+                                                  const PairMaterial& material,
+                                                  const PairQuantities& pair,
+                                                  const NormalForce& normal,
+                                                  const PairKinematics& k, double dt,
+                                                  bool update_history, History& history) noexcept {
     const drumix::Vec3 omega_t =
         params.torsion_torque ? k.omega_r : drumix::Vec3(k.omega_r - k.omega_r.dot(k.n) * k.n);
     const double k_r = normal.kt * pair.r_eff * pair.r_eff;

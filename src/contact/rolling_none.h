@@ -6,6 +6,7 @@
 #include "contact/normal_force.h"
 #include "contact/pair_material.h"
 #include "contact/pair_quantities.h"
+#include "core/inline.h"
 #include "core/vec3.h"
 
 namespace contact {
@@ -18,9 +19,10 @@ struct RollingNone {
 
   static void check(const Params&, const std::string& = "") {}
 
-  static drumix::Vec3 torque(const Params&, const PairMaterial&, const PairQuantities&,
-                             const NormalForce&, const PairKinematics&, double, bool,
-                             History&) noexcept {
+  DRUMIX_ALWAYS_INLINE static drumix::Vec3 torque(const Params&, const PairMaterial&,
+                                                  const PairQuantities&, const NormalForce&,
+                                                  const PairKinematics&, double, bool,
+                                                  History&) noexcept {
     return drumix::Vec3::Zero();
   }
 };

@@ -1,5 +1,6 @@
 #pragma once
 
+#include "core/inline.h"
 #include "core/vec3.h"
 
 namespace contact {
@@ -13,8 +14,8 @@ struct TangentialForce {
 };
 
 // Fills both torques of `f` from its force and the lever arms c_i, c_j [m] along the unit normal n.
-inline void add_tangential_torques(const drumix::Vec3& n, double c_i, double c_j,
-                                   TangentialForce& f) noexcept {
+DRUMIX_ALWAYS_INLINE void add_tangential_torques(const drumix::Vec3& n, double c_i, double c_j,
+                                                 TangentialForce& f) noexcept {
   const drumix::Vec3 n_cross_f = n.cross(f.force);
   f.torque_i = -c_i * n_cross_f;
   f.torque_j = -c_j * n_cross_f;

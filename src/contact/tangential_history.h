@@ -7,6 +7,7 @@
 #include "contact/normal_force.h"
 #include "contact/pair_material.h"
 #include "contact/tangential_force.h"
+#include "core/inline.h"
 #include "core/vec3.h"
 
 namespace contact {
@@ -33,9 +34,11 @@ struct TangentialHistory {
   static void check(const Params&, const std::string& = "") {}
 
   // `dt` [s]; `update_history` is false during a setup force pass (history read, not changed).
-  static TangentialForce force(const Params&, const PairMaterial& material,
-                               const NormalForce& normal, const PairKinematics& k, double dt,
-                               bool update_history, History& history) noexcept {
+  DRUMIX_ALWAYS_INLINE static TangentialForce force(const Params&, const PairMaterial& material,
+                                                    const NormalForce& normal,
+                                                    const PairKinematics& k, double dt,
+                                                    bool update_history,
+                                                    History& history) noexcept {
     drumix::Vec3& xi = history.xi;
     if (update_history) {
       xi += k.v_tr * dt;
@@ -43,11 +46,12 @@ struct TangentialHistory {
     }
     TangentialForce f;
     const drumix::Vec3 spring = -normal.kt * xi;
-    const double spring_magnitude = normal.kt * xi.norm();
     const double coulomb = material.friction * std::abs(normal.fn);
-    if (spring_magnitude > coulomb) {
-      // spring_magnitude > 0 here, so the ratio is finite; it is 0 when the Coulomb limit is 0.
-      f.force = spring * (coulomb / spring_magnitude);
+    // kt|ξ| > F_C tested on squares: the square root is needed only when sliding.
+    const double spring_sq = spring.squaredNorm();
+    if (spring_sq > coulomb * coulomb) {
+      // spring_sq > 0 here, so the ratio is finite; it is 0 when the Coulomb limit is 0.
+      f.force = spring * (coulomb / std::sqrt(spring_sq));
       if (update_history) xi = -f.force / normal.kt;
     } else {
       f.force = spring - normal.gamma_t * k.v_tr;

@@ -8,6 +8,7 @@
 #include "contact/normal_force.h"
 #include "contact/pair_material.h"
 #include "contact/tangential_force.h"
+#include "core/inline.h"
 
 namespace contact {
 
@@ -21,9 +22,10 @@ struct TangentialNoHistory {
 
   static void check(const Params&, const std::string& = "") {}
 
-  static TangentialForce force(const Params&, const PairMaterial& material,
-                               const NormalForce& normal, const PairKinematics& k, double, bool,
-                               History&) noexcept {
+  DRUMIX_ALWAYS_INLINE static TangentialForce force(const Params&, const PairMaterial& material,
+                                                    const NormalForce& normal,
+                                                    const PairKinematics& k, double, bool,
+                                                    History&) noexcept {
     TangentialForce f;
     const double slip = k.v_tr.norm();
     if (slip != 0.0) {

@@ -1,2 +1,3 @@
-drumix_module(dem SOURCES cell_grid.cpp contact_tables.cpp engine.cpp particles.cpp DEPENDS
-                  drumix_core drumix_contact drumix_geometry)
+drumix_module(dem
+  SOURCES cell_grid.cpp contact_tables.cpp drum.cpp engine.cpp insertion.cpp particles.cpp
+  DEPENDS drumix_core drumix_contact drumix_geometry)

@@ -60,6 +60,10 @@ class Engine {
   // Current number of entries of the pair neighbour list and of wall candidates.
   virtual std::size_t neighbour_pairs() const = 0;
 
+  // Bytes held by the engine's arrays: particles, neighbour list, contact histories, wall
+  // candidates (capacities, so what is really allocated).
+  virtual std::size_t memory_bytes() const = 0;
+
   // Setup remarks (e.g. a time step above 1/20 of the shortest contact time).
   virtual const std::vector<std::string>& warnings() const = 0;
 };

@@ -13,6 +13,7 @@
 #include "contact/rolling_none.h"
 #include "contact/tangential_history.h"
 #include "core/error.h"
+#include "core/inline.h"
 #include "core/random.h"
 #include "dem/cell_grid.h"
 #include "dem/contact_tables.h"
@@ -27,11 +28,10 @@ namespace detail {
 // same composition as contact::ContactModel::force, except that hooke's kn, kt, γn, γt come from
 // the cache instead of a pow() per contact and step.
 template <class Model>
-inline contact::ContactForces contact_forces(const typename Model::Params& params,
-                                             const ContactCoefficients& c,
-                                             const contact::PairKinematics& k, double dt,
-                                             bool update_history,
-                                             typename Model::History& history) noexcept {
+DRUMIX_ALWAYS_INLINE contact::ContactForces contact_forces(
+    const typename Model::Params& params, const ContactCoefficients& c,
+    const contact::PairKinematics& k, double dt, bool update_history,
+    typename Model::History& history) noexcept {
   using Normal = typename Model::NormalModelType;
   using Tangential = typename Model::TangentialModelType;
   using Rolling = typename Model::RollingModelType;
@@ -139,6 +139,20 @@ class Simulation final : public Engine {
   std::uint64_t neighbour_builds() const override { return builds_; }
   std::size_t neighbour_pairs() const override { return partner_.size(); }
   const std::vector<std::string>& warnings() const override { return warnings_; }
+
+  std::size_t memory_bytes() const override {
+    const auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
+    std::size_t total = bytes(p_.id) + bytes(p_.species) + bytes(p_.particle_class) +
+                        bytes(p_.radius) + bytes(p_.mass) + bytes(p_.inverse_mass) +
+                        bytes(p_.inverse_inertia) + bytes(p_.position) + bytes(p_.velocity) +
+                        bytes(p_.angular_velocity) + bytes(p_.force) + bytes(p_.torque) +
+                        bytes(p_.position_at_build) + bytes(index_of_id_);
+    total += bytes(row_start_) + bytes(partner_) + bytes(history_) + bytes(touching_);
+    total += bytes(candidate_start_) + bytes(candidate_element_) + bytes(candidate_slot_) +
+             bytes(slot_start_) + bytes(slot_group_) + bytes(wall_history_) +
+             bytes(slot_touching_) + bytes(slot_now_);
+    return total;
+  }
 
   EngineState state() const override {
     EngineState s;
@@ -681,7 +695,9 @@ class Simulation final : public Engine {
       for (std::uint32_t q = row_start_[i]; q < row_start_[i + 1]; ++q) {
         const std::uint32_t j = partner_[q];
         const double sum = pi.radius + p_.radius[j];
-        if ((pi.position - p_.position[j]).squaredNorm() >= sum * sum) {
+        const drumix::Vec3 d = pi.position - p_.position[j];
+        const double r_sq = d.squaredNorm();
+        if (r_sq >= sum * sum || r_sq == 0.0) {  // apart, or coincident (no normal)
           if (touching_[q]) {
             if (clear_separated) history_[q] = History{};
             touching_[q] = 0;
@@ -690,11 +706,10 @@ class Simulation final : public Engine {
         }
         const contact::ParticleState pj{p_.position[j], p_.velocity[j], p_.angular_velocity[j],
                                         p_.radius[j]};
-        const auto k = contact::pair_kinematics(pi, pj);
-        if (!k) continue;  // coincident centres: no normal
+        const contact::PairKinematics k = contact::pair_kinematics_at(d, r_sq, pi, pj);
         touching_[q] = 1;
         const auto f =
-            detail::contact_forces<Model>(params_, tables_.pair(class_i, p_.particle_class[j]), *k,
+            detail::contact_forces<Model>(params_, tables_.pair(class_i, p_.particle_class[j]), k,
                                           dt_, update_history, history_[q]);
         force_i += f.force_i;
         torque_i += f.torque_i;

@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# drumix against LIGGGHTS-PUBLIC 3.8.0 on the same rotating drum, in one run, one core each.
+#
+# usage: bench/drum_vs_liggghts.sh [CASE ...]   (default: mono_plain bi_plain)
+#
+# For each CASE: bench/liggghts/run_reference.sh fills the drum with LIGGGHTS once (cached) and
+# times NTIME rotation steps at 8 rpm; then build/bench/engine_drum_bench rotates the very bed
+# LIGGGHTS settled (its settled_CASE.dump) for the same number of steps. Prints both result
+# lines and one summary line:
+#   ratio CASE drumix_over_liggghts=R
+# Needs liggghts (apt-get install liggghts) and a Release build (scripts/setup.sh).
+# NTIME: 2000 steps for mono, 1000 for bi (override with DRUMIX_BENCH_NTIME).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+work=${DRUMIX_BENCH_WORK:-build/bench-work}
+bench=build/bench/engine_drum_bench
+[[ -x $bench ]] || { echo "drum_vs_liggghts: build first (scripts/setup.sh)" >&2; exit 3; }
+cases=("$@")
+((${#cases[@]})) || cases=(mono_plain bi_plain)
+status=0
+for case in "${cases[@]}"; do
+  case "$case" in
+    mono_*) steps=${DRUMIX_BENCH_NTIME:-2000} ;;
+    bi_*) steps=${DRUMIX_BENCH_NTIME:-1000} ;;
+    *) echo "drum_vs_liggghts: unknown case '$case'" >&2; exit 2 ;;
+  esac
+  reference=$(DRUMIX_BENCH_WORK=$work bench/liggghts/run_reference.sh "$case" "$steps")
+  echo "$reference"
+  ours=$("$bench" "$case" --steps "$steps" \
+         --from-dump "$work/liggghts/$case/settled_$case.dump")
+  echo "$ours"
+  rate() { sed -n 's/.*particle_steps_per_s=\([^ ]*\).*/\1/p' <<<"$1"; }
+  ratio=$(awk -v a="$(rate "$ours")" -v b="$(rate "$reference")" 'BEGIN { printf "%.2f", a / b }')
+  echo "ratio $case drumix_over_liggghts=$ratio"
+  awk -v r="$ratio" 'BEGIN { exit !(r >= 3) }' || status=1
+done
+exit $status

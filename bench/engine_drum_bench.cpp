@@ -1,0 +1,169 @@
+// Engine throughput on the study's drum (issue 3): a settled bed in a closed cylinder 280 mm x
+// 140 mm rotating at 8 rpm, glass beads on an acrylic wall, hooke + tangential history, the
+// Rayleigh time step (20 %). One core. Prints one line per case:
+//   drumix CASE particles=N steps=S seconds=T particle_steps_per_s=X engine_bytes_per_particle=B
+//          neighbour_pairs_per_particle=P builds=K peak_rss_MiB=M
+// Usage: engine_drum_bench [mono_plain|bi_plain|all] [--steps N] [--settle SECONDS]
+//                          [--from-dump FILE] [--skin METRES]
+// The bed is either our own (FCC lattice, settled for --settle seconds with the drum still) or,
+// with --from-dump, the settled bed LIGGGHTS wrote (bench/liggghts/run_reference.sh leaves
+// settled_CASE.dump: id type x y z radius), so both engines rotate the very same bed.
+// bench/drum_vs_liggghts.sh runs it beside LIGGGHTS-PUBLIC that way.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <numbers>
+#include <string>
+
+#include "dem/drum.h"
+#include "dem/engine.h"
+#include "dem/insertion.h"
+#include "mixing/particle_file.h"
+#include "peak_memory.h"
+
+namespace {
+
+using drumix::Vec3;
+
+double g_skin = 0.002;
+constexpr double kDrumRadius = 0.14;
+constexpr double kDrumWidth = 0.14;
+
+struct Case {
+  std::string name;
+  std::size_t large;  // 10 mm beads, species 0, loaded at x < 0
+  std::size_t small;  // 5 mm beads, species 1, at x > 0 (or 10 mm when mono)
+  bool bidisperse;
+};
+
+// The anchors' counts (../shared/anchors/liggghts/RESULTS.md): 70 % fill at packing 0.6, 1:1
+// volume.
+const Case kMono{"mono_plain", 3457, 3457, false};
+const Case kBi{"bi_plain", 3457, 27660, true};
+
+dem::Scene drum_scene(const Case& c, const std::string& dump) {
+  dem::Scene scene;
+  const contact::Material glass{2700.0, 1e7, 0.22};
+  const contact::Material acrylic{1800.0, 1e7, 0.35};
+  scene.species = {{"glass-a", glass}, {"glass-b", glass}};
+  scene.wall_materials = {acrylic};
+  const contact::PairCoefficients bead_bead{0.67, 0.95, 0.0, 0.0};
+  const contact::PairCoefficients bead_wall{0.67, 0.8, 0.0, 0.0};
+  scene.particle_pairs = {{bead_bead, bead_bead}, {bead_bead, bead_bead}};
+  scene.wall_pairs = {{bead_wall}, {bead_wall}};
+  scene.contact.hooke.characteristic_velocity = 2.0;  // as the anchors
+  scene.neighbours.skin = g_skin;                     // 2 mm as the anchors unless --skin
+  dem::DrumShape drum;
+  drum.radius = kDrumRadius;
+  drum.width = kDrumWidth;
+  drum.spin.start_time = 1e9;  // still while settling; set before rotating
+  scene.walls = dem::drum_walls(drum);
+
+  if (!dump.empty()) {
+    // Types 1 and 2 of the anchors are species 0 (x < 0) and 1 (x > 0).
+    const auto frames = mixing::read_particle_file(dump, mixing::ParticleFileFormat::kLiggghts);
+    const auto& bed = frames.back().bed;
+    for (std::size_t i = 0; i < bed.size(); ++i) {
+      scene.particles.push_back(
+          {bed.positions[i], Vec3::Zero(), Vec3::Zero(), bed.radii[i], bed.species[i]});
+    }
+    return scene;
+  }
+  drumix::Random random(2026);
+  const double r_large = 0.005;
+  const double r_small = c.bidisperse ? 0.0025 : 0.005;
+  const auto in_drum = [](double r, double side) {
+    return [r, side](const Vec3& x) {
+      return std::hypot(x.x(), x.z()) < kDrumRadius - 1.05 * r && side * x.x() > 1.05 * r &&
+             x.y() > 1.05 * r && x.y() < kDrumWidth - 1.05 * r;
+    };
+  };
+  const Vec3 lower(-kDrumRadius, 0, -kDrumRadius);
+  const Vec3 upper(kDrumRadius, kDrumWidth, kDrumRadius);
+  for (const auto& b :
+       dem::lattice_fill(c.large, r_large, 0, lower, upper, in_drum(r_large, -1), random, 1.02)) {
+    scene.particles.push_back(b);
+  }
+  for (const auto& b :
+       dem::lattice_fill(c.small, r_small, 1, lower, upper, in_drum(r_small, 1), random, 1.02)) {
+    scene.particles.push_back(b);
+  }
+  return scene;
+}
+
+void run_case(const Case& c, std::uint64_t steps, double settle, const std::string& dump) {
+  dem::Scene scene = drum_scene(c, dump);
+  if (!dump.empty()) settle = 0.0;
+  // Settle without rotation, then restart the same bed with the drum turning at 8 rpm from t = 0
+  // of the new engine, as the anchors restart LIGGGHTS from the settled bed.
+  auto settling = dem::make_engine(scene);
+  settling->run(static_cast<std::uint64_t>(settle / settling->time_step()));
+  const auto& settled = settling->particles();
+  scene.particles.clear();
+  for (std::size_t i = 0; i < settled.size(); ++i) {
+    scene.particles.push_back({settled.position[i], settled.velocity[i],
+                               settled.angular_velocity[i], settled.radius[i], settled.species[i]});
+  }
+  const double kinetic = settling->energy().translational;
+  settling.reset();
+  scene.walls[0].motion.spin = {0.0, 0.0, 8.0 * 2.0 * std::numbers::pi / 60.0};
+  auto engine = dem::make_engine(scene);
+  engine->run(200);  // warm-up, as the anchors' 200-step run
+  const auto builds_before = engine->neighbour_builds();
+  const auto start = std::chrono::steady_clock::now();
+  engine->run(steps);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double n = static_cast<double>(engine->particles().size());
+  std::printf(
+      "drumix %s particles=%zu steps=%llu seconds=%.3f particle_steps_per_s=%.4g "
+      "engine_bytes_per_particle=%.0f neighbour_pairs_per_particle=%.2f "
+      "contacts_per_particle=%.2f wall_contacts=%zu "
+      "builds=%llu settled_kinetic_J=%.3g dt=%.5g bed=%s peak_rss_MiB=%.1f\n",
+      c.name.c_str(), engine->particles().size(), static_cast<unsigned long long>(steps), seconds,
+      n * static_cast<double>(steps) / seconds, static_cast<double>(engine->memory_bytes()) / n,
+      static_cast<double>(engine->neighbour_pairs()) / n,
+      static_cast<double>(engine->contacts().size()) / n, engine->wall_contact_count(),
+      static_cast<unsigned long long>(engine->neighbour_builds() - builds_before), kinetic,
+      engine->time_step(), dump.empty() ? "lattice" : "liggghts-dump", bench::peak_resident_mib());
+  std::fflush(stdout);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string which = "all";
+  long long steps = -1;
+  double settle = 0.4;
+  std::string dump;
+  for (int a = 1; a < argc; ++a) {
+    if (!std::strcmp(argv[a], "--steps") && a + 1 < argc) {
+      steps = std::atoll(argv[++a]);
+    } else if (!std::strcmp(argv[a], "--skin") && a + 1 < argc) {
+      g_skin = std::atof(argv[++a]);
+    } else if (!std::strcmp(argv[a], "--from-dump") && a + 1 < argc) {
+      dump = argv[++a];
+    } else if (!std::strcmp(argv[a], "--settle") && a + 1 < argc) {
+      settle = std::atof(argv[++a]);
+    } else {
+      which = argv[a];
+    }
+  }
+  if (which != "all" && which != kMono.name && which != kBi.name) {
+    std::fprintf(stderr,
+                 "usage: engine_drum_bench [mono_plain|bi_plain|all] [--steps N] "
+                 "[--settle SECONDS]\n");
+    return 2;
+  }
+  if (!dump.empty() && which == "all") {
+    std::fprintf(stderr, "engine_drum_bench: --from-dump needs one case\n");
+    return 2;
+  }
+  if (which == "all" || which == kMono.name) {
+    run_case(kMono, steps > 0 ? steps : 2000, settle, dump);
+  }
+  if (which == "all" || which == kBi.name) run_case(kBi, steps > 0 ? steps : 1000, settle, dump);
+  return 0;
+}

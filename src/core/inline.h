@@ -1,0 +1,10 @@
+#pragma once
+
+// Forces inlining of the small functions of the engine's inner loop (contact kinematics and
+// models). GCC otherwise keeps some of them out of line, which cost a third of the pair loop's
+// time in the drum benchmark.
+#if defined(__GNUC__)
+#define DRUMIX_ALWAYS_INLINE inline __attribute__((always_inline))
+#else
+#define DRUMIX_ALWAYS_INLINE inline
+#endif

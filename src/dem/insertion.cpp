@@ -1,0 +1,59 @@
+#include "dem/insertion.h"
+
+#include <algorithm>
+#include <cmath>
+#include <tuple>
+
+#include "core/error.h"
+
+namespace dem {
+
+std::vector<ParticleInit> lattice_fill(std::size_t count, double radius, std::uint8_t species,
+                                       const drumix::Vec3& lower, const drumix::Vec3& upper,
+                                       const PlacementRegion& inside, drumix::Random& random,
+                                       double spacing_factor, double jitter,
+                                       const drumix::Vec3& velocity) {
+  if (!(radius > 0.0) || !(spacing_factor >= 1.0)) {
+    throw drumix::Error("insertion", "needs a positive radius and a spacing factor of at least 1");
+  }
+  const double pitch = spacing_factor * 2.0 * radius;  // nearest-neighbour distance
+  const double play = 0.5 * jitter * (pitch - 2.0 * radius);
+  const double cell = pitch * std::sqrt(2.0);  // fcc cube edge
+  const drumix::Vec3 basis[4] = {drumix::Vec3(0, 0, 0), drumix::Vec3(0.5, 0.5, 0),
+                                 drumix::Vec3(0.5, 0, 0.5), drumix::Vec3(0, 0.5, 0.5)};
+  std::array<int, 3> n{};
+  for (int d = 0; d < 3; ++d) {
+    n[d] = std::max(0, static_cast<int>(std::floor((upper[d] - lower[d]) / cell)));
+  }
+  std::vector<std::tuple<double, double, double>> sites;
+  for (int k = 0; k < n[2]; ++k)
+    for (int j = 0; j < n[1]; ++j)
+      for (int i = 0; i < n[0]; ++i)
+        for (const auto& b : basis) {
+          const drumix::Vec3 site =
+              lower + cell * (drumix::Vec3(i, j, k) + b) + drumix::Vec3::Constant(0.5 * pitch);
+          if (inside(site)) sites.emplace_back(site.z(), site.y(), site.x());
+        }
+  std::sort(sites.begin(), sites.end());  // bottom up
+  std::vector<ParticleInit> beads;
+  beads.reserve(count);
+  for (std::size_t s = 0; s < sites.size() && beads.size() < count; ++s) {
+    const auto& [z, y, x] = sites[s];
+    ParticleInit bead;
+    bead.position =
+        drumix::Vec3(x, y, z) +
+        play * drumix::Vec3(random.uniform(-1, 1), random.uniform(-1, 1), random.uniform(-1, 1));
+    bead.velocity = velocity;
+    bead.radius = radius;
+    bead.species = species;
+    beads.push_back(bead);
+  }
+  if (beads.size() < count) {
+    throw drumix::Error("insertion", "the region holds only " + std::to_string(beads.size()) +
+                                         " lattice sites for " + std::to_string(count) +
+                                         " beads of radius " + std::to_string(radius) + " m");
+  }
+  return beads;
+}
+
+}  // namespace dem
