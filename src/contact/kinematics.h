@@ -67,6 +67,26 @@ DRUMIX_ALWAYS_INLINE std::optional<PairKinematics> pair_kinematics(
   return pair_kinematics_at(d, r_sq, i, j);
 }
 
+// Kinematics of particle i against a wall along the unit normal `n` (from the wall to the
+// centre) with overlap `delta` > 0 [m], the wall moving with `wall_velocity` [m/s] at the contact
+// point. A centre that went through a thin solid wall has delta > R_i; the rolling models' r is
+// then clamped to the lever arm.
+DRUMIX_ALWAYS_INLINE PairKinematics
+wall_kinematics_along(const ParticleState& i, const drumix::Vec3& n, double delta,
+                      const drumix::Vec3& wall_velocity) noexcept {
+  PairKinematics k;
+  k.n = n;
+  k.delta = delta;
+  const drumix::Vec3 v = i.velocity - wall_velocity;
+  k.v_n = v.dot(k.n);
+  k.c_i = lever_arm(i.radius, k.delta);
+  k.c_j = 0.0;
+  k.v_tr = v - k.v_n * k.n + k.c_i * k.n.cross(i.angular_velocity);
+  const double r = i.radius - delta;
+  k.omega_r = (r > 0.0 ? k.c_i / r : 1.0) * i.angular_velocity;
+  return k;
+}
+
 // Kinematics of particle i against a wall whose closest point to the centre is `wall_point` [m],
 // moving there with `wall_velocity` [m/s]; nothing when not overlapping or when the centre lies
 // on the wall.
@@ -77,16 +97,7 @@ DRUMIX_ALWAYS_INLINE std::optional<PairKinematics> wall_kinematics(
   const double r_sq = d.squaredNorm();
   if (r_sq >= i.radius * i.radius || r_sq == 0.0) return std::nullopt;
   const double r = std::sqrt(r_sq);
-  PairKinematics k;
-  k.n = d / r;
-  k.delta = i.radius - r;
-  const drumix::Vec3 v = i.velocity - wall_velocity;
-  k.v_n = v.dot(k.n);
-  k.c_i = lever_arm(i.radius, k.delta);
-  k.c_j = 0.0;
-  k.v_tr = v - k.v_n * k.n + k.c_i * k.n.cross(i.angular_velocity);
-  k.omega_r = (k.c_i / r) * i.angular_velocity;
-  return k;
+  return wall_kinematics_along(i, d * (1.0 / r), i.radius - r, wall_velocity);
 }
 
 }  // namespace contact

@@ -733,13 +733,12 @@ class Simulation final : public Engine {
         if (!pose.active) continue;
         drumix::Vec3 point;
         drumix::Vec3 wall_velocity;
-        if (!wall_contact_point(ref, pose, pi, point, wall_velocity)) continue;
-        const auto k = contact::wall_kinematics(pi, point, wall_velocity);
-        if (!k) continue;
+        contact::PairKinematics k;
+        if (!wall_contact(ref, pose, pi, k, point, wall_velocity)) continue;
         const std::uint32_t slot = candidate_slot_[c];
         slot_now_[slot] = 1;
         const auto f = detail::contact_forces<Model>(
-            params_, tables_.wall(p_.particle_class[i], scene_.walls[ref.wall].material), *k, dt_,
+            params_, tables_.wall(p_.particle_class[i], scene_.walls[ref.wall].material), k, dt_,
             update_history, wall_history_[slot]);
         p_.force[i] += f.force_i;
         p_.torque[i] += f.torque_i;
@@ -755,25 +754,29 @@ class Simulation final : public Engine {
     if (update_history) work_by_walls_ += power * dt_;
   }
 
-  // Closest point of a wall element to particle i in the world frame and the wall's velocity
-  // there; false when farther than the radius.
-  bool wall_contact_point(const ElementRef& ref, const WallPose& pose,
-                          const contact::ParticleState& pi, drumix::Vec3& point,
-                          drumix::Vec3& wall_velocity) const {
+  // The contact of particle i with a wall element, if they overlap: its kinematics, the contact
+  // point and the wall's velocity there, all in the world frame.
+  bool wall_contact(const ElementRef& ref, const WallPose& pose, const contact::ParticleState& pi,
+                    contact::PairKinematics& k, drumix::Vec3& point,
+                    drumix::Vec3& wall_velocity) const {
     const auto& motion = scene_.walls[ref.wall].motion;
-    if (!pose.moving) {
-      const auto cp = geometry::closest_point(ref.element, pi.position, pi.radius);
-      if (!cp) return false;
-      point = cp->point;
-      wall_velocity = drumix::Vec3::Zero();
-      return true;
-    }
-    const drumix::Vec3 body =
-        motion.origin + pose.rotation.transpose() * (pi.position - motion.origin);
+    const drumix::Vec3 body = pose.moving
+                                  ? drumix::Vec3(motion.origin + pose.rotation.transpose() *
+                                                                     (pi.position - motion.origin))
+                                  : pi.position;
     const auto cp = geometry::closest_point(ref.element, body, pi.radius);
     if (!cp) return false;
-    point = motion.origin + pose.rotation * (cp->point - motion.origin);
-    wall_velocity = pose.angular_speed * motion.axis.cross(point - motion.origin);
+    const double delta = geometry::overlap(*cp, pi.radius);
+    if (!(delta > 0.0)) return false;
+    drumix::Vec3 normal = cp->normal;
+    point = cp->point;
+    wall_velocity = drumix::Vec3::Zero();
+    if (pose.moving) {
+      point = motion.origin + pose.rotation * (cp->point - motion.origin);
+      normal = pose.rotation * cp->normal;
+      wall_velocity = pose.angular_speed * motion.axis.cross(point - motion.origin);
+    }
+    k = contact::wall_kinematics_along(pi, normal, delta, wall_velocity);
     return true;
   }
 
@@ -801,10 +804,9 @@ class Simulation final : public Engine {
         const WallPose& pose = poses_[ref.wall];
         drumix::Vec3 point;
         drumix::Vec3 wall_velocity;
-        if (!pose.active || !wall_contact_point(ref, pose, pi, point, wall_velocity)) continue;
-        if (const auto k = contact::wall_kinematics(pi, point, wall_velocity)) {
-          visit(i, candidate_slot_[c], ref, *k, wall_velocity);
-        }
+        contact::PairKinematics k;
+        if (!pose.active || !wall_contact(ref, pose, pi, k, point, wall_velocity)) continue;
+        visit(i, candidate_slot_[c], ref, k, wall_velocity);
       }
     }
   }
