@@ -23,7 +23,8 @@ function(drumix_test name)
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_DEPENDS} GTest::gtest_main GTest::gmock drumix_build_flags)
   target_compile_definitions(${name} PRIVATE DRUMIX_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
-                                             DRUMIX_BINARY="$<TARGET_FILE:drumix>")
+                                             DRUMIX_BINARY="$<TARGET_FILE:drumix>"
+                                             DRUMIX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   if(NOT ARG_LABELS)
     set(ARG_LABELS unit)
   endif()

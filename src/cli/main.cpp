@@ -2,6 +2,7 @@
 #include <iostream>
 
 #include "cli/index_command.h"
+#include "cli/simulate_command.h"
 #include "core/error.h"
 #include "core/version.h"
 
@@ -12,6 +13,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", drumix::kVersion);
   app.require_subcommand(1);
   cli::add_index_command(app);
+  cli::add_simulate_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -1,0 +1,39 @@
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "dem/engine.h"
+#include "study/scene_spec.h"
+
+namespace job {
+
+// Where a scene run's records go. Implementations write files (CsvSceneOutput) or keep them in
+// memory (tests).
+class SceneSink {
+ public:
+  virtual ~SceneSink() = default;
+  virtual void trajectory(double time, std::uint32_t id, const dem::Particles& particles,
+                          std::size_t index) = 0;
+  virtual void energy(double time, const dem::EnergyBudget& budget) = 0;
+  virtual void final_state(const dem::Particles& particles) = 0;
+};
+
+struct SceneRunSummary {
+  std::uint64_t steps = 0;
+  double time_step = 0.0;     // [s]
+  double wall_seconds = 0.0;  // [s] of the stepping itself
+  std::size_t particles = 0;
+  std::vector<std::string> warnings;
+  dem::EnergyBudget final_energy;
+};
+
+// Runs the scene for its duration, recording at the requested cadence (at t = 0 and every
+// interval after). Errors of the scene that only the engine finds are reported against the
+// file; a run that goes unstable (non-finite positions) throws drumix::Error.
+SceneRunSummary run_scene(const study::SceneJob& job, SceneSink& sink,
+                          const std::function<void(double time)>& progress = {});
+
+}  // namespace job

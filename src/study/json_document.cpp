@@ -1,0 +1,114 @@
+#include "study/json_document.h"
+
+#include <algorithm>
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <string_view>
+#include <valijson/adapters/nlohmann_json_adapter.hpp>
+#include <valijson/schema.hpp>
+#include <valijson/schema_parser.hpp>
+#include <valijson/validation_results.hpp>
+#include <valijson/validator.hpp>
+
+#include "core/error.h"
+
+namespace study {
+
+namespace {
+
+std::string escape(const std::string& piece) {
+  std::string out;
+  for (char c : piece) {
+    if (c == '~') {
+      out += "~0";
+    } else if (c == '/') {
+      out += "~1";
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
+// valijson's context ["<root>", "[walls]", "[0]", "[plane]"] as "/walls/0/plane".
+std::string pointer_of(const std::vector<std::string>& context) {
+  std::string pointer;
+  for (const auto& piece : context) {
+    if (piece == "<root>") continue;
+    std::string_view name = piece;
+    if (name.size() >= 2 && name.front() == '[' && name.back() == ']') {
+      name = name.substr(1, name.size() - 2);
+    }
+    if (name.size() >= 2 && name.front() == '"' && name.back() == '"') {
+      name = name.substr(1, name.size() - 2);
+    }
+    pointer.push_back('/');
+    pointer.append(escape(std::string(name)));
+  }
+  return pointer.empty() ? std::string("/") : pointer;
+}
+
+}  // namespace
+
+std::string json_pointer(std::initializer_list<std::string> pieces) {
+  std::string pointer;
+  for (const auto& piece : pieces) {
+    pointer.push_back('/');
+    pointer.append(escape(piece));
+  }
+  return pointer.empty() ? std::string("/") : pointer;
+}
+
+void fail_at(const JsonDocument& document, const std::string& pointer, const std::string& message) {
+  throw drumix::Error(document.path + ": " + pointer, message);
+}
+
+JsonDocument read_json_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    throw drumix::Error(path, std::string("cannot open the file (") + std::strerror(errno) + ")");
+  }
+  std::ostringstream buffer;
+  buffer << in.rdbuf();
+  const std::string text = buffer.str();
+  JsonDocument document{path, {}};
+  try {
+    document.root = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    // Byte offset to line and column, for editors.
+    const std::size_t at = std::min(e.byte == 0 ? 0 : e.byte - 1, text.size());
+    const std::size_t line = 1 + std::count(text.begin(), text.begin() + at, '\n');
+    const std::size_t line_start = text.rfind('\n', at == 0 ? 0 : at - 1);
+    const std::size_t column = at - (line_start == std::string::npos ? 0 : line_start + 1) + 1;
+    std::string what = e.what();
+    const auto colon = what.find("syntax error");
+    if (colon != std::string::npos) what = what.substr(colon);
+    throw drumix::Error(path + ":" + std::to_string(line) + ":" + std::to_string(column),
+                        "invalid JSON: " + what);
+  }
+  return document;
+}
+
+void validate(const JsonDocument& document, const char* schema_text) {
+  const nlohmann::json schema_json = nlohmann::json::parse(schema_text);
+  valijson::Schema schema;
+  valijson::SchemaParser parser;
+  valijson::adapters::NlohmannJsonAdapter schema_adapter(schema_json);
+  parser.populateSchema(schema_adapter, schema);
+  valijson::Validator validator;
+  valijson::ValidationResults results;
+  valijson::adapters::NlohmannJsonAdapter adapter(document.root);
+  if (validator.validate(schema, adapter, &results)) return;
+  // The deepest error is the one that names the offending value; the others only say that an
+  // enclosing object failed because of it.
+  valijson::ValidationResults::Error error;
+  valijson::ValidationResults::Error deepest;
+  while (results.popError(error)) {
+    if (error.context.size() > deepest.context.size()) deepest = error;
+  }
+  fail_at(document, pointer_of(deepest.context), deepest.description);
+}
+
+}  // namespace study

@@ -1,0 +1,74 @@
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <numbers>
+#include <sstream>
+
+#include "run_drumix.h"
+
+namespace cli {
+namespace {
+
+using testing::run_drumix;
+using testing::scratch_dir;
+using testing::slurp;
+using testing::write_temp_file;
+
+const std::string kScenes = std::string(DRUMIX_SOURCE_DIR) + "/jobs/scenes/";
+
+// The last row of a CSV file, split at commas.
+std::vector<double> last_row(const std::filesystem::path& path) {
+  std::istringstream lines(slurp(path));
+  std::string line;
+  std::string last;
+  while (std::getline(lines, line)) {
+    if (!line.empty()) last = line;
+  }
+  std::vector<double> values;
+  std::istringstream fields(last);
+  std::string field;
+  while (std::getline(fields, field, ',')) values.push_back(std::stod(field));
+  return values;
+}
+
+TEST(SimulateCommand, BeadOnPlaneSceneRollsAtFiveSevenths) {
+  const auto out = scratch_dir() / "bead-on-plane";
+  const auto r = run_drumix("simulate " + kScenes + "bead-on-plane.json --out " + out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("1 particles, 1 walls, time step 1e-06 s, 60000 steps"), std::string::npos)
+      << r.out;
+  const auto trajectory = last_row(out / "trajectories.csv");
+  ASSERT_EQ(trajectory.size(), 11u);
+  EXPECT_NEAR(trajectory[0], 0.06, 1e-12);                    // t
+  EXPECT_NEAR(trajectory[5], 5.0 / 7.0 * 0.5, 0.005 * 0.36);  // vx
+  const auto energy = last_row(out / "energy.csv");
+  ASSERT_EQ(energy.size(), 8u);
+  // Sliding friction took (1/2) m v0^2 (1 - 5/7) of the kinetic energy.
+  const double m = 2700.0 * 4.0 / 3.0 * std::numbers::pi * 0.005 * 0.005 * 0.005;
+  EXPECT_NEAR(energy[7], 0.5 * m * 0.25 * 2.0 / 7.0, 0.01 * 0.5 * m * 0.25 * 2.0 / 7.0);
+  EXPECT_TRUE(std::filesystem::exists(out / "final_state.csv"));
+  EXPECT_FALSE(std::filesystem::exists(out / "energy.csv.tmp"));
+}
+
+TEST(SimulateCommand, DryRunChecksAndRunsNothing) {
+  const auto out = scratch_dir() / "dry";
+  const auto r = run_drumix("simulate --dry-run " + kScenes + "pile-in-rotating-drum.json --out " +
+                            out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("528 particles, 4 walls"), std::string::npos) << r.out;
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+TEST(SimulateCommand, BadSceneIsExitTwoWithPathAndNoOutput) {
+  const auto path = write_temp_file("bad-scene.json",
+                                    R"({"kind": "scene", "name": "x", "materials": {},
+                                        "species": [], "particles": [], "duration": 1})");
+  const auto out = scratch_dir() / "bad-out";
+  const auto r = run_drumix("simulate " + path + " --out " + out.string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err.rfind("drumix: " + path + ": /", 0), 0u) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+}  // namespace
+}  // namespace cli
