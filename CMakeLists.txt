@@ -30,6 +30,9 @@ find_package(Threads REQUIRED)
 # Warnings and sanitizers apply to drumix's own targets only, through this interface library.
 add_library(drumix_build_flags INTERFACE)
 target_compile_options(drumix_build_flags INTERFACE -Wall -Wextra -Wpedantic)
+# sqrt of a negative number never happens in drumix; without errno, GCC emits sqrtsd inline
+# instead of a libm call guard. Results are unchanged (IEEE sqrt either way).
+target_compile_options(drumix_build_flags INTERFACE -fno-math-errno)
 if(DRUMIX_WERROR)
   target_compile_options(drumix_build_flags INTERFACE -Werror)
 endif()

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <numeric>
 #include <type_traits>
@@ -151,6 +152,7 @@ class Simulation final : public Engine {
     total += bytes(candidate_start_) + bytes(candidate_element_) + bytes(candidate_slot_) +
              bytes(slot_start_) + bytes(slot_group_) + bytes(wall_history_) +
              bytes(slot_touching_) + bytes(slot_now_);
+    total += bytes(spheres_) + bytes(contact_q_) + bytes(contact_rows_);
     return total;
   }
 
@@ -315,8 +317,12 @@ class Simulation final : public Engine {
     }
     const double tc = tables_.shortest_contact_time();
     if (std::isfinite(tc) && dt_ > tc / 20.0) {
-      warnings_.push_back("time step " + std::to_string(dt_) + " s exceeds 1/20 of the shortest " +
-                          "contact duration (" + std::to_string(tc) + " s)");
+      char text[200];
+      std::snprintf(text, sizeof text,
+                    "time step %.3g s exceeds 1/20 of the shortest contact duration (%.3g s): "
+                    "%.1f steps per contact",
+                    dt_, tc, tc / dt_);
+      warnings_.push_back(text);
     }
 
     elements_.clear();
@@ -361,6 +367,7 @@ class Simulation final : public Engine {
     time_at_build_ = s.time_at_build;
     builds_ = s.neighbour_builds;
     update_wall_poses();
+    sync_spheres();
 
     for (const auto& h : s.pair_histories) {
       const std::uint32_t i = static_cast<std::uint32_t>(index_of_id_.at(h.id_a));
@@ -396,15 +403,23 @@ class Simulation final : public Engine {
   void step() {
     const double half = 0.5 * dt_;
     const std::size_t n = p_.size();
+    // The largest squared displacement since the last build is taken in the same pass, which
+    // reads the positions anyway.
+    double max_sq = 0.0;
     for (std::size_t i = 0; i < n; ++i) {
       p_.velocity[i] += half * p_.inverse_mass[i] * p_.force[i];
       p_.position[i] += dt_ * p_.velocity[i];
       p_.angular_velocity[i] += half * p_.inverse_inertia[i] * p_.torque[i];
+      const drumix::Vec3& x = p_.position[i];
+      spheres_[i].x = x.x();
+      spheres_[i].y = x.y();
+      spheres_[i].z = x.z();
+      max_sq = std::max(max_sq, (x - p_.position_at_build[i]).squaredNorm());
     }
     ++step_;
     time_ = static_cast<double>(step_) * dt_;
     update_wall_poses();
-    if (needs_rebuild()) rebuild();
+    if (needs_rebuild(max_sq)) rebuild();
     compute_forces(/*update_history=*/true);
     for (std::size_t i = 0; i < n; ++i) {
       p_.velocity[i] += half * p_.inverse_mass[i] * p_.force[i];
@@ -425,11 +440,8 @@ class Simulation final : public Engine {
     }
   }
 
-  bool needs_rebuild() const {
-    double max_sq = 0.0;
-    for (std::size_t i = 0; i < p_.size(); ++i) {
-      max_sq = std::max(max_sq, (p_.position[i] - p_.position_at_build[i]).squaredNorm());
-    }
+  // `max_sq`: the largest squared particle displacement since the last build [m2].
+  bool needs_rebuild(double max_sq) const {
     if (!std::isfinite(max_sq)) {
       throw drumix::Error("simulation", "a particle position became non-finite at step " +
                                             std::to_string(step_) +
@@ -527,6 +539,7 @@ class Simulation final : public Engine {
     p_.position_at_build = p_.position;
     time_at_build_ = time_;
     ++builds_;
+    sync_spheres();
   }
 
   bool listed(std::uint32_t i, std::uint32_t j) const {
@@ -553,20 +566,20 @@ class Simulation final : public Engine {
     row_start_.assign(n + 1, 0);
     partner_.clear();
     partner_.reserve(8 * n);
-    const auto& dims = grid.dims();
     for (std::uint32_t i = 0; i < n; ++i) {
-      const auto c = grid.coordinates(p_.position[i]);
-      // Bi-disperse beds: the cells fit the small beads, and each bead searches as far as its
-      // own reach, so a small bead does not scan the volume a large one needs.
-      const double reach = p_.radius[i] + max_radius_ + skin_;
-      const int span = static_cast<int>(std::ceil(reach / grid.cell_size()));
+      // Each bead searches the cells that the box of its own reach overlaps, so a small bead does
+      // not scan the volume a large one needs, and no bead scans whole cells beyond its reach
+      // (cells fit the small beads). The reach is padded by a relative 1e-9 so that rounding in
+      // the box corners cannot drop a pair that listed() accepts: listed() alone decides.
+      const double reach = (p_.radius[i] + max_radius_ + skin_) * (1.0 + 1e-9);
+      const drumix::Vec3& x = p_.position[i];
+      const auto lo = grid.coordinates(x - drumix::Vec3::Constant(reach));
+      const auto hi = grid.coordinates(x + drumix::Vec3::Constant(reach));
       const std::size_t row_begin = partner_.size();
-      for (int z = std::max(0, c[2] - span); z <= std::min(dims[2] - 1, c[2] + span); ++z) {
-        for (int y = std::max(0, c[1] - span); y <= std::min(dims[1] - 1, c[1] + span); ++y) {
-          const int x0 = std::max(0, c[0] - span);
-          const int x1 = std::min(dims[0] - 1, c[0] + span);
-          const std::uint32_t first = grid.index({x0, y, z});
-          const std::uint32_t last = grid.index({x1, y, z});
+      for (int z = lo[2]; z <= hi[2]; ++z) {
+        for (int y = lo[1]; y <= hi[1]; ++y) {
+          const std::uint32_t first = grid.index({lo[0], y, z});
+          const std::uint32_t last = grid.index({hi[0], y, z});
           for (std::uint32_t m = cell_start[first]; m < cell_start[last + 1]; ++m) {
             const std::uint32_t j = members[m];
             if (j > i && listed(i, j)) partner_.push_back(j);
@@ -654,8 +667,8 @@ class Simulation final : public Engine {
       for (std::uint32_t m = cell_start[c]; m < cell_start[c + 1]; ++m) {
         const std::uint32_t e = cell_elements[m];
         const auto& ref = elements_[e];
-        if (geometry::closest_point(ref.element, to_body(ref, p_.position[i]),
-                                    p_.radius[i] + skin_)) {
+        if (geometry::within_reach(ref.element, to_body(ref, p_.position[i]),
+                                   p_.radius[i] + skin_)) {
           found.push_back(e);
         }
       }
@@ -684,42 +697,8 @@ class Simulation final : public Engine {
     const std::size_t n = p_.size();
     std::fill(p_.force.begin(), p_.force.end(), drumix::Vec3::Zero());
     std::fill(p_.torque.begin(), p_.torque.end(), drumix::Vec3::Zero());
-    const bool clear_separated = scene_.neighbours.separated_history == SeparatedHistory::kClear;
-
-    for (std::uint32_t i = 0; i < n; ++i) {
-      const contact::ParticleState pi{p_.position[i], p_.velocity[i], p_.angular_velocity[i],
-                                      p_.radius[i]};
-      const std::uint16_t class_i = p_.particle_class[i];
-      drumix::Vec3 force_i = drumix::Vec3::Zero();
-      drumix::Vec3 torque_i = drumix::Vec3::Zero();
-      for (std::uint32_t q = row_start_[i]; q < row_start_[i + 1]; ++q) {
-        const std::uint32_t j = partner_[q];
-        const double sum = pi.radius + p_.radius[j];
-        const drumix::Vec3 d = pi.position - p_.position[j];
-        const double r_sq = d.squaredNorm();
-        if (r_sq >= sum * sum || r_sq == 0.0) {  // apart, or coincident (no normal)
-          if (touching_[q]) {
-            if (clear_separated) history_[q] = History{};
-            touching_[q] = 0;
-          }
-          continue;
-        }
-        const contact::ParticleState pj{p_.position[j], p_.velocity[j], p_.angular_velocity[j],
-                                        p_.radius[j]};
-        const contact::PairKinematics k = contact::pair_kinematics_at(d, r_sq, pi, pj);
-        touching_[q] = 1;
-        const auto f =
-            detail::contact_forces<Model>(params_, tables_.pair(class_i, p_.particle_class[j]), k,
-                                          dt_, update_history, history_[q]);
-        force_i += f.force_i;
-        torque_i += f.torque_i;
-        p_.force[j] -= f.force_i;
-        p_.torque[j] += f.torque_j;
-      }
-      p_.force[i] += force_i;
-      p_.torque[i] += torque_i;
-    }
-
+    detect_pair_contacts();
+    pair_forces(update_history);
     for (std::size_t i = 0; i < n; ++i) p_.force[i] += p_.mass[i] * scene_.gravity;
 
     double power = 0.0;
@@ -752,6 +731,95 @@ class Simulation final : public Engine {
       }
     }
     if (update_history) work_by_walls_ += power * dt_;
+  }
+
+  // Pass 1 of the pair forces: which listed pairs overlap now. Only the compact spheres_ are
+  // read (one 32-byte record per neighbour instead of a position and a radius in two arrays),
+  // and the overlapping pairs are appended without a branch, because about two thirds of the
+  // list entries do not touch and a branch on that mispredicts. A pair's touching_ flag and
+  // history change only when it starts or stops touching, which is rare, so the flag is written
+  // only then.
+  void detect_pair_contacts() {
+    const std::uint32_t n = static_cast<std::uint32_t>(p_.size());
+    const bool clear_separated = scene_.neighbours.separated_history == SeparatedHistory::kClear;
+    const std::uint32_t* row_start = row_start_.data();
+    const std::uint32_t* partner = partner_.data();
+    const Sphere* spheres = spheres_.data();
+    std::uint8_t* touching = touching_.data();
+    // At most one contact per list entry, and one row per particle.
+    if (contact_q_.size() < partner_.size()) contact_q_.resize(partner_.size());
+    if (contact_rows_.size() < n) contact_rows_.resize(n);
+    std::uint32_t* contact_q = contact_q_.data();
+    ContactRow* rows = contact_rows_.data();
+    std::uint32_t contacts = 0;
+    std::uint32_t row_count = 0;
+    for (std::uint32_t i = 0; i < n; ++i) {
+      const Sphere si = spheres[i];
+      const std::uint32_t first = contacts;
+      for (std::uint32_t q = row_start[i]; q < row_start[i + 1]; ++q) {
+        const Sphere& sj = spheres[partner[q]];
+        // The same expressions as contact::pair_kinematics, so both agree on who touches.
+        const drumix::Vec3 d(si.x - sj.x, si.y - sj.y, si.z - sj.z);
+        const double r_sq = d.squaredNorm();
+        const double sum = si.radius + sj.radius;
+        const bool now = r_sq < sum * sum && r_sq != 0.0;  // coincident centres: no normal
+        contact_q[contacts] = q;
+        contacts += now;
+        if (touching[q] != static_cast<std::uint8_t>(now)) {
+          if (!now && clear_separated) history_[q] = History{};
+          touching[q] = now;
+        }
+      }
+      rows[row_count] = {i, contacts};
+      row_count += contacts != first;
+    }
+    contact_row_count_ = row_count;
+  }
+
+  // Pass 2: the forces of the overlapping pairs, in list order (rows by i, each by partner), so
+  // the sums are the same whatever else the list holds. Bead i's sums stay in registers over its
+  // row (a flat loop adding to force[i] per contact was 10 % slower).
+  void pair_forces(bool update_history) {
+    const std::uint32_t* partner = partner_.data();
+    const std::uint32_t* contact_q = contact_q_.data();
+    drumix::Vec3* force = p_.force.data();
+    drumix::Vec3* torque = p_.torque.data();
+    std::uint32_t k = 0;
+    for (std::uint32_t r = 0; r < contact_row_count_; ++r) {
+      const ContactRow& row = contact_rows_[r];
+      const std::uint32_t i = row.i;
+      const contact::ParticleState pi{p_.position[i], p_.velocity[i], p_.angular_velocity[i],
+                                      p_.radius[i]};
+      const std::uint16_t class_i = p_.particle_class[i];
+      drumix::Vec3 force_i = drumix::Vec3::Zero();
+      drumix::Vec3 torque_i = drumix::Vec3::Zero();
+      for (; k < row.end; ++k) {
+        const std::uint32_t q = contact_q[k];
+        const std::uint32_t j = partner[q];
+        const contact::ParticleState pj{p_.position[j], p_.velocity[j], p_.angular_velocity[j],
+                                        p_.radius[j]};
+        const drumix::Vec3 d = pi.position - pj.position;
+        const contact::PairKinematics kin = contact::pair_kinematics_at(d, d.squaredNorm(), pi, pj);
+        const auto f =
+            detail::contact_forces<Model>(params_, tables_.pair(class_i, p_.particle_class[j]), kin,
+                                          dt_, update_history, history_[q]);
+        force_i += f.force_i;
+        torque_i += f.torque_i;
+        force[j] -= f.force_i;
+        torque[j] += f.torque_j;
+      }
+      force[i] += force_i;
+      torque[i] += torque_i;
+    }
+  }
+
+  // Copies positions and radii into spheres_ (after a load, a restore or a reorder).
+  void sync_spheres() {
+    const std::size_t n = p_.size();
+    spheres_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      spheres_[i] = {p_.position[i].x(), p_.position[i].y(), p_.position[i].z(), p_.radius[i]};
+    }
   }
 
   // The contact of particle i with a wall element, if they overlap: its kinematics, the contact
@@ -830,6 +898,23 @@ class Simulation final : public Engine {
   std::vector<std::uint32_t> partner_;
   std::vector<History> history_;
   std::vector<std::uint8_t> touching_;
+
+  // Position and radius of each particle in one 32-byte record, the only per-particle data the
+  // contact detection reads; kept equal to p_.position and p_.radius by the drift and sync_spheres.
+  struct alignas(32) Sphere {
+    double x, y, z, radius;
+  };
+  std::vector<Sphere> spheres_;
+  // The pairs touching now, from detect_pair_contacts: their list entries q, grouped in rows of
+  // particle i (a row ends at contact index `end`). Both arrays are sized for the whole list and
+  // all particles; the first contact_row_count_ rows are in use.
+  struct ContactRow {
+    std::uint32_t i;
+    std::uint32_t end;
+  };
+  std::vector<std::uint32_t> contact_q_;
+  std::vector<ContactRow> contact_rows_;
+  std::uint32_t contact_row_count_ = 0;
 
   // Walls: elements, history groups (wall, local group), current poses, per-particle candidates
   // and history slots (one per group a particle is near).
