@@ -709,12 +709,14 @@ class Simulation final : public Engine {
       for (std::uint32_t c = candidate_start_[i]; c < candidate_start_[i + 1]; ++c) {
         const ElementRef& ref = elements_[candidate_element_[c]];
         const WallPose& pose = poses_[ref.wall];
-        if (!pose.active) continue;
+        const std::uint32_t slot = candidate_slot_[c];
+        // One contact per flat surface: where a bead sits exactly over a seam of a triangulated
+        // plane, both triangles may claim it; the first one of the group acts.
+        if (!pose.active || slot_now_[slot]) continue;
         drumix::Vec3 point;
         drumix::Vec3 wall_velocity;
         contact::PairKinematics k;
         if (!wall_contact(ref, pose, pi, k, point, wall_velocity)) continue;
-        const std::uint32_t slot = candidate_slot_[c];
         slot_now_[slot] = 1;
         const auto f = detail::contact_forces<Model>(
             params_, tables_.wall(p_.particle_class[i], scene_.walls[ref.wall].material), k, dt_,
@@ -867,14 +869,20 @@ class Simulation final : public Engine {
     for (std::uint32_t i = 0; i < p_.size(); ++i) {
       const contact::ParticleState pi{p_.position[i], p_.velocity[i], p_.angular_velocity[i],
                                       p_.radius[i]};
+      // Candidates come sorted by group: a slot that already gave a contact gives no second one,
+      // as in compute_forces.
+      std::uint32_t last_slot = std::numeric_limits<std::uint32_t>::max();
       for (std::uint32_t c = candidate_start_[i]; c < candidate_start_[i + 1]; ++c) {
         const ElementRef& ref = elements_[candidate_element_[c]];
         const WallPose& pose = poses_[ref.wall];
+        const std::uint32_t slot = candidate_slot_[c];
+        if (slot == last_slot) continue;
         drumix::Vec3 point;
         drumix::Vec3 wall_velocity;
         contact::PairKinematics k;
         if (!pose.active || !wall_contact(ref, pose, pi, k, point, wall_velocity)) continue;
-        visit(i, candidate_slot_[c], ref, k, wall_velocity);
+        last_slot = slot;
+        visit(i, slot, ref, k, wall_velocity);
       }
     }
   }

@@ -61,5 +61,25 @@ TEST(MeshWall, FlatTriangulatedFloorActsLikeThePlane) {
   EXPECT_NEAR(mesh->particles().velocity[0].norm(), 5.0 / 7.0 * 0.3 * std::sqrt(2.0), 1e-3);
 }
 
+TEST(MeshWall, BeadExactlyOverAVertexOfAFlatMeshGetsOneContact) {
+  // (-0.05, -0.05) is a vertex shared by six triangles of the 8 x 8 floor, and (-0.05, -0.03) lies
+  // on an edge between two squares: exact ties that two triangles both claim.
+  for (const Vec3& at : {Vec3(-0.05, -0.05, 0.0049), Vec3(-0.05, -0.03, 0.0049)}) {
+    Scene scene = basic_scene(0.67, 0.5);
+    scene.time_step = 1e-6;
+    scene.particles = {bead(at, 0.005)};
+    scene.walls = {triangulated_floor(8, /*shared_history=*/true)};
+    auto engine = make_engine(scene);
+    EXPECT_EQ(engine->wall_contact_count(), 1u);
+    engine->run(1);
+    // The same push as the analytic plane gives: kn δ over m, for half a step.
+    Scene flat = scene;
+    flat.walls = {plane_wall({0, 0, 0}, {0, 0, 1})};
+    auto reference = make_engine(flat);
+    reference->run(1);
+    EXPECT_NEAR(engine->particles().velocity[0].z(), reference->particles().velocity[0].z(), 1e-12);
+  }
+}
+
 }  // namespace
 }  // namespace dem
