@@ -256,6 +256,11 @@ class Simulation final : public Engine {
     p_.id.resize(n);
     std::iota(p_.id.begin(), p_.id.end(), 0u);
     for (const auto& init : scene_.particles) {
+      if (!init.position.allFinite() || !init.velocity.allFinite() ||
+          !init.angular_velocity.allFinite()) {
+        throw drumix::Error("particle " + std::to_string(p_.species.size()),
+                            "position and velocities must be finite");
+      }
       p_.species.push_back(init.species);
       p_.radius.push_back(init.radius);
       p_.position.push_back(init.position);
@@ -406,6 +411,7 @@ class Simulation final : public Engine {
     // The largest squared displacement since the last build is taken in the same pass, which
     // reads the positions anyway.
     double max_sq = 0.0;
+    double sum_sq = 0.0;  // std::max drops a NaN; a sum keeps it for needs_rebuild to see
     for (std::size_t i = 0; i < n; ++i) {
       p_.velocity[i] += half * p_.inverse_mass[i] * p_.force[i];
       p_.position[i] += dt_ * p_.velocity[i];
@@ -414,8 +420,11 @@ class Simulation final : public Engine {
       spheres_[i].x = x.x();
       spheres_[i].y = x.y();
       spheres_[i].z = x.z();
-      max_sq = std::max(max_sq, (x - p_.position_at_build[i]).squaredNorm());
+      const double moved_sq = (x - p_.position_at_build[i]).squaredNorm();
+      max_sq = std::max(max_sq, moved_sq);
+      sum_sq += moved_sq;
     }
+    if (!std::isfinite(sum_sq)) max_sq = sum_sq;
     ++step_;
     time_ = static_cast<double>(step_) * dt_;
     update_wall_poses();

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "../verification/scene_builder.h"
 #include "contact/rayleigh_time.h"
@@ -134,6 +135,25 @@ TEST(Walls, RotatingPaddlePushesABeadAndTriggersRebuilds) {
   EXPECT_GT(engine->neighbour_builds(), 10u);
   // The bead was hit and flung away from the plate's path.
   EXPECT_GT(engine->particles().velocity[0].norm(), 0.1);
+}
+
+TEST(Stability, NonFiniteInputIsRefusedAndANonFinitePositionStopsTheRun) {
+  Scene scene = basic_scene(0.67, 0.5);
+  scene.time_step = 1e-5;
+  scene.particles = {bead({0, 0, 0}, 0.005), bead({0.1, 0, 0}, 0.005, Vec3(std::nan(""), 0, 0))};
+  EXPECT_THROW(make_engine(scene), drumix::Error);
+  // A value that turns non-finite during the run (here planted in a state) stops it with a
+  // clear error instead of corrupting the neighbour grid.
+  scene.particles[1].velocity = Vec3(0.1, 0, 0);
+  EngineState state = make_engine(scene)->state();
+  state.velocity[1] = Vec3(std::numeric_limits<double>::infinity(), 0, 0);
+  auto engine = restore_engine(scene, state);
+  try {
+    engine->run(10);
+    FAIL() << "a non-finite position went unnoticed";
+  } catch (const drumix::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("non-finite"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
