@@ -28,7 +28,14 @@ void run_simulate(const SimulateOptions& options) {
   std::cout << fmt::format("{}: {} particles, {} walls, time step {:.4g} s, {} steps for {} s\n",
                            job.name, job.scene.particles.size(), job.scene.walls.size(), dt, steps,
                            job.duration);
-  if (options.dry_run) return;
+  if (options.dry_run) {
+    // Building the engine runs every check the run would (materials, classes, contact setup).
+    const auto engine = job::build_engine(job);
+    for (const auto& warning : engine->warnings()) {
+      std::cerr << "drumix: warning: " << warning << "\n";
+    }
+    return;
+  }
   const std::string folder = options.out.empty() ? "results/" + job.name : options.out;
   job::CsvSceneOutput output(folder);
   const job::SceneRunSummary summary = job::run_scene(job, output);

@@ -21,9 +21,19 @@ std::vector<ParticleInit> lattice_fill(std::size_t count, double radius, std::ui
   const double cell = pitch * std::sqrt(2.0);  // fcc cube edge
   const drumix::Vec3 basis[4] = {drumix::Vec3(0, 0, 0), drumix::Vec3(0.5, 0.5, 0),
                                  drumix::Vec3(0.5, 0, 0.5), drumix::Vec3(0, 0.5, 0.5)};
+  // Counted in double first: a box given in millimetres instead of metres would otherwise ask for
+  // ~1e14 sites (or overflow int) before the count is compared.
   std::array<int, 3> n{};
+  double sites_in_box = 4.0;
   for (int d = 0; d < 3; ++d) {
-    n[d] = std::max(0, static_cast<int>(std::floor((upper[d] - lower[d]) / cell)));
+    const double cells = std::max(0.0, std::floor((upper[d] - lower[d]) / cell));
+    sites_in_box *= cells;
+    n[d] = cells < 1e6 ? static_cast<int>(cells) : 1000000;
+  }
+  if (sites_in_box > 5e7) {
+    throw drumix::Error("insertion", "the box holds " + std::to_string(sites_in_box) +
+                                         " lattice sites for " + std::to_string(count) +
+                                         " beads: is it in metres?");
   }
   std::vector<std::tuple<double, double, double>> sites;
   for (int k = 0; k < n[2]; ++k)
@@ -36,7 +46,7 @@ std::vector<ParticleInit> lattice_fill(std::size_t count, double radius, std::ui
         }
   std::sort(sites.begin(), sites.end());  // bottom up
   std::vector<ParticleInit> beads;
-  beads.reserve(count);
+  beads.reserve(std::min(count, sites.size()));
   for (std::size_t s = 0; s < sites.size() && beads.size() < count; ++s) {
     const auto& [z, y, x] = sites[s];
     ParticleInit bead;

@@ -256,10 +256,11 @@ class Simulation final : public Engine {
     p_.id.resize(n);
     std::iota(p_.id.begin(), p_.id.end(), 0u);
     for (const auto& init : scene_.particles) {
+      // 1e6 m bounds every drum; beyond it the cell grid's integer coordinates could overflow.
       if (!init.position.allFinite() || !init.velocity.allFinite() ||
-          !init.angular_velocity.allFinite()) {
+          !init.angular_velocity.allFinite() || init.position.cwiseAbs().maxCoeff() > 1e6) {
         throw drumix::Error("particle " + std::to_string(p_.species.size()),
-                            "position and velocities must be finite");
+                            "position (within 1e6 m) and velocities must be finite");
       }
       p_.species.push_back(init.species);
       p_.radius.push_back(init.radius);
@@ -308,9 +309,11 @@ class Simulation final : public Engine {
       min_radius_ = std::min(min_radius_, r);
     }
     if (n == 0) min_radius_ = max_radius_ = 0.0;
-    index_of_id_.assign(n, 0);
+    index_of_id_.assign(n, n);
     for (std::size_t i = 0; i < n; ++i) {
-      if (p_.id[i] >= n) throw drumix::Error("engine state", "particle ids must be 0..N-1");
+      if (p_.id[i] >= n || index_of_id_[p_.id[i]] != n) {
+        throw drumix::Error("engine state", "particle ids must be 0..N-1, each once");
+      }
       index_of_id_[p_.id[i]] = i;
     }
 
@@ -374,9 +377,16 @@ class Simulation final : public Engine {
     update_wall_poses();
     sync_spheres();
 
+    const auto index = [&](std::uint32_t id) {
+      if (id >= index_of_id_.size()) {
+        throw drumix::Error("engine state", "a contact history names particle " +
+                                                std::to_string(id) + ", which does not exist");
+      }
+      return static_cast<std::uint32_t>(index_of_id_[id]);
+    };
     for (const auto& h : s.pair_histories) {
-      const std::uint32_t i = static_cast<std::uint32_t>(index_of_id_.at(h.id_a));
-      const std::uint32_t j = static_cast<std::uint32_t>(index_of_id_.at(h.id_b));
+      const std::uint32_t i = index(h.id_a);
+      const std::uint32_t j = index(h.id_b);
       const std::uint32_t a = std::min(i, j);
       const std::uint32_t b = std::max(i, j);
       const auto first = partner_.begin() + row_start_[a];
@@ -390,7 +400,7 @@ class Simulation final : public Engine {
       touching_[q] = 1;
     }
     for (const auto& h : s.wall_histories) {
-      const std::size_t i = index_of_id_.at(h.id);
+      const std::size_t i = index(h.id);
       bool found = false;
       for (std::uint32_t q = slot_start_[i]; q < slot_start_[i + 1]; ++q) {
         if (groups_[slot_group_[q]] == std::make_pair(h.wall, h.group)) {

@@ -17,14 +17,17 @@ std::uint64_t steps_per(double interval, double duration, double dt) {
 
 }  // namespace
 
-SceneRunSummary run_scene(const study::SceneJob& job, SceneSink& sink,
-                          const std::function<void(double)>& progress) {
-  std::unique_ptr<dem::Engine> engine;
+std::unique_ptr<dem::Engine> build_engine(const study::SceneJob& job) {
   try {
-    engine = dem::make_engine(job.scene);
+    return dem::make_engine(job.scene);
   } catch (const drumix::Error& e) {
     throw drumix::Error(job.file, e.what());
   }
+}
+
+SceneRunSummary run_scene(const study::SceneJob& job, SceneSink& sink,
+                          const std::function<void(double)>& progress) {
+  const std::unique_ptr<dem::Engine> engine = build_engine(job);
   const double dt = engine->time_step();
   const auto total = static_cast<std::uint64_t>(std::llround(job.duration / dt));
   const auto& rec = job.recording;

@@ -2,6 +2,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,10 @@ struct SceneRunSummary {
   std::vector<std::string> warnings;
   dem::EnergyBudget final_energy;
 };
+
+// The engine of a scene job; errors that only the engine finds (materials out of LIGGGHTS' range,
+// too many bead classes, ...) are reported against the file. Throws drumix::Error.
+std::unique_ptr<dem::Engine> build_engine(const study::SceneJob& job);
 
 // Runs the scene for its duration, recording at the requested cadence (at t = 0 and every
 // interval after). Errors of the scene that only the engine finds are reported against the

@@ -20,9 +20,15 @@ int bin(double value, double lower, double width, int cells) {
   return std::clamp(b, 0, cells - 1);
 }
 
+// More cells than this are no mixing measurement (and would overflow the int cell index).
+constexpr double kMaxCells = 1e8;
+
 void check_cells(const std::array<int, 3>& cells, const std::string& name) {
   for (int n : cells) {
     if (n < 1) throw drumix::Error("lacey " + name, "every grid dimension needs at least one cell");
+  }
+  if (static_cast<double>(cells[0]) * cells[1] * cells[2] > kMaxCells) {
+    throw drumix::Error("lacey " + name, "more than 1e8 cells");
   }
 }
 

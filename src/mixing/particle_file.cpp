@@ -44,6 +44,7 @@ class LineReader {
   }
 
   std::size_t line_number() const { return line_number_; }
+  std::size_t remaining_bytes() const { return pos_ < text_.size() ? text_.size() - pos_ : 0; }
   const std::string& path() const { return path_; }
 
   [[noreturn]] void fail(const std::string& message) const { fail_at(line_number_, message); }
@@ -279,7 +280,9 @@ std::vector<RawFrame> read_dump(LineReader& reader) {
       RawFrame frame;
       frame.timestep = timestep;
       frame.line = frame_line;
-      frame.positions.reserve(static_cast<std::size_t>(atom_count));
+      // A corrupt header must not allocate beyond what the file can hold (a row is > 10 bytes).
+      frame.positions.reserve(
+          std::min(static_cast<std::size_t>(atom_count), reader.remaining_bytes() / 10 + 1));
       for (long long a = 0; a < atom_count; ++a) {
         if (!reader.next(line) || starts_with(trim(line), "ITEM:")) {
           reader.fail("timestep " + std::to_string(*timestep) + " ends after " + std::to_string(a) +

@@ -87,6 +87,9 @@ JsonDocument read_json_file(const std::string& path) {
     if (colon != std::string::npos) what = what.substr(colon);
     throw drumix::Error(path + ":" + std::to_string(line) + ":" + std::to_string(column),
                         "invalid JSON: " + what);
+  } catch (const nlohmann::json::exception& e) {
+    // e.g. a number out of the range of a double (1e400)
+    throw drumix::Error(path, std::string("invalid JSON: ") + e.what());
   }
   return document;
 }

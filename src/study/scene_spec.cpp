@@ -1,11 +1,13 @@
 #include "study/scene_spec.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <map>
 #include <numbers>
 #include <set>
 
+#include "contact/materials.h"
 #include "core/error.h"
 #include "core/random.h"
 #include "dem/insertion.h"
@@ -59,6 +61,13 @@ class SceneReader {
     }
 
     read_contact(root.value("contact", json::object()), scene);
+    for (const auto& [name, material] : materials_) {
+      try {
+        contact::check_material(material, scene.contact.material_checks);
+      } catch (const drumix::Error& e) {
+        fail(json_pointer({"materials", name}), e.message());
+      }
+    }
     if (root.contains("gravity")) scene.gravity = vec3(root["gravity"]);
     if (root.contains("time_step")) {
       const json& dt = root["time_step"];
@@ -197,15 +206,42 @@ class SceneReader {
     }
     const auto triangles = geometry::build_mesh(mesh.triangles);
     if (triangles.empty()) fail(pointer + "/file", "the mesh has no triangle of non-zero area");
-    // Triangles of one plane share a contact history, so a bead sliding across a flat
-    // triangulated wall keeps its tangential spring (LIGGGHTS copies it between coplanar faces).
-    std::map<std::array<long long, 4>, std::uint32_t> planes;
-    for (const auto& t : triangles) {
-      const Vec3 n = (t.v[1] - t.v[0]).cross(t.v[2] - t.v[0]).normalized();
-      const auto q = [](double x) { return std::llround(x * 1e6); };
-      const std::array<long long, 4> key{q(n.x()), q(n.y()), q(n.z()), q(n.dot(t.v[0]) * 1e3)};
-      const auto it = planes.emplace(key, static_cast<std::uint32_t>(planes.size())).first;
-      wall.elements.push_back(t);
+    // Triangles of one flat face share a contact history, so a bead sliding across a flat
+    // triangulated wall keeps its tangential spring (LIGGGHTS copies it between coplanar faces):
+    // faces are grown across shared edges (vertices are welded by build_mesh, so shared corners
+    // are equal) between triangles whose normals agree within 1 degree.
+    std::vector<Vec3> normals;
+    for (const auto& t : triangles)
+      normals.push_back((t.v[1] - t.v[0]).cross(t.v[2] - t.v[0]).normalized());
+    std::vector<std::uint32_t> parent(triangles.size());
+    for (std::uint32_t k = 0; k < parent.size(); ++k) parent[k] = k;
+    const auto root = [&](std::uint32_t k) {
+      while (parent[k] != k) k = parent[k] = parent[parent[k]];
+      return k;
+    };
+    const auto key = [](const Vec3& a, const Vec3& b) {
+      std::array<double, 6> k{a.x(), a.y(), a.z(), b.x(), b.y(), b.z()};
+      if (std::lexicographical_compare(k.begin() + 3, k.end(), k.begin(), k.begin() + 3)) {
+        std::rotate(k.begin(), k.begin() + 3, k.end());
+      }
+      return k;
+    };
+    std::map<std::array<double, 6>, std::uint32_t> first_on_edge;
+    const double cos_limit = std::cos(1.0 * std::numbers::pi / 180.0);
+    for (std::uint32_t k = 0; k < triangles.size(); ++k) {
+      for (int e = 0; e < 3; ++e) {
+        const auto [it, fresh] =
+            first_on_edge.emplace(key(triangles[k].v[e], triangles[k].v[(e + 1) % 3]), k);
+        if (!fresh && normals[it->second].dot(normals[k]) >= cos_limit) {
+          parent[root(k)] = root(it->second);
+        }
+      }
+    }
+    std::map<std::uint32_t, std::uint32_t> group_of_root;
+    for (std::uint32_t k = 0; k < triangles.size(); ++k) {
+      const auto it =
+          group_of_root.emplace(root(k), static_cast<std::uint32_t>(group_of_root.size())).first;
+      wall.elements.push_back(triangles[k]);
       wall.history_groups.push_back(it->second);
     }
   }
@@ -332,13 +368,13 @@ class SceneReader {
     if (r.contains("trajectories")) {
       const json& t = r["trajectories"];
       for (std::size_t k = 0; k < t["ids"].size(); ++k) {
-        const auto id = t["ids"][k].get<std::uint32_t>();
+        const auto id = t["ids"][k].get<std::uint64_t>();
         if (id >= job.scene.particles.size()) {
           fail(json_pointer({"record", "trajectories", "ids", std::to_string(k)}),
                "no particle " + std::to_string(id) + " (the scene has " +
                    std::to_string(job.scene.particles.size()) + ", ids from 0)");
         }
-        job.recording.trajectory_ids.push_back(id);
+        job.recording.trajectory_ids.push_back(static_cast<std::uint32_t>(id));
       }
       job.recording.trajectory_every = t.value("every", 0.0);
     }

@@ -109,6 +109,8 @@ TEST(LaceyIndex, SparseCellsAreExcludedAndReported) {
 TEST(LaceyIndex, RejectsBadGridsAndSingleSpeciesCells) {
   const ParticleBed bed = random_bed(5000, 0.5, 26);
   EXPECT_THROW(lacey_index(bed, select_all(bed), CartesianGrid{{0, 10, 10}, {}}), drumix::Error);
+  EXPECT_THROW(lacey_index(bed, select_all(bed), CartesianGrid{{2000, 2000, 1000}, {}}),
+               drumix::Error);
   EXPECT_THROW(lacey_index(bed, select_all(bed), CartesianGrid{{2, 2, 2}, {}}, {1}), drumix::Error);
   EXPECT_THROW(lacey_index(bed, Selection{}, CartesianGrid{{2, 2, 2}, {}}), drumix::Error);
   const ParticleBed one = random_bed(5000, 0.0, 27);

@@ -157,6 +157,17 @@ TEST(SceneSpec, MalformedScenesNameTheJsonPathAndTheProblem) {
          j["time_step"] = {{"value", 1e-5}, {"rayleigh_fraction", 0.1}};
        },
        "/time_step", "either"},
+      {"material-outside-liggghts-range",
+       [](json& j) { j["materials"]["glass"]["youngs_modulus"] = 2e11; }, "/materials/glass",
+       "Young"},
+      {"trajectory-id-beyond-32-bits",
+       [](json& j) { j["record"]["trajectories"]["ids"] = {4294967296ull}; },
+       "/record/trajectories/ids/0", ""},
+      {"lattice-box-in-millimetres",
+       [](json& j) {
+         j["particles"][1]["lattice"]["box"] = {{"lower", {0, 0, 0}}, {"upper", {300, 300, 300}}};
+       },
+       "/particles/1/lattice", "is it in metres?"},
       {"epsd-without-history",
        [](json& j) {
          j["contact"] = {{"tangential", "no_history"}, {"rolling", "epsd"}};
@@ -177,6 +188,41 @@ TEST(SceneSpec, MalformedScenesNameTheJsonPathAndTheProblem) {
     }
   }
   EXPECT_GE(cases.size(), 20u);
+}
+
+TEST(SceneSpec, NumberBeyondDoubleIsAnInputError) {
+  std::string text = base_scene().dump();
+  text.replace(text.find("10000000.0"), 10, "1e400");
+  const std::string path = write("huge.json", text);
+  try {
+    load_scene_job(path);
+    FAIL() << "accepted";
+  } catch (const drumix::Error& e) {
+    EXPECT_EQ(e.where(), path);
+    EXPECT_EQ(e.kind(), drumix::Error::Kind::kInput);
+  }
+}
+
+TEST(SceneSpec, StlFacesShareOneHistoryPerFlatFace) {
+  // A tilted square of two triangles and a triangle of another plane sharing an edge with it:
+  // the square's triangles are one flat face (one history), the third is another.
+  const std::string stl =
+      "solid t\n"
+      "facet normal 0 0 0\nouter loop\nvertex 0 0 0\nvertex 0.1 0 0.03\nvertex 0.1 0.1 0.03\n"
+      "endloop\nendfacet\n"
+      "facet normal 0 0 0\nouter loop\nvertex 0 0 0\nvertex 0.1 0.1 0.03\nvertex 0 0.1 0\n"
+      "endloop\nendfacet\n"
+      "facet normal 0 0 0\nouter loop\nvertex 0 0 0\nvertex 0 0.1 0\nvertex -0.1 0.05 0.05\n"
+      "endloop\nendfacet\nendsolid t\n";
+  write("tilted.stl", stl);
+  json j = base_scene();
+  j["walls"][0].erase("plane");
+  j["walls"][0]["stl"] = {{"file", "tilted.stl"}};
+  const SceneJob job = load_scene_job(write("stl.json", j.dump()));
+  const auto& groups = job.scene.walls[0].history_groups;
+  ASSERT_EQ(groups.size(), 3u);
+  EXPECT_EQ(groups[0], groups[1]);
+  EXPECT_NE(groups[0], groups[2]);
 }
 
 TEST(SceneSpec, SyntaxErrorsGiveLineAndColumn) {
