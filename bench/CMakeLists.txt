@@ -8,5 +8,5 @@ target_link_libraries(mixing_bench PRIVATE drumix_mixing drumix_bench_support be
                                            drumix_build_flags)
 
 add_executable(engine_drum_bench engine_drum_bench.cpp)
-target_link_libraries(engine_drum_bench PRIVATE drumix_dem drumix_mixing drumix_bench_support
+target_link_libraries(engine_drum_bench PRIVATE drumix_dem drumix_geometry drumix_mixing drumix_bench_support
                                                 drumix_build_flags)

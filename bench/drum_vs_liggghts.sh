@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # drumix against LIGGGHTS-PUBLIC 3.8.0 on the same rotating drum, in one run, one core each.
 #
-# usage: bench/drum_vs_liggghts.sh [CASE ...]   (default: mono_plain bi_plain)
+# usage: bench/drum_vs_liggghts.sh [CASE ...]   (default: mono_plain bi_plain; also mono_C, bi_C)
 #
 # For each CASE: bench/liggghts/run_reference.sh fills the drum with LIGGGHTS once (cached) and
 # times NTIME rotation steps at 8 rpm; then build/bench/engine_drum_bench rotates the very bed
@@ -26,8 +26,12 @@ for case in "${cases[@]}"; do
   esac
   reference=$(DRUMIX_BENCH_WORK=$work bench/liggghts/run_reference.sh "$case" "$steps")
   echo "$reference"
+  # Configuration C takes LIGGGHTS' own drum, shaft and paddle meshes, so both engines see the
+  # very same walls; the plain drum uses drumix's analytic cylinder and end disks.
+  meshes=()
+  [[ $case == *_C ]] && meshes=(--meshes "$work/liggghts/$case")
   ours=$("$bench" "$case" --steps "$steps" \
-         --from-dump "$work/liggghts/$case/settled_$case.dump")
+         --from-dump "$work/liggghts/$case/settled_$case.dump" "${meshes[@]}")
   echo "$ours"
   rate() { sed -n 's/.*particle_steps_per_s=\([^ ]*\).*/\1/p' <<<"$1"; }
   ratio=$(awk -v a="$(rate "$ours")" -v b="$(rate "$reference")" 'BEGIN { printf "%.2f", a / b }')

@@ -4,7 +4,10 @@
 //   drumix CASE particles=N steps=S seconds=T particle_steps_per_s=X engine_bytes_per_particle=B
 //          neighbour_pairs_per_particle=P builds=K peak_rss_MiB=M
 // Usage: engine_drum_bench [mono_plain|bi_plain|all] [--steps N] [--settle SECONDS]
-//                          [--from-dump FILE] [--skin METRES]
+//                          [--from-dump FILE] [--skin METRES] [--meshes DIR]
+// --meshes DIR takes the drum from LIGGGHTS' own STL files in DIR (drum.stl, and shaft.stl plus
+// paddles.stl for configuration C, as bench/liggghts/decks/make_geometry.py writes them), all
+// rotating together, instead of the analytic cylinder and end disks.
 // The bed is either our own (FCC lattice, settled for --settle seconds with the drum still) or,
 // with --from-dump, the settled bed LIGGGHTS wrote (bench/liggghts/run_reference.sh leaves
 // settled_CASE.dump: id type x y z radius), so both engines rotate the very same bed.
@@ -17,9 +20,12 @@
 #include <numbers>
 #include <string>
 
+#include <filesystem>
 #include "dem/drum.h"
 #include "dem/engine.h"
 #include "dem/insertion.h"
+#include "geometry/stl.h"
+#include "geometry/triangle_mesh.h"
 #include "mixing/particle_file.h"
 #include "peak_memory.h"
 
@@ -42,8 +48,25 @@ struct Case {
 // volume.
 const Case kMono{"mono_plain", 3457, 3457, false};
 const Case kBi{"bi_plain", 3457, 27660, true};
+const Case kMonoC{"mono_C", 3457, 3457, false};
+const Case kBiC{"bi_C", 3457, 27660, true};
 
-dem::Scene drum_scene(const Case& c, const std::string& dump) {
+// A rigid wall from an STL file of the LIGGGHTS anchors (metres, drum frame), still until the
+// rotation is switched on.
+dem::Wall mesh_wall(const std::filesystem::path& file) {
+  dem::Wall wall;
+  wall.name = file.stem().string();
+  wall.material = 0;
+  wall.motion.origin = Vec3::Zero();
+  wall.motion.axis = Vec3::UnitY();
+  wall.motion.spin.start_time = 1e9;
+  for (const auto& t : geometry::build_mesh(geometry::read_stl(file.string()).triangles)) {
+    wall.elements.push_back(t);
+  }
+  return wall;
+}
+
+dem::Scene drum_scene(const Case& c, const std::string& dump, const std::string& meshes) {
   dem::Scene scene;
   const contact::Material glass{2700.0, 1e7, 0.22};
   const contact::Material acrylic{1800.0, 1e7, 0.35};
@@ -60,6 +83,13 @@ dem::Scene drum_scene(const Case& c, const std::string& dump) {
   drum.width = kDrumWidth;
   drum.spin.start_time = 1e9;  // still while settling; set before rotating
   scene.walls = dem::drum_walls(drum);
+  if (!meshes.empty()) {
+    scene.walls.clear();
+    for (const char* name : {"drum.stl", "shaft.stl", "paddles.stl"}) {
+      const auto file = std::filesystem::path(meshes) / name;
+      if (std::filesystem::exists(file)) scene.walls.push_back(mesh_wall(file));
+    }
+  }
 
   if (!dump.empty()) {
     // Types 1 and 2 of the anchors are species 0 (x < 0) and 1 (x > 0).
@@ -93,8 +123,9 @@ dem::Scene drum_scene(const Case& c, const std::string& dump) {
   return scene;
 }
 
-void run_case(const Case& c, std::uint64_t steps, double settle, const std::string& dump) {
-  dem::Scene scene = drum_scene(c, dump);
+void run_case(const Case& c, std::uint64_t steps, double settle, const std::string& dump,
+              const std::string& meshes) {
+  dem::Scene scene = drum_scene(c, dump, meshes);
   if (!dump.empty()) settle = 0.0;
   // Settle without rotation, then restart the same bed with the drum turning at 8 rpm from t = 0
   // of the new engine, as the anchors restart LIGGGHTS from the settled bed.
@@ -108,7 +139,7 @@ void run_case(const Case& c, std::uint64_t steps, double settle, const std::stri
   }
   const double kinetic = settling->energy().translational;
   settling.reset();
-  scene.walls[0].motion.spin = {0.0, 0.0, 8.0 * 2.0 * std::numbers::pi / 60.0};
+  for (auto& wall : scene.walls) wall.motion.spin = {0.0, 0.0, 8.0 * 2.0 * std::numbers::pi / 60.0};
   auto engine = dem::make_engine(scene);
   engine->run(200);  // warm-up, as the anchors' 200-step run
   const auto builds_before = engine->neighbour_builds();
@@ -138,9 +169,12 @@ int main(int argc, char** argv) {
   long long steps = -1;
   double settle = 0.4;
   std::string dump;
+  std::string meshes;
   for (int a = 1; a < argc; ++a) {
     if (!std::strcmp(argv[a], "--steps") && a + 1 < argc) {
       steps = std::atoll(argv[++a]);
+    } else if (!std::strcmp(argv[a], "--meshes") && a + 1 < argc) {
+      meshes = argv[++a];
     } else if (!std::strcmp(argv[a], "--skin") && a + 1 < argc) {
       g_skin = std::atof(argv[++a]);
     } else if (!std::strcmp(argv[a], "--from-dump") && a + 1 < argc) {
@@ -151,19 +185,27 @@ int main(int argc, char** argv) {
       which = argv[a];
     }
   }
-  if (which != "all" && which != kMono.name && which != kBi.name) {
+  const bool configuration_c = which == kMonoC.name || which == kBiC.name;
+  if (which != "all" && which != kMono.name && which != kBi.name && !configuration_c) {
     std::fprintf(stderr,
-                 "usage: engine_drum_bench [mono_plain|bi_plain|all] [--steps N] "
-                 "[--settle SECONDS]\n");
+                 "usage: engine_drum_bench [mono_plain|bi_plain|mono_C|bi_C|all] "
+                 "[--steps N] [--settle SECONDS] [--from-dump FILE] [--meshes DIR]\n");
+    return 2;
+  }
+  if (configuration_c && meshes.empty()) {
+    std::fprintf(stderr, "engine_drum_bench: configuration C needs --meshes DIR (paddles)\n");
     return 2;
   }
   if (!dump.empty() && which == "all") {
     std::fprintf(stderr, "engine_drum_bench: --from-dump needs one case\n");
     return 2;
   }
-  if (which == "all" || which == kMono.name) {
-    run_case(kMono, steps > 0 ? steps : 2000, settle, dump);
+  for (const Case* c : {&kMono, &kBi, &kMonoC, &kBiC}) {
+    if (which != c->name &&
+        !(which == "all" && !configuration_c && c->name.find("_C") == std::string::npos)) {
+      continue;
+    }
+    run_case(*c, steps > 0 ? steps : (c->bidisperse ? 1000 : 2000), settle, dump, meshes);
   }
-  if (which == "all" || which == kBi.name) run_case(kBi, steps > 0 ? steps : 1000, settle, dump);
   return 0;
 }

@@ -353,6 +353,12 @@ class Simulation final : public Engine {
       }
     }
     poses_.assign(scene_.walls.size(), WallPose{});
+    // Per wall, the bounds of the elements its rotation moves: one displacement bound per wall
+    // and step instead of one per element (an STL drum has thousands).
+    moving_bounds_.assign(scene_.walls.size(), geometry::Aabb::empty());
+    for (const auto& e : elements_) {
+      if (!e.invariant) moving_bounds_[e.wall].expand(e.body_bounds);
+    }
     update_wall_poses();
   }
 
@@ -468,10 +474,10 @@ class Simulation final : public Engine {
                                             " s): the time step is too large for the contacts");
     }
     double wall_shift = 0.0;
-    for (const auto& e : elements_) {
-      if (e.invariant || !poses_[e.wall].active) continue;
-      wall_shift = std::max(wall_shift, scene_.walls[e.wall].motion.max_displacement(
-                                            e.body_bounds, time_at_build_, time_));
+    for (std::size_t w = 0; w < scene_.walls.size(); ++w) {
+      if (moving_bounds_[w].is_empty() || !poses_[w].active) continue;
+      wall_shift = std::max(wall_shift, scene_.walls[w].motion.max_displacement(
+                                            moving_bounds_[w], time_at_build_, time_));
     }
     return std::sqrt(max_sq) + wall_shift > 0.5 * skin_;
   }
@@ -948,6 +954,7 @@ class Simulation final : public Engine {
   std::vector<ElementRef> elements_;
   std::vector<std::pair<std::uint32_t, std::uint32_t>> groups_;
   std::vector<WallPose> poses_;
+  std::vector<geometry::Aabb> moving_bounds_;
   std::vector<std::uint32_t> candidate_start_;
   std::vector<std::uint32_t> candidate_element_;
   std::vector<std::uint32_t> candidate_slot_;
