@@ -63,10 +63,7 @@ Scene falling_pile(double skin) {
             bead(Vec3(0.011 * i + 0.0055 + 1e-4 * k, 0.011 * j + 0.0055, 0.011 * k + 0.0055), 0.005,
                  Vec3(0.05 * (j - 3), 0.05 * (i - 3), 0)));
       }
-  for (int d = 0; d < 3; ++d) {
-    scene.walls.push_back(plane_wall(Vec3::Zero(), Vec3::Unit(d)));
-    if (d < 2) scene.walls.push_back(plane_wall(Vec3::Constant(0.066), -Vec3::Unit(d)));
-  }
+  verification::add_box_walls(scene, 0.066, /*open_top=*/true);
   return scene;
 }
 

@@ -28,13 +28,6 @@ std::vector<dem::ParticleInit> gas(int per_side, double size, double speed, std:
   return beads;
 }
 
-void add_box(dem::Scene& scene, double size) {
-  for (int d = 0; d < 3; ++d) {
-    scene.walls.push_back(plane_wall(Vec3::Zero(), Vec3::Unit(d)));
-    scene.walls.push_back(plane_wall(Vec3::Constant(size), -Vec3::Unit(d)));
-  }
-}
-
 TEST(Conservation, ElasticFrictionlessGasInABoxKeepsItsEnergy) {
   // e = 1, μ = 0: no dissipation at all; velocity Verlet keeps the total within 1e-4 over
   // 10^5 steps (1000 beads, gravity on).
@@ -42,7 +35,7 @@ TEST(Conservation, ElasticFrictionlessGasInABoxKeepsItsEnergy) {
   scene.gravity = Vec3(0, 0, -9.81);
   const double size = 0.2;
   scene.particles = gas(10, size, 0.5, 7);
-  add_box(scene, size);
+  add_box_walls(scene, size);
   scene.time_step = 1e-5;
   auto engine = dem::make_engine(scene);
   const double e0 = engine->energy().total();
@@ -83,7 +76,7 @@ TEST(Settling, RandomPileInABoxComesToRest) {
   scene.gravity = Vec3(0, 0, -9.81);
   const double size = 0.08;
   scene.particles = gas(6, size, 0.2, 9);
-  add_box(scene, size);
+  add_box_walls(scene, size);
   auto engine = dem::make_engine(scene);  // Rayleigh time step
   while (engine->time() < 1.5) engine->run(1000);
   const double mass = 216 * bead_mass(kRadius);

@@ -29,10 +29,7 @@ dem::Scene bidisperse_scene(bool reference) {
                                        Vec3(random.normal(), random.normal(), 0) * 0.1,
                                        Vec3::Zero(), large ? 0 : 1));
       }
-  for (int d = 0; d < 3; ++d) {
-    scene.walls.push_back(plane_wall(Vec3::Zero(), Vec3::Unit(d)));
-    if (d < 2) scene.walls.push_back(plane_wall(Vec3::Constant(0.084), -Vec3::Unit(d)));
-  }
+  add_box_walls(scene, 0.084, /*open_top=*/true);
   scene.neighbours.reference_search = reference;
   return scene;
 }

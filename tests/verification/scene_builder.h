@@ -40,6 +40,14 @@ inline dem::Wall plane_wall(const Vec3& point, const Vec3& normal, std::size_t m
   return wall;
 }
 
+// Plane walls of the cube [0, size]^3 facing inwards; without the lid when `open_top`.
+inline void add_box_walls(dem::Scene& scene, double size, bool open_top = false) {
+  for (int d = 0; d < 3; ++d) {
+    scene.walls.push_back(plane_wall(Vec3::Zero(), Vec3::Unit(d)));
+    if (d < 2 || !open_top) scene.walls.push_back(plane_wall(Vec3::Constant(size), -Vec3::Unit(d)));
+  }
+}
+
 inline double bead_mass(double radius) {
   return 2700.0 * 4.0 / 3.0 * std::numbers::pi * radius * radius * radius;
 }
