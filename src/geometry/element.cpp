@@ -36,6 +36,13 @@ Aabb bounds_of(const InnerCylinder& cyl) {
   return box;
 }
 
+Aabb bounds_of(const OuterCylinder& rod) {
+  const Vec3 half = circle_half_extents(rod.axis, rod.radius);
+  Aabb box = Aabb::around(rod.origin + rod.s_min * rod.axis, half);
+  box.expand(Aabb::around(rod.origin + rod.s_max * rod.axis, half));
+  return box;
+}
+
 Aabb bounds_of(const OrientedBox& box) {
   return Aabb::around(box.center, box.axes.cwiseAbs() * box.half_extents);
 }
@@ -64,6 +71,10 @@ bool invariant(const Disk& disk, const WallMotion& motion) {
 
 bool invariant(const InnerCylinder& cyl, const WallMotion& motion) {
   return parallel(cyl.axis, motion.axis) && on_axis(cyl.origin, motion, cyl.radius);
+}
+
+bool invariant(const OuterCylinder& rod, const WallMotion& motion) {
+  return parallel(rod.axis, motion.axis) && on_axis(rod.origin, motion, rod.radius);
 }
 
 bool invariant(const OrientedBox&, const WallMotion&) { return false; }

@@ -9,13 +9,14 @@
 #include "geometry/inner_cylinder.h"
 #include "geometry/motion.h"
 #include "geometry/oriented_box.h"
+#include "geometry/outer_cylinder.h"
 #include "geometry/plane.h"
 #include "geometry/triangle.h"
 
 namespace geometry {
 
 // One rigid wall element, given in its wall's body frame [m].
-using WallElement = std::variant<Plane, Disk, InnerCylinder, OrientedBox, Triangle>;
+using WallElement = std::variant<Plane, Disk, InnerCylinder, OuterCylinder, OrientedBox, Triangle>;
 
 // The element's closest point to p (body frame), or nothing; see each primitive's header.
 inline std::optional<ClosestPoint> closest_point(const WallElement& element, const Vec3& p,
@@ -38,8 +39,9 @@ inline bool within_reach(const WallElement& element, const Vec3& p, double max_d
 }
 
 // True when rotating the element about the motion's axis leaves its surface unchanged (up to a
-// relative tolerance of 1e-9): a static motion, an InnerCylinder on the axis, a Disk centred on and
-// perpendicular to it, a Plane perpendicular to it. Neighbour lists of such walls never go stale.
+// relative tolerance of 1e-9): a static motion, an Inner- or OuterCylinder on the axis, a Disk
+// centred on and perpendicular to it, a Plane perpendicular to it. Neighbour lists of such walls
+// never go stale.
 bool invariant_under(const WallElement& element, const WallMotion& motion);
 
 }  // namespace geometry

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <map>
 #include <numbers>
 #include <unordered_map>
 #include <utility>
@@ -191,6 +192,48 @@ std::vector<Triangle> build_mesh(std::vector<std::array<Vec3, 3>> triangles,
     }
   }
   return mesh;
+}
+
+std::vector<std::uint32_t> flat_face_groups(const std::vector<Triangle>& triangles,
+                                            double coplanar_angle_deg) {
+  // Faces are grown across shared edges (vertices are welded by build_mesh, so shared corners are
+  // equal) between triangles whose normals agree within the angle.
+  std::vector<Vec3> normals;
+  for (const auto& t : triangles)
+    normals.push_back((t.v[1] - t.v[0]).cross(t.v[2] - t.v[0]).normalized());
+  std::vector<std::uint32_t> parent(triangles.size());
+  for (std::uint32_t k = 0; k < parent.size(); ++k) parent[k] = k;
+  const auto root = [&](std::uint32_t k) {
+    while (parent[k] != k) k = parent[k] = parent[parent[k]];
+    return k;
+  };
+  const auto key = [](const Vec3& a, const Vec3& b) {
+    std::array<double, 6> k{a.x(), a.y(), a.z(), b.x(), b.y(), b.z()};
+    if (std::lexicographical_compare(k.begin() + 3, k.end(), k.begin(), k.begin() + 3)) {
+      std::rotate(k.begin(), k.begin() + 3, k.end());
+    }
+    return k;
+  };
+  std::map<std::array<double, 6>, std::uint32_t> first_on_edge;
+  const double cos_limit = std::cos(coplanar_angle_deg * std::numbers::pi / 180.0);
+  for (std::uint32_t k = 0; k < triangles.size(); ++k) {
+    for (int e = 0; e < 3; ++e) {
+      const auto [it, fresh] =
+          first_on_edge.emplace(key(triangles[k].v[e], triangles[k].v[(e + 1) % 3]), k);
+      if (!fresh && normals[it->second].dot(normals[k]) >= cos_limit) {
+        parent[root(k)] = root(it->second);
+      }
+    }
+  }
+  std::map<std::uint32_t, std::uint32_t> group_of_root;
+  std::vector<std::uint32_t> groups;
+  groups.reserve(triangles.size());
+  for (std::uint32_t k = 0; k < triangles.size(); ++k) {
+    groups.push_back(
+        group_of_root.emplace(root(k), static_cast<std::uint32_t>(group_of_root.size()))
+            .first->second);
+  }
+  return groups;
 }
 
 }  // namespace geometry

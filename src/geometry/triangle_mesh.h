@@ -1,6 +1,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <vector>
 
 #include "core/vec3.h"
@@ -25,5 +26,12 @@ namespace geometry {
 // them for the vertex test (non-coplanar ones first), which may let a rare corner contact through.
 std::vector<Triangle> build_mesh(std::vector<std::array<Vec3, 3>> triangles,
                                  double coplanar_angle_deg = 1.0);
+
+// For each triangle of a built mesh, the index (0, 1, ...) of its flat face: triangles joined
+// through shared edges whose planes differ by at most coplanar_angle_deg. Walls use it as the
+// contact-history key, so a bead sliding across a flat triangulated wall keeps its tangential
+// spring (LIGGGHTS copies the history between coplanar faces).
+std::vector<std::uint32_t> flat_face_groups(const std::vector<Triangle>& triangles,
+                                            double coplanar_angle_deg = 1.0);
 
 }  // namespace geometry

@@ -207,43 +207,9 @@ class SceneReader {
     const auto triangles = geometry::build_mesh(mesh.triangles);
     if (triangles.empty()) fail(pointer + "/file", "the mesh has no triangle of non-zero area");
     // Triangles of one flat face share a contact history, so a bead sliding across a flat
-    // triangulated wall keeps its tangential spring (LIGGGHTS copies it between coplanar faces):
-    // faces are grown across shared edges (vertices are welded by build_mesh, so shared corners
-    // are equal) between triangles whose normals agree within 1 degree.
-    std::vector<Vec3> normals;
-    for (const auto& t : triangles)
-      normals.push_back((t.v[1] - t.v[0]).cross(t.v[2] - t.v[0]).normalized());
-    std::vector<std::uint32_t> parent(triangles.size());
-    for (std::uint32_t k = 0; k < parent.size(); ++k) parent[k] = k;
-    const auto root = [&](std::uint32_t k) {
-      while (parent[k] != k) k = parent[k] = parent[parent[k]];
-      return k;
-    };
-    const auto key = [](const Vec3& a, const Vec3& b) {
-      std::array<double, 6> k{a.x(), a.y(), a.z(), b.x(), b.y(), b.z()};
-      if (std::lexicographical_compare(k.begin() + 3, k.end(), k.begin(), k.begin() + 3)) {
-        std::rotate(k.begin(), k.begin() + 3, k.end());
-      }
-      return k;
-    };
-    std::map<std::array<double, 6>, std::uint32_t> first_on_edge;
-    const double cos_limit = std::cos(1.0 * std::numbers::pi / 180.0);
-    for (std::uint32_t k = 0; k < triangles.size(); ++k) {
-      for (int e = 0; e < 3; ++e) {
-        const auto [it, fresh] =
-            first_on_edge.emplace(key(triangles[k].v[e], triangles[k].v[(e + 1) % 3]), k);
-        if (!fresh && normals[it->second].dot(normals[k]) >= cos_limit) {
-          parent[root(k)] = root(it->second);
-        }
-      }
-    }
-    std::map<std::uint32_t, std::uint32_t> group_of_root;
-    for (std::uint32_t k = 0; k < triangles.size(); ++k) {
-      const auto it =
-          group_of_root.emplace(root(k), static_cast<std::uint32_t>(group_of_root.size())).first;
-      wall.elements.push_back(triangles[k]);
-      wall.history_groups.push_back(it->second);
-    }
+    // triangulated wall keeps its tangential spring (LIGGGHTS copies it between coplanar faces).
+    wall.history_groups = geometry::flat_face_groups(triangles);
+    wall.elements.assign(triangles.begin(), triangles.end());
   }
 
   std::uint8_t species_of(const std::string& name, const std::string& pointer) const {

@@ -45,6 +45,8 @@ TEST(WallElement, BodyBounds) {
 TEST(WallElement, InvariantUnderRotation) {
   // Drum along y through (0, 0, 1): mantle and end disks are invariant.
   EXPECT_TRUE(invariant_under(InnerCylinder{Vec3(0, 5, 1), -Vec3::UnitY(), 0.5, 0, 1}, kSpinY));
+  EXPECT_TRUE(invariant_under(OuterCylinder{Vec3(0, 5, 1), Vec3::UnitY(), 0.01, 0, 1}, kSpinY));
+  EXPECT_FALSE(invariant_under(OuterCylinder{Vec3(0.1, 5, 1), Vec3::UnitY(), 0.01, 0, 1}, kSpinY));
   EXPECT_TRUE(invariant_under(Disk{Vec3(0, 0.3, 1), Vec3::UnitY(), 0.5}, kSpinY));
   EXPECT_TRUE(invariant_under(Plane{Vec3(7, 0.3, -2), Vec3::UnitY()}, kSpinY));
   // Off the axis, tilted, or not axisymmetric: rebuild neighbour lists.

@@ -5,6 +5,7 @@
 #include "geometry/disk.h"
 #include "geometry/inner_cylinder.h"
 #include "geometry/oriented_box.h"
+#include "geometry/outer_cylinder.h"
 #include "geometry/plane.h"
 #include "geometry/triangle.h"
 
@@ -63,6 +64,27 @@ TEST(InnerCylinder, InsideAndOutsideItsAxialRange) {
   EXPECT_FALSE(closest_point(drum, Vec3(1.4, -0.21, 0), 1.0));  // below s_min
   EXPECT_FALSE(closest_point(drum, Vec3(1.2, 0, 0), 0.25));     // 0.3 away: cut off
   EXPECT_FALSE(closest_point(drum, Vec3(1, 0, 0), 1.0));        // on the axis
+}
+
+TEST(OuterCylinder, ShaftPushesOutwardFromOutsideAndInside) {
+  const OuterCylinder shaft{Vec3(0, 0, 0), Vec3::UnitY(), 0.01, 0.0, 0.14};
+  // 15 mm from the axis along x: surface at x = 10 mm, normal outward, 5 mm away.
+  const auto out = closest_point(shaft, Vec3(0.015, 0.07, 0), 0.01);
+  ASSERT_TRUE(out);
+  expect_vec(out->point, Vec3(0.01, 0.07, 0));
+  expect_vec(out->normal, Vec3::UnitX());
+  EXPECT_NEAR(out->distance, 0.005, kTol);
+  EXPECT_FALSE(out->inside);
+  EXPECT_NEAR(overlap(*out, 0.006), 0.001, kTol);
+  // A centre inside the rod overlaps by radius + depth whatever the cut-off, normal outward.
+  const auto in = closest_point(shaft, Vec3(0, 0.07, -0.004), 1e-6);
+  ASSERT_TRUE(in);
+  EXPECT_TRUE(in->inside);
+  expect_vec(in->normal, -Vec3::UnitZ());
+  EXPECT_NEAR(overlap(*in, 0.005), 0.011, kTol);
+  EXPECT_FALSE(closest_point(shaft, Vec3(0.03, 0.07, 0), 0.01));   // 20 mm away: cut off
+  EXPECT_FALSE(closest_point(shaft, Vec3(0.012, 0.15, 0), 0.01));  // beyond the end plate
+  EXPECT_FALSE(closest_point(shaft, Vec3(0, 0.07, 0), 1.0));       // on the axis
 }
 
 TEST(OrientedBox, FacesEdgesCornersAndInside) {
