@@ -36,6 +36,12 @@ class Engine {
  public:
   virtual ~Engine() = default;
 
+  // Adds beads (an insertion wave): they get the next ids, N, N+1, ..., in the order given, and
+  // join the neighbour lists at once; the energy budget counts their energy as brought in. The
+  // caller keeps them clear of other beads and walls. Throws drumix::Error for a non-finite bead
+  // or one the contact tables cannot take (more than 256 bead classes).
+  virtual void add_particles(const std::vector<ParticleInit>& beads) = 0;
+
   // Advances `steps` time steps. Throws drumix::Error when a position becomes non-finite (the
   // time step is then far too large for the contact stiffness).
   virtual void run(std::uint64_t steps) = 0;
@@ -66,6 +72,10 @@ class Engine {
 
   // Setup remarks (e.g. a time step above 1/20 of the shortest contact time).
   virtual const std::vector<std::string>& warnings() const = 0;
+
+  // The shortest duration of a binary impact among the scene's bead classes and wall materials
+  // [s] (infinite without contact stiffness): what the time step must resolve.
+  virtual double shortest_contact_time() const = 0;
 };
 
 // A fresh engine: particles from scene.particles with ids 0..N-1 in that order, a setup force

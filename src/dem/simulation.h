@@ -128,6 +128,31 @@ class Simulation final : public Engine {
     restore_from_state(state);
   }
 
+  void add_particles(const std::vector<ParticleInit>& beads) override {
+    if (beads.empty()) return;
+    const double before = energy().total();
+    auto next_id = static_cast<std::uint32_t>(p_.size());
+    for (const auto& init : beads) {
+      check_finite(init, p_.size());
+      p_.id.push_back(next_id++);
+      p_.species.push_back(init.species);
+      p_.radius.push_back(init.radius);
+      p_.position.push_back(init.position);
+      p_.velocity.push_back(init.velocity);
+      p_.angular_velocity.push_back(init.angular_velocity);
+      p_.force.push_back(drumix::Vec3::Zero());
+      p_.torque.push_back(drumix::Vec3::Zero());
+      p_.position_at_build.push_back(init.position);
+    }
+    // Classes, masses and wall elements again for the longer arrays; the histories of the
+    // existing contacts move to the new lists by particle id.
+    warnings_.clear();
+    setup();
+    rebuild();
+    sync_spheres();
+    initial_energy_ += energy().total() - before;
+  }
+
   void run(std::uint64_t steps) override {
     for (std::uint64_t s = 0; s < steps; ++s) step();
   }
@@ -140,6 +165,7 @@ class Simulation final : public Engine {
   std::uint64_t neighbour_builds() const override { return builds_; }
   std::size_t neighbour_pairs() const override { return partner_.size(); }
   const std::vector<std::string>& warnings() const override { return warnings_; }
+  double shortest_contact_time() const override { return tables_.shortest_contact_time(); }
 
   std::size_t memory_bytes() const override {
     const auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
@@ -251,17 +277,21 @@ class Simulation final : public Engine {
 
   // ---- setup ----
 
+  static void check_finite(const ParticleInit& init, std::size_t index) {
+    // 1e6 m bounds every drum; beyond it the cell grid's integer coordinates could overflow.
+    if (!init.position.allFinite() || !init.velocity.allFinite() ||
+        !init.angular_velocity.allFinite() || init.position.cwiseAbs().maxCoeff() > 1e6) {
+      throw drumix::Error("particle " + std::to_string(index),
+                          "position (within 1e6 m) and velocities must be finite");
+    }
+  }
+
   void load_particles_from_scene() {
     const auto n = scene_.particles.size();
     p_.id.resize(n);
     std::iota(p_.id.begin(), p_.id.end(), 0u);
     for (const auto& init : scene_.particles) {
-      // 1e6 m bounds every drum; beyond it the cell grid's integer coordinates could overflow.
-      if (!init.position.allFinite() || !init.velocity.allFinite() ||
-          !init.angular_velocity.allFinite() || init.position.cwiseAbs().maxCoeff() > 1e6) {
-        throw drumix::Error("particle " + std::to_string(p_.species.size()),
-                            "position (within 1e6 m) and velocities must be finite");
-      }
+      check_finite(init, p_.species.size());
       p_.species.push_back(init.species);
       p_.radius.push_back(init.radius);
       p_.position.push_back(init.position);
@@ -523,6 +553,7 @@ class Simulation final : public Engine {
     touching_.assign(partner_.size(), 0);
     const bool keep_only_overlapping =
         scene_.neighbours.separated_history == SeparatedHistory::kKeepUntilRebuild;
+    const std::size_t old_count = old_row.empty() ? 0 : old_row.size() - 1;
     if (keep_history && !old_row.empty()) {
       for (std::uint32_t i = 0; i < n; ++i) {
         for (std::uint32_t q = row_start_[i]; q < row_start_[i + 1]; ++q) {
@@ -530,6 +561,7 @@ class Simulation final : public Engine {
           std::uint32_t a = order[i];
           std::uint32_t b = order[j];
           if (a > b) std::swap(a, b);
+          if (b >= old_count) continue;  // a bead added since (add_particles) has no history
           for (std::uint32_t r = old_row[a]; r < old_row[a + 1]; ++r) {
             if (old_partner[r] != b) continue;
             // LIGGGHTS keeps a history over a rebuild only for pairs that overlap then (§6).
@@ -550,6 +582,7 @@ class Simulation final : public Engine {
     if (keep_history && !old_slot_start.empty()) {
       for (std::uint32_t i = 0; i < n; ++i) {
         const std::uint32_t a = order[i];
+        if (a + 1 >= old_slot_start.size()) continue;
         for (std::uint32_t q = slot_start_[i]; q < slot_start_[i + 1]; ++q) {
           for (std::uint32_t r = old_slot_start[a]; r < old_slot_start[a + 1]; ++r) {
             if (old_slot_group[r] != slot_group_[q]) continue;
