@@ -7,9 +7,11 @@ cd "$(dirname "$0")/.."
 
 packages=(
   build-essential cmake ninja-build pkg-config git
-  libeigen3-dev libhdf5-dev hdf5-tools libsqlite3-dev sqlite3 nlohmann-json3-dev
+  libeigen3-dev libhdf5-dev hdf5-tools libsqlite3-dev sqlite3 libssl-dev nlohmann-json3-dev
   libopenmpi-dev openmpi-bin libcli11-dev libnanoflann-dev libvalijson-dev
   libspdlog-dev libfmt-dev libgtest-dev libgmock-dev libbenchmark-dev
+  # pictures; ParaView's pvpython (snapshot test) is python3-paraview, only a Recommends of paraview
+  gnuplot-nox paraview python3-paraview
 )
 
 if [[ "${1:-}" != "--no-install" ]]; then

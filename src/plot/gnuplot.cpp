@@ -1,0 +1,224 @@
+#include "plot/gnuplot.h"
+
+#include <fcntl.h>
+#include <fmt/format.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <mutex>
+#include <optional>
+#include <sstream>
+#include <system_error>
+#include <utility>
+
+#include "core/error.h"
+
+extern char** environ;
+
+namespace plot {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// Removes a temporary file on every way out of render().
+class TemporaryFile {
+ public:
+  explicit TemporaryFile(fs::path path) : path_(std::move(path)) {}
+  TemporaryFile(const TemporaryFile&) = delete;
+  TemporaryFile& operator=(const TemporaryFile&) = delete;
+  ~TemporaryFile() {
+    std::error_code ignored;
+    fs::remove(path_, ignored);
+  }
+  const fs::path& path() const { return path_; }
+
+ private:
+  fs::path path_;
+};
+
+std::string read_text(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string trimmed(std::string text) {
+  while (!text.empty() && (text.back() == '\n' || text.back() == ' ')) text.pop_back();
+  return text;
+}
+
+// Runs `gnuplot script` with stdout and stdin on /dev/null and stderr into `log`; returns the
+// exit status, or -1 with errno-style `spawn_error` when gnuplot could not be started.
+int run_gnuplot(const fs::path& script, const fs::path& log, int& spawn_error) {
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, 2, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  std::string program = "gnuplot";
+  std::string argument = script.string();
+  char* argv[] = {program.data(), argument.data(), nullptr};
+  pid_t pid = 0;
+  // posix_spawnp rather than std::system: no shell to quote paths for, and a missing gnuplot is
+  // ENOENT here instead of a shell's exit status 127 that gnuplot itself could also return.
+  spawn_error = posix_spawnp(&pid, "gnuplot", &actions, nullptr, argv, environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (spawn_error != 0) return -1;
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0) {
+    if (errno != EINTR) {
+      spawn_error = errno;
+      return -1;
+    }
+  }
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+// gnuplot-nox is built with cairo on Debian; a gnuplot without it still has libgd's png. Asked
+// once per process (gnuplot exits non-zero on an unknown terminal), but not remembered while
+// gnuplot cannot be started at all: installing it must not leave this process on libgd.
+bool has_pngcairo() {
+  static std::mutex mutex;
+  static std::optional<bool> answer;
+  const std::lock_guard lock(mutex);
+  if (!answer) {
+    const std::string stem = fmt::format("drumix-gnuplot-{}", getpid());
+    const TemporaryFile log(fs::temp_directory_path() / (stem + ".log"));
+    const TemporaryFile script(fs::temp_directory_path() / (stem + ".gp"));
+    std::ofstream(script.path()) << "set terminal pngcairo\n";
+    int spawn_error = 0;
+    const int status = run_gnuplot(script.path(), log.path(), spawn_error);
+    if (status < 0) return false;
+    answer = status == 0;
+  }
+  return *answer;
+}
+
+std::string terminal(Format format, Size size) {
+  switch (format) {
+    case Format::kPng:
+      if (has_pngcairo()) {
+        return fmt::format("set terminal pngcairo noenhanced size {},{} font 'sans,12'\n",
+                           size.width, size.height);
+      }
+      return fmt::format("set terminal png noenhanced size {},{}\n", size.width, size.height);
+    case Format::kSvg:
+      return fmt::format("set terminal svg noenhanced size {},{} font 'sans,12'\n", size.width,
+                         size.height);
+  }
+  return {};
+}
+
+const char* with_clause(Style style) {
+  switch (style) {
+    case Style::kLines:
+      return "lines lw 2";
+    case Style::kPoints:
+      return "points pt 7 ps 1.2";
+    case Style::kLinesPoints:
+      return "linespoints lw 2 pt 7 ps 1.2";
+  }
+  return "lines";
+}
+
+}  // namespace
+
+std::string quoted(const std::string& text) {
+  std::string out = "'";
+  for (const char c : text) {
+    if (c == '\'') out += '\'';
+    // A newline would end the command; gnuplot has no escape for it in single quotes.
+    out += c == '\n' ? ' ' : c;
+  }
+  return out + "'";
+}
+
+void render(const std::string& commands, const fs::path& output, Format format, Size size) {
+  const std::string where = output.string();
+  const fs::path folder = output.has_parent_path() ? output.parent_path() : fs::path(".");
+  std::error_code ec;
+  if (!fs::is_directory(folder, ec)) {
+    throw drumix::Error(where, fmt::format("folder {} does not exist", folder.string()));
+  }
+  // Names beside the output (same file system, so the rename is atomic), unique per process so
+  // concurrent jobs writing pictures into one folder do not collide.
+  const std::string stem = fmt::format(".{}.{}", output.filename().string(), getpid());
+  const TemporaryFile script(folder / (stem + ".gp"));
+  const TemporaryFile log(folder / (stem + ".log"));
+  const TemporaryFile picture(folder / (stem + ".tmp"));
+
+  {
+    std::ofstream out(script.path(), std::ios::binary | std::ios::trunc);
+    out << terminal(format, size) << "set output " << quoted(picture.path().string()) << "\n"
+        << commands << "\nunset output\n";
+    out.close();
+    if (!out) {
+      throw drumix::Error(where, fmt::format("cannot write gnuplot script {}: {}",
+                                             script.path().string(), std::strerror(errno)));
+    }
+  }
+  int spawn_error = 0;
+  const int status = run_gnuplot(script.path(), log.path(), spawn_error);
+  if (status < 0) {
+    if (spawn_error == ENOENT) {
+      throw drumix::Error(where,
+                          "gnuplot is not installed (not found on PATH): install gnuplot-nox "
+                          "(apt-get install gnuplot-nox)");
+    }
+    throw drumix::Error(where, fmt::format("cannot run gnuplot: {}", std::strerror(spawn_error)));
+  }
+  if (status != 0) {
+    throw drumix::Error(where, fmt::format("gnuplot failed (exit status {}): {}", status,
+                                           trimmed(read_text(log.path()))));
+  }
+  if (!fs::exists(picture.path(), ec) || fs::file_size(picture.path(), ec) == 0) {
+    throw drumix::Error(
+        where, fmt::format("gnuplot wrote no picture: {}", trimmed(read_text(log.path()))));
+  }
+  fs::rename(picture.path(), output, ec);
+  if (ec) throw drumix::Error(where, "cannot rename the picture into place: " + ec.message());
+}
+
+void write_plot(const Figure& figure, const fs::path& output, Format format, Size size) {
+  std::string commands;
+  auto out = std::back_inserter(commands);
+  std::string plots;
+  for (std::size_t i = 0; i < figure.series.size(); ++i) {
+    const Series& series = figure.series[i];
+    if (series.xs.size() != series.ys.size()) {
+      throw drumix::Error(output.string(),
+                          fmt::format("series '{}' has {} x values and {} y values", series.label,
+                                      series.xs.size(), series.ys.size()),
+                          drumix::Error::Kind::kInternal);
+    }
+    if (series.xs.empty()) continue;
+    fmt::format_to(out, "$s{} << EOD\n", i);
+    // Shortest round-trip text; "nan" reads back as NaN, a point gnuplot does not draw.
+    for (std::size_t k = 0; k < series.xs.size(); ++k) {
+      fmt::format_to(out, "{} {}\n", series.xs[k], series.ys[k]);
+    }
+    commands += "EOD\n";
+    plots += fmt::format("{}$s{} using 1:2 with {} {}", plots.empty() ? "" : ", ", i,
+                         with_clause(series.style),
+                         series.label.empty() ? "notitle" : "title " + quoted(series.label));
+  }
+  fmt::format_to(out, "set title {}\nset xlabel {}\nset ylabel {}\n", quoted(figure.title),
+                 quoted(figure.xlabel), quoted(figure.ylabel));
+  commands += "set grid\nset key outside right top\n";
+  if (plots.empty()) {
+    // gnuplot refuses to autoscale nothing; fixed ranges still draw the titled, empty axes.
+    commands += "set xrange [0:1]\nset yrange [0:1]\nplot NaN notitle\n";
+  } else {
+    commands += "plot " + plots + "\n";
+  }
+  render(commands, output, format, size);
+}
+
+}  // namespace plot

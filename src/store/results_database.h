@@ -1,0 +1,215 @@
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace store {
+
+// The results database of a study (SQLite, `results/<study>/study.sqlite`): studies, jobs and
+// their states, factor values and index samples, plus views for the common questions. A user can
+// open it with the sqlite3 shell; `SELECT * FROM about` describes every table and view.
+//
+// Schema (version kResultsSchemaVersion, in `PRAGMA user_version`; `PRAGMA application_id` is
+// kResultsApplicationId):
+//   studies(name PK, file, spec_json, created_at, updated_at)
+//   study_factors(study, factor, position)           the factor names of each study's design
+//   jobs(id PK, spec_json, state, attempts, worker, started_at, finished_at, error, particles,
+//        steps, time_step, wall_seconds, progress, estimated_core_hours, created_at, updated_at)
+//   study_jobs(study, job, label, position)          which jobs make up a study, and their labels
+//   job_factors(job, factor, value_text, value_num)  long form: one row per job and factor
+//   samples(job, t, index_name, region, value)       long form: one row per index sample
+//   job_events(seq, job, at, event, detail)          log: starts, failures, resumes, ...
+//   about(name, kind, description)
+// Views: job_overview, job_factor_table, jobs_wide (one column per factor of every registered
+// study), index_summary (per job, index and region: mean, final, maximum, time to 90 %).
+//
+// A job id is a content hash of the job's resolved spec, so the same job can belong to several
+// studies kept in one database: jobs are stored once (their results are the same) and
+// study_jobs holds the membership with the label each study gives the job.
+//
+// Times (started_at, ...) are UTC text, "2024-05-01T12:00:00.000Z". Sample times t are simulated
+// seconds. One writer process at a time (the study's coordinator); readers may run alongside
+// (WAL mode). Every write is one transaction. Throws drumix::Error whose `where` is the database
+// file.
+
+inline constexpr int kResultsSchemaVersion = 1;
+inline constexpr std::int32_t kResultsApplicationId = 0x44524d58;  // "DRMX"
+
+enum class JobState { kPending, kRunning, kDone, kFailed, kInterrupted };
+
+// "pending", "running", "done", "failed", "interrupted": the spelling in the `state` column.
+std::string_view to_string(JobState state);
+// Throws drumix::Error (kInternal) for any other text.
+JobState job_state_from_string(std::string_view text);
+
+// One factor value of a job. `text` is the value as written for people (a string's characters,
+// any other JSON value as JSON); `number` is set when the value is a number, so that SQL can
+// compare and sort it numerically.
+struct JobFactor {
+  std::string factor;  // the factor's path, e.g. "rotation.rpm"
+  std::string text;
+  std::optional<double> number;
+};
+
+struct StudyRecord {
+  std::string name;
+  std::string file;       // the study file it was registered from
+  std::string spec_json;  // the study file's content (or its resolved form)
+  std::string created_at;
+  std::string updated_at;
+};
+
+struct JobRecord {
+  std::string id;     // full hex job id
+  std::string study;  // the study it is listed under (the first one, for job(id))
+  std::string label;  // its label in that study
+  std::string spec_json;
+  JobState state = JobState::kPending;
+  int attempts = 0;
+  std::string worker;       // who ran it last ("host:pid", an MPI rank, ...)
+  std::string started_at;   // empty until it starts
+  std::string finished_at;  // empty until it ends
+  std::string error;        // the last failure's message
+  std::optional<std::int64_t> particles;
+  std::optional<std::int64_t> steps;
+  std::optional<double> time_step;             // [s]
+  std::optional<double> wall_seconds;          // [s] of the last run
+  double progress = 0.0;                       // share of the job done, 0 to 1
+  std::optional<double> estimated_core_hours;  // from `drumix plan`
+  std::vector<JobFactor> factors;
+};
+
+// What a finished job reports.
+struct JobSummary {
+  std::int64_t particles = 0;
+  std::int64_t steps = 0;
+  double time_step = 0.0;     // [s]
+  double wall_seconds = 0.0;  // [s]
+};
+
+// One mixing index value at simulated time t [s], for a region of the bed.
+struct Sample {
+  double t = 0.0;
+  std::string index_name;  // e.g. "nn", "lacey_cart_10x10x10"
+  std::string region;      // e.g. "bed", "wall"
+  double value = 0.0;
+
+  friend bool operator==(const Sample&, const Sample&) = default;
+};
+
+struct JobEvent {
+  std::string at;
+  std::string event;  // "started", "done", "failed", "interrupted", "samples_replaced", ...
+  std::string detail;
+};
+
+// One cell of a query result: SQLite's storage class and the value as text (integers in decimal,
+// reals in their shortest round-trip spelling, blobs as hex).
+struct QueryCell {
+  enum class Type { kNull, kInteger, kReal, kText, kBlob };
+  Type type = Type::kNull;
+  std::string text;
+
+  bool is_null() const { return type == Type::kNull; }
+};
+
+struct QueryResult {
+  std::vector<std::string> columns;
+  std::vector<std::vector<QueryCell>> rows;
+};
+
+class ResultsDatabase {
+ public:
+  enum class Mode {
+    // Creates the file if missing, migrates an older schema, turns on WAL.
+    kReadWrite,
+    // sqlite3_open_v2(SQLITE_OPEN_READONLY) plus `PRAGMA query_only`, and ATTACH and pragma
+    // changes are refused, so query() cannot modify any file. The file must exist and have the
+    // current schema.
+    kReadOnly,
+  };
+
+  // Opens `path`. Refuses a file another program made, a schema newer than this drumix knows
+  // ("written by a newer drumix") and, read-only, one older than it (it needs a read-write open
+  // to migrate).
+  explicit ResultsDatabase(const std::string& path, Mode mode = Mode::kReadWrite);
+  ~ResultsDatabase();
+  ResultsDatabase(ResultsDatabase&&) noexcept;
+  ResultsDatabase& operator=(ResultsDatabase&&) noexcept;
+  ResultsDatabase(const ResultsDatabase&) = delete;
+  ResultsDatabase& operator=(const ResultsDatabase&) = delete;
+
+  const std::string& path() const;
+  Mode mode() const;
+  int schema_version() const;        // PRAGMA user_version
+  std::string journal_mode() const;  // "wal" once opened read-write
+
+  // Groups writes into one transaction: BEGIN IMMEDIATE (or a SAVEPOINT inside another one);
+  // commit() makes them durable; destruction without commit() rolls everything back, so an
+  // exception thrown midway leaves nothing half written. Every write method below uses one.
+  class Transaction {
+   public:
+    explicit Transaction(ResultsDatabase& database);
+    ~Transaction();
+    Transaction(const Transaction&) = delete;
+    Transaction& operator=(const Transaction&) = delete;
+    void commit();
+
+   private:
+    ResultsDatabase* database_;
+    int depth_;
+    bool done_ = false;
+  };
+
+  // Studies. Registering again updates file and spec and replaces the factor names (in design
+  // order), and rebuilds the jobs_wide view with one column per factor of every study.
+  void register_study(const std::string& name, const std::string& file,
+                      const std::string& spec_json, const std::vector<std::string>& factors);
+  std::optional<StudyRecord> study(const std::string& name) const;
+  std::vector<StudyRecord> studies() const;  // in the order first registered
+  std::vector<std::string> study_factors(const std::string& name) const;
+
+  // Adds `job` to `study` (registered before), as pending when the job is new. For a job already
+  // stored, its state, attempts and results are kept; its label in this study, spec, plan figures
+  // (particles, steps, time_step, estimated_core_hours, when given) and the given factors are
+  // updated. The record's `study` field is ignored; `state` and the run fields are not written.
+  void upsert_job(const std::string& study, const JobRecord& job);
+
+  // State changes; each logs a job event. mark_running needs a job that is pending, failed or
+  // interrupted, counts an attempt and clears the last error; the others need a running job.
+  // Anything else is a scheduler bug (kInternal).
+  void mark_running(const std::string& id, const std::string& worker);
+  void update_progress(const std::string& id, double progress);
+  void mark_done(const std::string& id, const JobSummary& summary);
+  void mark_failed(const std::string& id, const std::string& error);
+  void mark_interrupted(const std::string& id, const std::string& reason = {});
+  // Marks every job still `running` as interrupted: after a coordinator died, nobody runs them.
+  // Returns how many.
+  int interrupt_running_jobs(const std::string& reason);
+  void log_event(const std::string& id, const std::string& event, const std::string& detail);
+
+  std::vector<JobRecord> jobs(const std::string& study) const;  // in the order they were added
+  std::optional<JobRecord> job(const std::string& id) const;
+  std::vector<JobEvent> events(const std::string& id) const;  // oldest first
+
+  // Appends samples; a sample already stored (same job, t, index and region) is an error.
+  void record_samples(const std::string& id, const std::vector<Sample>& samples);
+  // For a resumed job: deletes its samples with t >= t0 and inserts `samples` (each with
+  // t >= t0), in one transaction, so a rerun from t0 leaves no duplicate and no gap.
+  void replace_samples_from(const std::string& id, double t0, const std::vector<Sample>& samples);
+  std::vector<Sample> samples(const std::string& id) const;  // by t, index, region
+
+  // Runs one SQL statement (for `drumix query`; a read-only database refuses any write with
+  // SQLite's error). An error is kInput, naming the database file.
+  QueryResult query(const std::string& sql);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace store

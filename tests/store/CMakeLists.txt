@@ -1,0 +1,2 @@
+drumix_test(store_snapshot_test SOURCES snapshot_series_test.cpp DEPENDS drumix_store)
+drumix_test(store_database_test SOURCES results_database_test.cpp DEPENDS drumix_store)
