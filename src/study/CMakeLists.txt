@@ -1,7 +1,7 @@
 # The JSON schemas under schemas/ are compiled into the program, so validation needs no files
 # beside the binary and always matches the code that reads the documents.
 set(schema_sources "")
-foreach(schema scene)
+foreach(schema scene job drum material)
   file(READ ${PROJECT_SOURCE_DIR}/schemas/${schema}.schema.json DRUMIX_SCHEMA_TEXT)
   set(DRUMIX_SCHEMA_NAME ${schema})
   configure_file(embedded_schema.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/${schema}_schema.cpp @ONLY)
@@ -11,11 +11,15 @@ foreach(schema scene)
 endforeach()
 
 drumix_module(study
-  SOURCES json_document.cpp scene_spec.cpp ${schema_sources}
-  DEPENDS drumix_core drumix_dem drumix_geometry nlohmann_json::nlohmann_json valijson)
+  SOURCES json_document.cpp scene_spec.cpp design_expansion.cpp job_id.cpp drum_job.cpp ${schema_sources}
+  DEPENDS drumix_core drumix_dem drumix_geometry nlohmann_json::nlohmann_json valijson
+          OpenSSL::Crypto)
 
 # GCC 12 reports a false -Wrestrict inside libstdc++'s string copy as instantiated by valijson
 # (GCC bug 105651); the warning stays on for everything else.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   set_source_files_properties(json_document.cpp PROPERTIES COMPILE_OPTIONS -Wno-restrict)
 endif()
+
+# Named drums and materials are also looked up in the source tree's jobs/ folder.
+target_compile_definitions(drumix_study PRIVATE DRUMIX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

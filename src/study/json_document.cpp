@@ -94,7 +94,8 @@ JsonDocument read_json_file(const std::string& path) {
   return document;
 }
 
-void validate(const JsonDocument& document, const char* schema_text) {
+void validate(const JsonDocument& document, const char* schema_text,
+              const std::string& pointer_prefix) {
   const nlohmann::json schema_json = nlohmann::json::parse(schema_text);
   valijson::Schema schema;
   valijson::SchemaParser parser;
@@ -111,7 +112,10 @@ void validate(const JsonDocument& document, const char* schema_text) {
   while (results.popError(error)) {
     if (error.context.size() > deepest.context.size()) deepest = error;
   }
-  fail_at(document, pointer_of(deepest.context), deepest.description);
+  const std::string pointer = pointer_of(deepest.context);
+  fail_at(document,
+          pointer_prefix.empty() ? pointer : pointer_prefix + (pointer == "/" ? "" : pointer),
+          deepest.description);
 }
 
 }  // namespace study

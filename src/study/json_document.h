@@ -17,8 +17,10 @@ struct JsonDocument {
 JsonDocument read_json_file(const std::string& path);
 
 // Validates against a schema given as text (draft 7, as understood by valijson). Throws
-// drumix::Error located at the most specific failing value.
-void validate(const JsonDocument& document, const char* schema_text);
+// drumix::Error located at the most specific failing value. A document embedded in a larger file
+// (a study's base job) gives its location as `pointer_prefix` ("/base_job").
+void validate(const JsonDocument& document, const char* schema_text,
+              const std::string& pointer_prefix = "");
 
 // An input error at `pointer` (e.g. "/species/1/material") of the document.
 [[noreturn]] void fail_at(const JsonDocument& document, const std::string& pointer,

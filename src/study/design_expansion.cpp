@@ -1,0 +1,322 @@
+#include "study/design_expansion.h"
+
+#include <map>
+#include <string_view>
+
+#include "core/error.h"
+#include "study/json_document.h"
+
+namespace study {
+
+namespace {
+
+// A factorial of this many cases is a typo (a level list pasted twice, a wrong factor), not a
+// study: refuse it before allocating the cases.
+constexpr std::size_t kMaxCasesPerBlock = 100000;
+
+// "~" and "/" escaped as RFC 6901 says: json_pointer() of one piece, without its leading "/".
+std::string escape_pointer_piece(std::string_view piece) {
+  return json_pointer({std::string(piece)}).substr(1);
+}
+
+struct Location {
+  const ExpansionContext& context;
+
+  [[noreturn]] void fail(const std::string& pointer, const std::string& message) const {
+    throw drumix::Error(context.file.empty() ? pointer : context.file + ": " + pointer, message);
+  }
+  std::string where(const std::string& pointer) const {
+    return context.file.empty() ? pointer : context.file + ": " + pointer;
+  }
+};
+
+// A case before resolution: its label, factor settings and the pointer errors are reported at.
+struct Case {
+  std::string label;
+  FactorValues factors;
+  std::vector<std::string> factor_pointers;  // one per factor
+  std::size_t block = 0;
+  std::string pointer;
+};
+
+std::string describe_value(const nlohmann::json& value) {
+  return value.is_string() ? value.get<std::string>() : value.dump();
+}
+
+std::string describe_factors(const FactorValues& factors) {
+  std::string text;
+  for (const auto& [path, value] : factors) {
+    if (!text.empty()) text += ", ";
+    text += path + "=" + describe_value(value);
+  }
+  return text;
+}
+
+std::string default_label(const std::string& block_label, const FactorValues& factors) {
+  const std::string values = describe_factors(factors);
+  if (block_label.empty()) return values.empty() ? std::string("base job") : values;
+  return values.empty() ? block_label : block_label + " (" + values + ")";
+}
+
+std::vector<std::string> split_path(const std::string& path) {
+  std::vector<std::string> pieces;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t dot = path.find('.', start);
+    pieces.push_back(
+        path.substr(start, dot == std::string::npos ? std::string::npos : dot - start));
+    if (dot == std::string::npos) break;
+    start = dot + 1;
+  }
+  return pieces;
+}
+
+// Checks a factor path's spelling and, through the caller's callback, its meaning; and that no two
+// paths of one case set the same setting or one inside the other ("rotation" and "rotation.rpm"),
+// where the result would depend on the order they are applied in.
+void check_factor_paths(const std::vector<std::pair<std::string, std::string>>& paths_and_pointers,
+                        const Location& at) {
+  for (std::size_t i = 0; i < paths_and_pointers.size(); ++i) {
+    const auto& [path, pointer] = paths_and_pointers[i];
+    for (const auto& piece : split_path(path)) {
+      if (piece.empty()) at.fail(pointer, "not a factor path (dotted names such as rotation.rpm)");
+    }
+    if (at.context.check_path) {
+      if (auto problem = at.context.check_path(path)) at.fail(pointer, *problem);
+    }
+    for (std::size_t j = 0; j < i; ++j) {
+      const std::string& other = paths_and_pointers[j].first;
+      const bool same = other == path;
+      const bool nested =
+          (path.size() > other.size() && path.compare(0, other.size(), other) == 0 &&
+           path[other.size()] == '.') ||
+          (other.size() > path.size() && other.compare(0, path.size(), path) == 0 &&
+           other[path.size()] == '.');
+      if (same) at.fail(pointer, "the factor " + path + " is set twice in this block");
+      if (nested) at.fail(pointer, "the factors " + other + " and " + path + " overlap");
+    }
+  }
+}
+
+std::string optional_label(const nlohmann::ordered_json& object, const std::string& pointer,
+                           const Location& at) {
+  const auto it = object.find("label");
+  if (it == object.end()) return {};
+  if (!it->is_string() || it->get<std::string>().empty()) {
+    at.fail(pointer + "/label", "must be a non-empty string");
+  }
+  return it->get<std::string>();
+}
+
+void refuse_unknown_keys(const nlohmann::ordered_json& object, const std::string& pointer,
+                         std::initializer_list<std::string_view> known, const Location& at) {
+  for (const auto& [key, value] : object.items()) {
+    bool found = false;
+    for (auto name : known) found = found || key == name;
+    if (!found) at.fail(pointer + "/" + escape_pointer_piece(key), "unknown key");
+  }
+}
+
+std::vector<Case> factorial_cases(const nlohmann::ordered_json& block, std::size_t index,
+                                  const std::string& pointer, const Location& at) {
+  refuse_unknown_keys(block, pointer, {"label", "factors", "case_labels"}, at);
+  const std::string block_label = optional_label(block, pointer, at);
+  const auto& factors = block.at("factors");
+  const std::string factors_pointer = pointer + "/factors";
+  if (!factors.is_object() || factors.empty()) {
+    at.fail(factors_pointer, "must be a non-empty object of factor path → levels");
+  }
+
+  std::vector<std::pair<std::string, std::string>> paths;
+  std::vector<std::vector<nlohmann::json>> levels;
+  std::size_t count = 1;
+  for (const auto& [path, values] : factors.items()) {
+    const std::string factor_pointer = factors_pointer + "/" + escape_pointer_piece(path);
+    if (!values.is_array() || values.empty()) {
+      at.fail(factor_pointer, "levels must be a non-empty array");
+    }
+    paths.emplace_back(path, factor_pointer);
+    levels.emplace_back(values.begin(), values.end());
+    count *= values.size();
+    if (count > kMaxCasesPerBlock) {
+      at.fail(factors_pointer, "more than " + std::to_string(kMaxCasesPerBlock) + " cases");
+    }
+  }
+  check_factor_paths(paths, at);
+
+  std::vector<std::string> case_labels;
+  if (const auto it = block.find("case_labels"); it != block.end()) {
+    const std::string labels_pointer = pointer + "/case_labels";
+    if (!it->is_array()) at.fail(labels_pointer, "must be an array of labels");
+    if (it->size() != count) {
+      at.fail(labels_pointer, "has " + std::to_string(it->size()) + " labels for " +
+                                  std::to_string(count) + " cases (one per case, row-major)");
+    }
+    for (std::size_t i = 0; i < it->size(); ++i) {
+      if (!(*it)[i].is_string() || (*it)[i].get<std::string>().empty()) {
+        at.fail(labels_pointer + "/" + std::to_string(i), "must be a non-empty string");
+      }
+      case_labels.push_back((*it)[i].get<std::string>());
+    }
+  }
+
+  // Row-major: the last factor varies fastest, as in a table written out by hand.
+  std::vector<Case> cases;
+  cases.reserve(count);
+  std::vector<std::size_t> digit(levels.size(), 0);
+  for (std::size_t n = 0; n < count; ++n) {
+    Case c;
+    c.block = index;
+    c.pointer = pointer;
+    for (std::size_t f = 0; f < levels.size(); ++f) {
+      c.factors.emplace_back(paths[f].first, levels[f][digit[f]]);
+      c.factor_pointers.push_back(paths[f].second);
+    }
+    c.label = case_labels.empty() ? default_label(block_label, c.factors) : case_labels[n];
+    cases.push_back(std::move(c));
+    for (std::size_t f = levels.size(); f-- > 0;) {
+      if (++digit[f] < levels[f].size()) break;
+      digit[f] = 0;
+    }
+  }
+  return cases;
+}
+
+std::vector<Case> explicit_cases(const nlohmann::ordered_json& block, std::size_t index,
+                                 const std::string& pointer, const Location& at) {
+  refuse_unknown_keys(block, pointer, {"label", "cases"}, at);
+  const std::string block_label = optional_label(block, pointer, at);
+  const auto& list = block.at("cases");
+  if (!list.is_array() || list.empty()) at.fail(pointer + "/cases", "must be a non-empty array");
+
+  std::vector<Case> cases;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::string case_pointer = pointer + "/cases/" + std::to_string(i);
+    const auto& entry = list[i];
+    if (!entry.is_object()) at.fail(case_pointer, "must be an object {label, set}");
+    refuse_unknown_keys(entry, case_pointer, {"label", "set"}, at);
+    const auto set = entry.find("set");
+    if (set == entry.end()) at.fail(case_pointer, "has no \"set\" object of factor values");
+    if (!set->is_object()) at.fail(case_pointer + "/set", "must be an object of path → value");
+
+    Case c;
+    c.block = index;
+    c.pointer = case_pointer;
+    std::vector<std::pair<std::string, std::string>> paths;
+    for (const auto& [path, value] : set->items()) {
+      paths.emplace_back(path, case_pointer + "/set/" + escape_pointer_piece(path));
+      c.factors.emplace_back(path, nlohmann::json(value));
+      c.factor_pointers.push_back(paths.back().second);
+    }
+    check_factor_paths(paths, at);
+    const std::string label = optional_label(entry, case_pointer, at);
+    c.label = label.empty() ? default_label(block_label, c.factors) : label;
+    cases.push_back(std::move(c));
+  }
+  return cases;
+}
+
+}  // namespace
+
+void set_job_path(nlohmann::json& job, const std::string& path, const nlohmann::json& value,
+                  bool create_missing, const std::string& where) {
+  const std::vector<std::string> pieces = split_path(path);
+  nlohmann::json* node = &job;
+  std::string walked;
+  for (std::size_t i = 0; i < pieces.size(); ++i) {
+    const std::string& piece = pieces[i];
+    if (piece.empty()) throw drumix::Error(where, "not a factor path: " + path);
+    const bool last = i + 1 == pieces.size();
+    if (node->is_array()) {
+      // Nine digits at most, so that the index fits std::stoul on every platform.
+      const bool numeric =
+          piece.size() <= 9 && piece.find_first_not_of("0123456789") == std::string::npos;
+      if (!numeric || std::stoul(piece) >= node->size()) {
+        throw drumix::Error(
+            where, walked + " is a list in the job; " + piece + " is not one of its indices");
+      }
+      node = &(*node)[std::stoul(piece)];
+    } else if (node->is_object()) {
+      const auto it = node->find(piece);
+      if (it == node->end() && !last && !create_missing) {
+        throw drumix::Error(
+            where, "the base job has no " + (walked.empty() ? piece : walked + "." + piece));
+      }
+      node = &(*node)[piece];
+    } else if (node->is_null() && create_missing) {
+      *node = nlohmann::json::object();
+      node = &(*node)[piece];
+    } else {
+      throw drumix::Error(where, walked + " is a " + std::string(node->type_name()) +
+                                     " in the job, not an object with " + piece);
+    }
+    walked += (walked.empty() ? "" : ".") + piece;
+  }
+  *node = value;
+}
+
+std::vector<ExpandedJob> expand_design(const nlohmann::json& base_job,
+                                       const nlohmann::ordered_json& design,
+                                       const ExpansionContext& context) {
+  const Location at{context};
+  if (!context.resolve) {
+    throw drumix::Error("design expansion", "no job resolver given",
+                        drumix::Error::Kind::kInternal);
+  }
+  if (!base_job.is_object()) at.fail("/", "the base job must be an object");
+  if (!design.is_array() || design.empty()) {
+    at.fail(context.design_pointer, "must be a non-empty array of blocks");
+  }
+
+  std::vector<Case> cases;
+  for (std::size_t b = 0; b < design.size(); ++b) {
+    const std::string pointer = context.design_pointer + "/" + std::to_string(b);
+    const auto& block = design[b];
+    if (!block.is_object()) at.fail(pointer, "a design block must be an object");
+    const bool factorial = block.contains("factors");
+    const bool listed = block.contains("cases");
+    if (factorial == listed) {
+      at.fail(pointer,
+              "a design block has either \"factors\" (a full factorial) or \"cases\" "
+              "(an explicit list)");
+    }
+    auto block_cases =
+        factorial ? factorial_cases(block, b, pointer, at) : explicit_cases(block, b, pointer, at);
+    cases.insert(cases.end(), std::make_move_iterator(block_cases.begin()),
+                 std::make_move_iterator(block_cases.end()));
+  }
+
+  std::vector<ExpandedJob> jobs;
+  std::map<std::string, std::size_t> by_id;
+  for (const auto& c : cases) {
+    nlohmann::json job = base_job;
+    for (std::size_t f = 0; f < c.factors.size(); ++f) {
+      set_job_path(job, c.factors[f].first, c.factors[f].second,
+                   static_cast<bool>(context.check_path), at.where(c.factor_pointers[f]));
+    }
+    nlohmann::json resolved;
+    try {
+      resolved = context.resolve(job);
+    } catch (const drumix::Error& e) {
+      throw drumix::Error(at.where(c.pointer), "case \"" + c.label + "\": " + e.what(), e.kind());
+    }
+    JobId id = compute_job_id(resolved, context.model_version);
+    const auto [it, inserted] = by_id.emplace(id.full, jobs.size());
+    if (inserted) {
+      jobs.push_back(ExpandedJob{
+          std::move(id), c.label, {c.label}, {c.block}, c.factors, std::move(resolved)});
+      continue;
+    }
+    ExpandedJob& same = jobs[it->second];
+    same.labels.push_back(c.label);
+    same.blocks.push_back(c.block);
+    for (const auto& [path, value] : c.factors) {
+      bool known = false;
+      for (const auto& existing : same.factors) known = known || existing.first == path;
+      if (!known) same.factors.emplace_back(path, value);
+    }
+  }
+  return jobs;
+}
+
+}  // namespace study
