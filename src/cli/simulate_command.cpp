@@ -5,10 +5,16 @@
 #include <cmath>
 #include <iostream>
 #include <memory>
+#include <numbers>
 
 #include "dem/engine.h"
 #include "job/csv_scene_output.h"
+#include "job/drum_job_output.h"
+#include "job/drum_run.h"
+#include "job/drum_scene.h"
 #include "job/scene_run.h"
+#include "study/drum_job.h"
+#include "study/json_document.h"
 #include "study/scene_spec.h"
 
 namespace cli {
@@ -21,7 +27,72 @@ struct SimulateOptions {
   bool dry_run = false;
 };
 
+// Progress of a drum job on stderr: a line about every ten seconds of wall time.
+class ProgressPrinter : public job::DrumJobOutput {
+ public:
+  using DrumJobOutput::DrumJobOutput;
+  void progress(const job::JobProgress& p) override {
+    if (++calls_ % 10 != 1) return;
+    std::cerr << fmt::format("drumix: {} t = {:.2f} / {:.2f} s, {:.3g} particle-steps/s\n", p.phase,
+                             p.time, p.end_time, p.particle_steps_per_second);
+  }
+
+ private:
+  int calls_ = 0;
+};
+
+std::string describe_counts(const study::DrumJob& job) {
+  const double v0 = std::numbers::pi / 6.0 * std::pow(job.bed.diameters[0], 3);
+  const double v1 = std::numbers::pi / 6.0 * std::pow(job.bed.diameters[1], 3);
+  return fmt::format(
+      "{} + {} beads of {:g} mm and {:g} mm (solid volume ratio {:.4f}), fill {:g} of the drum at "
+      "packing {:g}",
+      job.bed.counts[0], job.bed.counts[1], 1e3 * job.bed.diameters[0], 1e3 * job.bed.diameters[1],
+      job.bed.counts[0] * v0 / (job.bed.counts[1] * v1), job.bed.fill_fraction,
+      job.bed.packing_fraction);
+}
+
+void run_drum(const SimulateOptions& options) {
+  const study::DrumJob job = study::load_drum_job(options.file);
+  std::cout << fmt::format(
+      "{}: drum {} ({:g} x {:g} mm, {} paddles), {} bed: {}\n"
+      "time step {:.4g} s, {} steps: fill {:g} s, settle {:g} s, rotate {:g} s at {:g} rpm\n",
+      job.name, job.drum.name, 1e3 * job.drum.diameter, 1e3 * job.drum.width,
+      job.drum.paddles.size(),
+      job.bed.dispersity == study::Dispersity::kBi ? "bi-disperse" : "mono-disperse",
+      describe_counts(job), job.time_step, job.total_steps(), job.protocol.fill_time,
+      job.protocol.settle_time, job.rotation.duration, job.rotation.rpm);
+  if (options.dry_run) {
+    const auto engine = dem::make_engine(job::build_drum_scene(job));
+    std::cout << fmt::format("shortest contact {:.4g} s ({:.1f} steps)\n",
+                             engine->shortest_contact_time(),
+                             engine->shortest_contact_time() / engine->time_step());
+    for (const auto& warning : engine->warnings()) {
+      std::cerr << "drumix: warning: " << warning << "\n";
+    }
+    return;
+  }
+  const std::string folder = options.out.empty() ? "results/" + job.name : options.out;
+  ProgressPrinter output(job, folder);
+  const job::DrumJobSummary summary = job::run_drum_job(job, output);
+  for (const auto& warning : summary.warnings) std::cerr << "drumix: warning: " << warning << "\n";
+  const auto files = output.commit();
+  std::cout << fmt::format(
+      "done: {} steps in {:.2f} s of stepping ({:.3g} particle-steps/s), indices {:.2f} s, "
+      "snapshots {:.2f} s; at rest before rotation: {:.3g} J/kg; largest initial overlap {:.3g} "
+      "of a radius\n",
+      summary.steps, summary.step_seconds, summary.particle_steps_per_second(),
+      summary.sample_seconds, summary.snapshot_seconds, summary.rest_energy_at_rotation,
+      summary.max_initial_overlap);
+  for (const auto& file : files) std::cout << "wrote " << file.string() << "\n";
+}
+
 void run_simulate(const SimulateOptions& options) {
+  const study::JsonDocument document = study::read_json_file(options.file);
+  if (document.root.is_object() && document.root.value("kind", "") == "drum") {
+    run_drum(options);
+    return;
+  }
   const study::SceneJob job = study::load_scene_job(options.file);
   const double dt = dem::scene_time_step(job.scene);
   const auto steps = static_cast<long long>(std::llround(job.duration / dt));
@@ -55,11 +126,13 @@ void run_simulate(const SimulateOptions& options) {
 void add_simulate_command(CLI::App& app) {
   auto options = std::make_shared<SimulateOptions>();
   CLI::App* cmd = app.add_subcommand(
-      "simulate", "Run one scene job (schemas/scene.schema.json) and write its records as CSV");
-  cmd->add_option("SCENE", options->file, "Scene file (JSON)")->required();
-  cmd->add_option("--out", options->out, "Output folder (default: results/<scene name>)");
+      "simulate",
+      "Run one job: a drum mixing job (kind \"drum\", schemas/job.schema.json: index series, "
+      "snapshots, pictures) or a scene (kind \"scene\", schemas/scene.schema.json: CSV records)");
+  cmd->add_option("JOB", options->file, "Job or scene file (JSON)")->required();
+  cmd->add_option("--out", options->out, "Output folder (default: results/<job name>)");
   cmd->add_flag("--dry-run", options->dry_run,
-                "Check the scene and print particles, time step and steps; run nothing");
+                "Check the job and print bead counts, time step and steps; run nothing");
   cmd->callback([options] { run_simulate(*options); });
 }
 

@@ -1,0 +1,111 @@
+#include "job/drum_job_output.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "core/error.h"
+#include "job/drum_scene.h"
+#include "plot/section_picture.h"
+
+namespace job {
+
+namespace fs = std::filesystem;
+
+void write_section_picture(const study::DrumJob& job, const dem::Engine& engine,
+                           double rotation_time, const fs::path& png) {
+  const dem::DrumShape drum = drum_shape(job);
+  geometry::WallMotion motion;
+  motion.axis = drumix::Vec3::UnitY();
+  motion.spin = drum.spin;
+  const Eigen::Matrix3d rotation = motion.rotation(engine.time());
+  plot::SectionPicture picture;
+  picture.drum_radius = drum.radius;
+  picture.title =
+      fmt::format("{}: t = {:.2f} s, {:g} rpm", job.name, rotation_time, job.rotation.rpm);
+  const auto to_section = [&](const drumix::Vec3& body) {
+    const drumix::Vec3 world = rotation * body;
+    return plot::SectionPoint{world.x(), world.z()};
+  };
+  if (drum.shaft_radius > 0.0) {
+    std::vector<plot::SectionPoint> shaft;
+    for (int k = 0; k < 32; ++k) {
+      const double a = 2.0 * std::numbers::pi * k / 32.0;
+      shaft.push_back(to_section(drum.shaft_radius * drumix::Vec3(std::cos(a), 0.0, std::sin(a))));
+    }
+    picture.paddles.push_back(shaft);
+  }
+  for (const auto& wall : dem::drum_walls(drum)) {
+    for (const auto& element : wall.elements) {
+      const auto* box = std::get_if<geometry::OrientedBox>(&element);
+      if (!box) continue;
+      const drumix::Vec3 u = box->axes.col(0) * box->half_extents[0];
+      const drumix::Vec3 w = box->axes.col(2) * box->half_extents[2];
+      const drumix::Vec3 c = box->center;
+      picture.paddles.push_back({to_section(c - u - w), to_section(c + u - w),
+                                 to_section(c + u + w), to_section(c - u + w)});
+    }
+  }
+  const auto& p = engine.particles();
+  const double large = 0.5 * std::max(job.bed.diameters[0], job.bed.diameters[1]);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (std::abs(p.position[i].y() - 0.5 * drum.width) > large) continue;
+    picture.beads.push_back({p.position[i].x(), p.position[i].z(), p.radius[i], p.species[i]});
+  }
+  plot::write_section_picture(picture, png);
+}
+
+DrumJobOutput::DrumJobOutput(const study::DrumJob& job, fs::path folder)
+    : job_(job), folder_(std::move(folder)) {
+  std::error_code error;
+  fs::create_directories(folder_, error);
+  if (error) throw drumix::Error(folder_.string(), "cannot create the folder: " + error.message());
+  csv_.open(folder_ / "samples.csv.partial", std::ios::trunc);
+  if (!csv_) throw drumix::Error((folder_ / "samples.csv.partial").string(), "cannot write");
+  csv_ << "t,index,region,value\n";
+  if (job_.snapshots.every > 0.0) series_.emplace(folder_);
+}
+
+void DrumJobOutput::samples(double, const std::vector<Sample>& samples) {
+  for (const auto& s : samples) {
+    csv_ << fmt::format("{:.6g},{},{},{:.17g}\n", s.t, s.index, s.region, s.value);
+    all_.push_back(s);
+  }
+}
+
+void DrumJobOutput::snapshot(double rotation_time, const dem::Engine& engine) {
+  const auto& p = engine.particles();
+  if (series_) {
+    store::SnapshotFrame frame;
+    frame.time = rotation_time;
+    frame.positions = p.position;
+    frame.velocities = p.velocity;
+    frame.radii = p.radius;
+    frame.species = p.species;
+    frame.ids = p.id;
+    series_->append(frame);
+  }
+  if (job_.snapshots.pictures) {
+    const fs::path png = folder_ / "sections" / fmt::format("section_{:08.3f}.png", rotation_time);
+    fs::create_directories(png.parent_path());
+    write_section_picture(job_, engine, rotation_time, png);
+    pictures_.push_back(png);
+  }
+}
+
+std::vector<fs::path> DrumJobOutput::commit() {
+  csv_.close();
+  if (!csv_) throw drumix::Error((folder_ / "samples.csv").string(), "writing failed");
+  fs::rename(folder_ / "samples.csv.partial", folder_ / "samples.csv");
+  std::vector<fs::path> files{folder_ / "samples.csv"};
+  if (series_) {
+    series_->close();
+    files.push_back(series_->h5_path());
+    files.push_back(series_->xdmf_path());
+  }
+  if (!pictures_.empty()) files.push_back(folder_ / "sections");
+  return files;
+}
+
+}  // namespace job

@@ -1,0 +1,46 @@
+#pragma once
+
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "job/drum_run.h"
+#include "store/snapshot_series.h"
+
+namespace job {
+
+// The mid cross-section of the bed as a picture: beads whose centres lie within one large-bead
+// radius of y = width / 2, the drum and its internals in their pose at the engine's time.
+void write_section_picture(const study::DrumJob& job, const dem::Engine& engine,
+                           double rotation_time, const std::filesystem::path& png);
+
+// Writes a drum job into a folder:
+//   samples.csv       t,index,region,value        (long form, t in seconds of rotation)
+//   snapshots.h5/.xdmf  the bed every snapshots.every seconds (store::SnapshotSeries)
+//   sections/section_<t>.png   the mid cross-section at each snapshot, when pictures are on
+// samples.csv is written under a temporary name and renamed by commit(), so an interrupted run
+// never leaves a series that looks complete.
+class DrumJobOutput : public DrumJobSink {
+ public:
+  DrumJobOutput(const study::DrumJob& job, std::filesystem::path folder);
+
+  void samples(double rotation_time, const std::vector<Sample>& samples) override;
+  void snapshot(double rotation_time, const dem::Engine& engine) override;
+
+  // Flushes and renames samples.csv into place; returns the files written.
+  std::vector<std::filesystem::path> commit();
+
+  const std::vector<Sample>& all_samples() const { return all_; }
+
+ private:
+  const study::DrumJob& job_;
+  std::filesystem::path folder_;
+  std::ofstream csv_;
+  std::optional<store::SnapshotSeries> series_;
+  std::vector<std::filesystem::path> pictures_;
+  std::vector<Sample> all_;
+};
+
+}  // namespace job

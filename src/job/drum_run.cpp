@@ -1,0 +1,211 @@
+#include "job/drum_run.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "core/error.h"
+#include "job/drum_scene.h"
+
+namespace job {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+// Steps between the polls of the sink and the checks of the bed: cheap against the steps.
+constexpr std::uint64_t kChunkSteps = 500;
+
+// Fewer steps per contact than this is unstable for the contact stiffness: the integrator then
+// gains energy in every collision (its stability limit is about 1.6 steps per half period).
+constexpr double kMinStepsPerContact = 5.0;
+
+// The largest overlap (as a fraction of the bead's radius) between beads, and with walls, of the
+// engine's state: every pair in contact is listed by the engine.
+double largest_overlap(const dem::Engine& engine) {
+  const auto& p = engine.particles();
+  double worst = 0.0;
+  for (const auto& [a, b] : engine.contacts()) {
+    const std::size_t i = engine.index_of(a);
+    const std::size_t j = engine.index_of(b);
+    const double gap = (p.position[i] - p.position[j]).norm();
+    const double overlap = p.radius[i] + p.radius[j] - gap;
+    worst = std::max(worst, overlap / std::min(p.radius[i], p.radius[j]));
+  }
+  return worst;
+}
+
+// Fails when a bead is outside the drum by more than its radius (it went through a wall).
+void check_contained(const study::DrumJob& job, const dem::Engine& engine) {
+  const auto& p = engine.particles();
+  const double R = job.drum.radius();
+  const double W = job.drum.width;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const auto& x = p.position[i];
+    const double r = p.radius[i];
+    if (std::hypot(x.x(), x.z()) > R + r || x.y() < -r || x.y() > W + r) {
+      throw drumix::Error(job.file, "bead " + std::to_string(p.id[i]) +
+                                        " left the drum at t = " + std::to_string(engine.time()) +
+                                        " s: the time step is too large or a wall is too thin");
+    }
+  }
+}
+
+double kinetic_energy_per_mass(const dem::Engine& engine) {
+  const auto& p = engine.particles();
+  double mass = 0.0;
+  for (double m : p.mass) mass += m;
+  const auto e = engine.energy();
+  return mass > 0.0 ? (e.translational + e.rotational) / mass : 0.0;
+}
+
+}  // namespace
+
+double DrumJobSummary::particle_steps_per_second() const {
+  return step_seconds > 0.0 ? static_cast<double>(counts[0] + counts[1]) *
+                                  static_cast<double>(steps) / step_seconds
+                            : 0.0;
+}
+
+DrumJobSummary run_drum_job(const study::DrumJob& job, DrumJobSink& sink) {
+  DrumJobSummary summary;
+  summary.counts = job.bed.counts;
+  DrumSetup setup = prepare_drum(job);
+  const dem::Scene& scene = setup.scene;
+  std::unique_ptr<dem::Engine> engine;
+  try {
+    engine = dem::make_engine(scene);
+  } catch (const drumix::Error& e) {
+    throw drumix::Error(job.file, e.message());
+  }
+  summary.time_step = engine->time_step();
+  summary.contact_time = engine->shortest_contact_time();
+  if (summary.time_step * kMinStepsPerContact > summary.contact_time) {
+    throw drumix::Error(job.file, "time step " + std::to_string(summary.time_step) +
+                                      " s is unstable for the contact stiffness: the shortest "
+                                      "contact lasts " +
+                                      std::to_string(summary.contact_time) + " s (" +
+                                      std::to_string(summary.contact_time / summary.time_step) +
+                                      " steps; at least 5 needed)");
+  }
+  summary.warnings = engine->warnings();
+  summary.max_initial_overlap = largest_overlap(*engine);
+
+  const BedSampler sampler(job);
+  const double dt = engine->time_step();
+  const double start = job.rotation_start();
+  // Every event is pinned to a step number, so the series does not depend on how the stepping is
+  // split into chunks.
+  const auto step_at = [dt](double t) { return static_cast<std::uint64_t>(std::llround(t / dt)); };
+  const std::uint64_t rotation_step = step_at(start);
+  const std::uint64_t end_step = std::max(rotation_step, step_at(job.end_time()));
+  const auto sample_count =
+      static_cast<std::uint64_t>(std::floor(job.rotation.duration / job.sampling.every + 1e-9));
+  const auto snapshot_count = job.snapshots.every > 0.0
+                                  ? static_cast<std::uint64_t>(std::floor(
+                                        job.rotation.duration / job.snapshots.every + 1e-9))
+                                  : 0;
+  std::uint64_t next_sample = 0;
+  std::uint64_t next_snapshot = job.snapshots.every > 0.0 ? 0 : 1;
+  const auto sample_step = [&](std::uint64_t k) {
+    return rotation_step + step_at(k * job.sampling.every);
+  };
+  const auto snapshot_step = [&](std::uint64_t k) {
+    return rotation_step + step_at(k * job.snapshots.every);
+  };
+
+  // Insertion waves after the first, each pinned to a step.
+  std::size_t next_wave = 1;
+  const std::size_t wave_count = std::size(kWaveFractions);
+  const auto wave_step = [&](std::size_t k) {
+    return step_at(kWaveFractions[k] * job.protocol.fill_time);
+  };
+
+  Clock::time_point last_progress = Clock::now();
+  bool checked_rest = false;
+  while (true) {
+    const std::uint64_t now = engine->step_count();
+    if (next_wave < wave_count && now == wave_step(next_wave)) {
+      if (!setup.filler.complete()) {
+        try {
+          engine->add_particles(setup.filler.next_wave(&engine->particles()));
+        } catch (const drumix::Error& e) {
+          throw drumix::Error(job.file, e.message());
+        }
+      }
+      ++next_wave;
+    }
+    if (next_wave == wave_count && !setup.filler.complete()) {
+      throw drumix::Error(job.file + ": /bed",
+                          "the drum could not take the whole bed in " + std::to_string(wave_count) +
+                              " insertion waves (placed " +
+                              std::to_string(setup.filler.placed()[0]) + " + " +
+                              std::to_string(setup.filler.placed()[1]) +
+                              " beads): it is too narrow for its beads; lower the fill");
+    }
+    if (now >= rotation_step && !checked_rest) {
+      checked_rest = true;
+      summary.rest_energy_at_rotation = kinetic_energy_per_mass(*engine);
+      if (summary.rest_energy_at_rotation > job.protocol.rest_energy) {
+        throw drumix::Error(job.file + ": /protocol/settle_time",
+                            "the bed is not at rest when rotation should start: kinetic energy " +
+                                std::to_string(summary.rest_energy_at_rotation) +
+                                " J/kg > rest_energy " + std::to_string(job.protocol.rest_energy) +
+                                " J/kg; settle longer");
+      }
+    }
+    if (next_sample <= sample_count && now == sample_step(next_sample)) {
+      check_contained(job, *engine);
+      const auto t0 = Clock::now();
+      sink.samples(next_sample * job.sampling.every,
+                   sampler.sample(next_sample * job.sampling.every, *engine));
+      summary.sample_seconds += seconds_since(t0);
+      ++next_sample;
+    }
+    if (next_snapshot <= snapshot_count && now == snapshot_step(next_snapshot)) {
+      const auto t0 = Clock::now();
+      sink.snapshot(next_snapshot * job.snapshots.every, *engine);
+      summary.snapshot_seconds += seconds_since(t0);
+      ++next_snapshot;
+    }
+    if (now >= end_step) break;
+
+    std::uint64_t target = std::min(end_step, now + kChunkSteps);
+    if (now < rotation_step) target = std::min(target, rotation_step);
+    if (next_wave < wave_count) target = std::min(target, wave_step(next_wave));
+    if (next_sample <= sample_count) target = std::min(target, sample_step(next_sample));
+    if (next_snapshot <= snapshot_count) target = std::min(target, snapshot_step(next_snapshot));
+    const auto t0 = Clock::now();
+    try {
+      engine->run(target - now);
+    } catch (const drumix::Error& e) {
+      throw drumix::Error(job.file, e.message());
+    }
+    summary.step_seconds += seconds_since(t0);
+    summary.steps = engine->step_count();
+    if (sink.stop_requested()) throw JobStopped{};
+    if (seconds_since(last_progress) >= 1.0) {
+      last_progress = Clock::now();
+      check_contained(job, *engine);
+      JobProgress progress;
+      const double t = engine->time();
+      progress.phase = t < job.protocol.fill_time ? "fill" : t < start ? "settle" : "rotate";
+      progress.time = t;
+      progress.end_time = job.end_time();
+      progress.steps = engine->step_count();
+      progress.particle_steps_per_second = summary.particle_steps_per_second();
+      sink.progress(progress);
+    }
+  }
+  check_contained(job, *engine);
+  summary.steps = engine->step_count();
+  summary.neighbour_builds = engine->neighbour_builds();
+  summary.engine_bytes = engine->memory_bytes();
+  return summary;
+}
+
+}  // namespace job

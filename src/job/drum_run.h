@@ -1,0 +1,65 @@
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "dem/engine.h"
+#include "job/bed_sample.h"
+#include "study/drum_job.h"
+
+namespace job {
+
+struct JobProgress {
+  std::string phase;  // "fill", "settle", "rotate"
+  double time = 0.0;  // simulated [s] since the start of filling
+  double end_time = 0.0;
+  std::uint64_t steps = 0;
+  double particle_steps_per_second = 0.0;  // of the stepping so far
+};
+
+// Where a running drum job reports. The file writer of `drumix simulate` and the study workers
+// implement it; tests keep everything in memory.
+class DrumJobSink {
+ public:
+  virtual ~DrumJobSink() = default;
+  // The indices of the bed at `rotation_time` [s] (0 = the end of settling), in time order.
+  virtual void samples(double rotation_time, const std::vector<Sample>& samples) = 0;
+  // The bed at a snapshot time; `bed` carries positions, velocities, radii, species, ids.
+  virtual void snapshot(double rotation_time, const dem::Engine& engine) = 0;
+  // Now and then (about once a second of wall time).
+  virtual void progress(const JobProgress&) {}
+  // Polled between chunks of steps: true stops the job at once (run_drum_job throws JobStopped).
+  virtual bool stop_requested() { return false; }
+};
+
+// Thrown when the sink asked to stop.
+struct JobStopped {};
+
+// What the run measured of itself.
+struct DrumJobSummary {
+  std::array<std::size_t, 2> counts{0, 0};
+  std::uint64_t steps = 0;
+  double time_step = 0.0;                // [s]
+  double contact_time = 0.0;             // shortest contact duration [s]
+  double max_initial_overlap = 0.0;      // largest bead-bead or bead-wall overlap at insertion / r
+  double rest_energy_at_rotation = 0.0;  // kinetic energy per unit mass when rotation starts [J/kg]
+  double step_seconds = 0.0;             // wall time of the stepping
+  double sample_seconds = 0.0;           // of computing the indices
+  double snapshot_seconds = 0.0;         // of the sink's snapshots
+  std::uint64_t neighbour_builds = 0;
+  std::size_t engine_bytes = 0;
+  std::vector<std::string> warnings;
+  double particle_steps_per_second() const;
+};
+
+// Runs the job from the start of filling to the end of rotation: fill with the splitter, remove
+// it, settle, check the bed is at rest, rotate, sampling every sampling.every and snapshotting
+// every snapshots.every seconds of rotation (both at rotation time 0 too). Throws drumix::Error,
+// naming the job's file, when the time step is unstable for the contact stiffness (fewer than 5
+// steps per contact), a bead leaves the drum, a position becomes NaN, or the bed is not at rest
+// when rotation should start.
+DrumJobSummary run_drum_job(const study::DrumJob& job, DrumJobSink& sink);
+
+}  // namespace job
