@@ -3,6 +3,7 @@
 
 #include "cli/index_command.h"
 #include "cli/simulate_command.h"
+#include "cli/study_commands.h"
 #include "core/error.h"
 #include "core/version.h"
 
@@ -14,6 +15,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   cli::add_index_command(app);
   cli::add_simulate_command(app);
+  cli::add_study_commands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -33,5 +35,5 @@ int main(int argc, char** argv) {
     std::cerr << "drumix: internal error: " << e.what() << "\n";
     return 1;
   }
-  return 0;
+  return cli::command_exit_code();
 }

@@ -8,5 +8,6 @@ const char* scene_schema_text();
 const char* job_schema_text();
 const char* drum_schema_text();
 const char* material_schema_text();
+const char* study_schema_text();
 
 }  // namespace study

@@ -1,0 +1,248 @@
+#include "cli/study_commands.h"
+
+#include <fmt/format.h>
+
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "core/error.h"
+#include "report/study_report.h"
+#include "sched/local_executor.h"
+#include "sched/study_database.h"
+#include "store/results_database.h"
+#include "study/study_spec.h"
+
+namespace cli {
+
+namespace {
+
+using nlohmann::json;
+
+struct StudyOptions {
+  std::string target;  // a study file, or empty with --db
+  std::string db;
+  bool json_output = false;
+  bool csv_output = false;
+  int jobs = 0;
+  int retries = 1;
+  std::string sql;
+  std::string out;
+  std::string format;
+};
+
+// The database of a study file, or the one given.
+std::string existing_database(const StudyOptions& o) {
+  std::string path = o.db;
+  if (path.empty()) {
+    if (o.target.empty()) throw drumix::Error("drumix", "give a study file or --db FILE");
+    path = "results/" + study::load_study(o.target).name + "/study.sqlite";
+  }
+  if (!std::filesystem::exists(path)) {
+    throw drumix::Error(path, "no results database here (run the study first)");
+  }
+  return path;
+}
+
+void run_validate(const StudyOptions& o) {
+  const study::Study s = study::load_study(o.target);
+  std::cout << fmt::format("{}: valid study '{}', {} distinct jobs\n", o.target, s.name,
+                           s.jobs.size());
+}
+
+void run_plan(const StudyOptions& o) {
+  const study::Study s = study::load_study(o.target);
+  std::map<std::string, store::JobRecord> known;
+  const std::string db = o.db.empty() ? s.results_folder() + "/study.sqlite" : o.db;
+  if (std::filesystem::exists(db)) {
+    store::ResultsDatabase database(db, store::ResultsDatabase::Mode::kReadOnly);
+    for (auto& r : database.jobs(s.name)) known[r.id] = r;
+  }
+  double total_hours = 0.0;
+  json jobs = json::array();
+  for (const auto& j : s.jobs) {
+    const std::string state =
+        known.count(j.id()) ? std::string(store::to_string(known[j.id()].state)) : "new";
+    json factors = json::object();
+    for (const auto& [path, value] : j.expanded.factors) factors[path] = value;
+    jobs.push_back({{"id", j.id()},
+                    {"label", j.expanded.label},
+                    {"factors", factors},
+                    {"particles", j.job.bed.counts[0] + j.job.bed.counts[1]},
+                    {"time_step", j.job.time_step},
+                    {"steps", j.job.total_steps()},
+                    {"estimated_core_hours", j.estimated_core_hours},
+                    {"state", state}});
+    total_hours += j.estimated_core_hours;
+  }
+  if (o.json_output) {
+    std::cout << json{{"study", s.name}, {"jobs", jobs}, {"total_core_hours", total_hours}}.dump(2)
+              << "\n";
+    return;
+  }
+  std::cout << fmt::format("{:<16} {:<24} {:>8} {:>10} {:>9} {:>10} {:<12} {}\n", "id", "case",
+                           "beads", "dt [s]", "steps", "core-h", "state", "factors");
+  for (const auto& j : jobs) {
+    std::string factors;
+    for (const auto& [k, v] : j["factors"].items()) {
+      factors += (factors.empty() ? "" : ", ") + k + "=" +
+                 (v.is_string() ? v.get<std::string>() : v.dump());
+    }
+    std::cout << fmt::format(
+        "{:<16} {:<24} {:>8} {:>10.4g} {:>9} {:>10.3f} {:<12} {}\n", j["id"].get<std::string>(),
+        j["label"].get<std::string>(), j["particles"].get<std::size_t>(),
+        j["time_step"].get<double>(), j["steps"].get<std::uint64_t>(),
+        j["estimated_core_hours"].get<double>(), j["state"].get<std::string>(), factors);
+  }
+  std::cout << fmt::format("{} jobs, {:.2f} core-hours estimated at {:.3g} particle-steps/s\n",
+                           jobs.size(), total_hours, study::kEstimatedParticleStepsPerSecond);
+}
+
+void run_run(const StudyOptions& o) {
+  const study::Study s = study::load_study(o.target);
+  sched::RunOptions options;
+  options.database = o.db;
+  options.jobs = o.jobs;
+  options.retries = o.retries;
+  command_exit_code() = sched::run_study(s, options);
+}
+
+void run_status(const StudyOptions& o) {
+  store::ResultsDatabase database(existing_database(o), store::ResultsDatabase::Mode::kReadOnly);
+  for (const auto& st : database.studies()) {
+    std::map<std::string, int> counts;
+    const auto jobs = database.jobs(st.name);
+    for (const auto& j : jobs) ++counts[std::string(store::to_string(j.state))];
+    std::string summary;
+    for (const auto& [state, n] : counts)
+      summary += fmt::format("{}{} {}", summary.empty() ? "" : ", ", n, state);
+    std::cout << fmt::format("study {}: {} jobs: {}\n", st.name, jobs.size(), summary);
+    for (const auto& j : jobs) {
+      std::cout << fmt::format("  {:<16} {:<24} {:<11} attempts {}  {:5.1f} %{}\n", j.id, j.label,
+                               store::to_string(j.state), j.attempts, 100.0 * j.progress,
+                               j.error.empty() ? "" : "  error: " + j.error);
+    }
+  }
+}
+
+void run_query(const StudyOptions& o) {
+  store::ResultsDatabase database(existing_database(o), store::ResultsDatabase::Mode::kReadOnly);
+  const store::QueryResult result = database.query(o.sql);
+  if (o.json_output) {
+    json rows = json::array();
+    for (const auto& row : result.rows) {
+      json r = json::object();
+      for (std::size_t c = 0; c < row.size(); ++c) {
+        const auto& cell = row[c];
+        using T = store::QueryCell::Type;
+        r[result.columns[c]] = cell.type == T::kNull      ? json(nullptr)
+                               : cell.type == T::kInteger ? json(std::stoll(cell.text))
+                               : cell.type == T::kReal    ? json(std::stod(cell.text))
+                                                          : json(cell.text);
+      }
+      rows.push_back(r);
+    }
+    std::cout << rows.dump(2) << "\n";
+    return;
+  }
+  if (o.csv_output) {
+    const auto csv = [](const std::string& text) {
+      if (text.find_first_of(",\"\n") == std::string::npos) return text;
+      std::string quoted = "\"";
+      for (char c : text) quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
+      return quoted + "\"";
+    };
+    for (std::size_t c = 0; c < result.columns.size(); ++c) {
+      std::cout << (c ? "," : "") << csv(result.columns[c]);
+    }
+    std::cout << "\n";
+    for (const auto& row : result.rows) {
+      for (std::size_t c = 0; c < row.size(); ++c) std::cout << (c ? "," : "") << csv(row[c].text);
+      std::cout << "\n";
+    }
+    return;
+  }
+  std::vector<std::size_t> width(result.columns.size());
+  for (std::size_t c = 0; c < width.size(); ++c) width[c] = result.columns[c].size();
+  for (const auto& row : result.rows) {
+    for (std::size_t c = 0; c < row.size(); ++c) {
+      width[c] = std::max(width[c], row[c].is_null() ? 4 : row[c].text.size());
+    }
+  }
+  for (std::size_t c = 0; c < width.size(); ++c) {
+    std::cout << fmt::format("{:<{}}{}", result.columns[c], width[c],
+                             c + 1 < width.size() ? "  " : "\n");
+  }
+  for (const auto& row : result.rows) {
+    for (std::size_t c = 0; c < row.size(); ++c) {
+      std::cout << fmt::format("{:<{}}{}", row[c].is_null() ? "NULL" : row[c].text, width[c],
+                               c + 1 < row.size() ? "  " : "\n");
+    }
+  }
+}
+
+void run_report(const StudyOptions& o) {
+  const std::string db = existing_database(o);
+  store::ResultsDatabase database(db, store::ResultsDatabase::Mode::kReadOnly);
+  const auto files = report::write_study_report(database, o.out, o.format);
+  for (const auto& f : files) std::cout << "wrote " << f << "\n";
+}
+
+}  // namespace
+
+int& command_exit_code() {
+  static int code = 0;
+  return code;
+}
+
+void add_study_commands(CLI::App& app) {
+  auto o = std::make_shared<StudyOptions>();
+  CLI::App* validate =
+      app.add_subcommand("validate", "Check a study file (schema and meaning); run nothing");
+  validate->add_option("STUDY", o->target, "Study file (JSON)")->required();
+  validate->callback([o] { run_validate(*o); });
+
+  CLI::App* plan = app.add_subcommand(
+      "plan",
+      "List the jobs of a study: ids, cases, factors, beads, steps, estimated core-hours, state");
+  plan->add_option("STUDY", o->target, "Study file (JSON)")->required();
+  plan->add_option("--db", o->db, "Results database (default results/<study>/study.sqlite)");
+  plan->add_flag("--json", o->json_output, "Print JSON");
+  plan->callback([o] { run_plan(*o); });
+
+  CLI::App* run = app.add_subcommand(
+      "run", "Run the jobs of a study that are not done; resumes an interrupted study");
+  run->add_option("STUDY", o->target, "Study file (JSON)")->required();
+  run->add_option("--db", o->db, "Results database (default results/<study>/study.sqlite)");
+  run->add_option("--jobs,-j", o->jobs, "Jobs at a time (default: the machine's cores)")
+      ->check(CLI::NonNegativeNumber);
+  run->add_option("--retries", o->retries, "Extra attempts of a failed job (default 1)")
+      ->check(CLI::NonNegativeNumber);
+  run->callback([o] { run_run(*o); });
+
+  CLI::App* status = app.add_subcommand(
+      "status", "Jobs of the study by state, with attempts, errors and progress");
+  status->add_option("STUDY", o->target, "Study file (JSON), to find its database");
+  status->add_option("--db", o->db, "Results database");
+  status->callback([o] { run_status(*o); });
+
+  CLI::App* query = app.add_subcommand("query", "Run read-only SQL against the results database");
+  query->add_option("SQL", o->sql, "One SQL statement (tables and views: SELECT * FROM about)")
+      ->required();
+  query->add_option("--db", o->db, "Results database")->required();
+  query->add_flag("--csv", o->csv_output, "Print CSV");
+  query->add_flag("--json", o->json_output, "Print JSON");
+  query->callback([o] { run_query(*o); });
+
+  CLI::App* report = app.add_subcommand("report", "Write the study's sensitivity tables and plots");
+  report->add_option("STUDY", o->target, "Study file (JSON), to find its database");
+  report->add_option("--db", o->db, "Results database");
+  report->add_option("--out", o->out, "Output folder (default results/<study>/report)");
+  report->add_option("--format", o->format, "md, csv or json (default: all three)")
+      ->check(CLI::IsMember({"md", "csv", "json"}));
+  report->callback([o] { run_report(*o); });
+}
+
+}  // namespace cli

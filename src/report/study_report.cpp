@@ -1,0 +1,369 @@
+#include "report/study_report.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
+
+#include "core/error.h"
+#include "plot/gnuplot.h"
+
+namespace report {
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+struct CaseRow {
+  std::string job;
+  std::string label;
+  std::map<std::string, std::string> factors;  // path -> value as text
+  double mean = 0.0;
+  double final_value = 0.0;
+  double max = 0.0;
+  std::optional<double> t90;
+  bool measured = false;
+};
+
+struct LevelRow {
+  std::string factor;
+  std::string level;
+  std::size_t jobs = 0;
+  double mean = 0.0;
+  std::optional<double> change_percent;  // against the reference level
+};
+
+std::string quote_sql(const std::string& text) {
+  std::string out = "'";
+  for (char c : text) out += c == '\'' ? std::string("''") : std::string(1, c);
+  return out + "'";
+}
+
+double number(const store::QueryCell& cell) { return cell.is_null() ? 0.0 : std::stod(cell.text); }
+
+// A table as Markdown, CSV or JSON (rows of named columns).
+struct Table {
+  std::vector<std::string> columns;
+  std::vector<std::vector<std::string>> rows;
+
+  std::string markdown() const {
+    std::string out = "|";
+    for (const auto& c : columns) out += " " + c + " |";
+    out += "\n|";
+    for (std::size_t k = 0; k < columns.size(); ++k) out += "---|";
+    out += "\n";
+    for (const auto& row : rows) {
+      out += "|";
+      for (const auto& cell : row) out += " " + cell + " |";
+      out += "\n";
+    }
+    return out;
+  }
+  std::string csv() const {
+    const auto field = [](const std::string& text) {
+      if (text.find_first_of(",\"\n") == std::string::npos) return text;
+      std::string q = "\"";
+      for (char c : text) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+      return q + "\"";
+    };
+    std::string out;
+    for (std::size_t k = 0; k < columns.size(); ++k) out += (k ? "," : "") + field(columns[k]);
+    out += "\n";
+    for (const auto& row : rows) {
+      for (std::size_t k = 0; k < row.size(); ++k) out += (k ? "," : "") + field(row[k]);
+      out += "\n";
+    }
+    return out;
+  }
+  json to_json() const {
+    json out = json::array();
+    for (const auto& row : rows) {
+      json r = json::object();
+      for (std::size_t k = 0; k < row.size(); ++k) r[columns[k]] = row[k];
+      out.push_back(r);
+    }
+    return out;
+  }
+};
+
+std::string fixed(double v) { return fmt::format("{:.4f}", v); }
+
+void write_file(const fs::path& path, const std::string& text, std::vector<std::string>& files) {
+  const fs::path partial = path.string() + ".partial";
+  {
+    std::ofstream out(partial, std::ios::trunc);
+    out << text;
+    if (!out) throw drumix::Error(path.string(), "cannot write the report file");
+  }
+  fs::rename(partial, path);
+  files.push_back(path.string());
+}
+
+void write_table(const Table& table, const fs::path& stem, const std::string& title,
+                 const std::string& format, std::vector<std::string>& files) {
+  if (format.empty() || format == "md") {
+    write_file(stem.string() + ".md", "# " + title + "\n\n" + table.markdown(), files);
+  }
+  if (format.empty() || format == "csv") write_file(stem.string() + ".csv", table.csv(), files);
+  if (format.empty() || format == "json") {
+    write_file(stem.string() + ".json", table.to_json().dump(2) + "\n", files);
+  }
+}
+
+// The report of one study.
+class StudyReport {
+ public:
+  StudyReport(store::ResultsDatabase& database, const store::StudyRecord& study)
+      : db_(database), study_(study) {
+    try {
+      const json spec = json::parse(study.spec_json);
+      if (spec.contains("report")) {
+        index_ = spec["report"].value("index", index_);
+        region_ = spec["report"].value("region", region_);
+      }
+      if (spec.contains("reference_levels")) {
+        for (const auto& [factor, level] : spec["reference_levels"].items()) {
+          references_[factor] = level.is_string() ? level.get<std::string>() : level.dump();
+        }
+      }
+    } catch (const json::exception&) {
+      // A study registered from something else than a study file: the defaults apply.
+    }
+    factors_ = db_.study_factors(study.name);
+    load_cases();
+  }
+
+  std::vector<std::string> write(const fs::path& out, const std::string& format) {
+    fs::create_directories(out);
+    std::vector<std::string> files;
+    write_table(case_table(), out / "cases",
+                fmt::format("{}: {} ({}) per case", study_.name, index_, region_), format, files);
+    write_all_indices(out, files);
+    const auto levels = level_rows();
+    write_table(
+        factor_table(levels), out / "factors",
+        fmt::format("{}: effect of each factor on the mean {} ({})", study_.name, index_, region_),
+        format, files);
+    write_plots(out, levels, files);
+    return files;
+  }
+
+ private:
+  void load_cases() {
+    const auto summary = db_.query(fmt::format(
+        "SELECT sj.job, sj.label, s.mean_value, s.final_value, s.max_value, s.t90 "
+        "FROM study_jobs sj LEFT JOIN index_summary s ON s.job = sj.job AND s.index_name = {} "
+        "AND s.region = {} WHERE sj.study = {} ORDER BY sj.position",
+        quote_sql(index_), quote_sql(region_), quote_sql(study_.name)));
+    for (const auto& row : summary.rows) {
+      CaseRow c;
+      c.job = row[0].text;
+      c.label = row[1].text;
+      c.measured = !row[2].is_null();
+      c.mean = number(row[2]);
+      c.final_value = number(row[3]);
+      c.max = number(row[4]);
+      if (!row[5].is_null()) c.t90 = number(row[5]);
+      cases_.push_back(c);
+    }
+    const auto factors = db_.query(fmt::format(
+        "SELECT jf.job, jf.factor, jf.value_text FROM job_factors jf JOIN study_jobs sj "
+        "ON sj.job = jf.job WHERE sj.study = {}",
+        quote_sql(study_.name)));
+    std::map<std::string, std::map<std::string, std::string>> by_job;
+    for (const auto& row : factors.rows) by_job[row[0].text][row[1].text] = row[2].text;
+    for (auto& c : cases_) c.factors = by_job[c.job];
+  }
+
+  Table case_table() const {
+    Table t;
+    t.columns = {"case", "job"};
+    for (const auto& f : factors_) t.columns.push_back(f);
+    for (const char* c : {"mean", "final", "max", "t90 [s]"}) t.columns.push_back(c);
+    for (const auto& c : cases_) {
+      std::vector<std::string> row{c.label, c.job};
+      for (const auto& f : factors_) row.push_back(c.factors.count(f) ? c.factors.at(f) : "");
+      if (c.measured) {
+        row.push_back(fixed(c.mean));
+        row.push_back(fixed(c.final_value));
+        row.push_back(fixed(c.max));
+        row.push_back(c.t90 ? fmt::format("{:.2f}", *c.t90) : "");
+      } else {
+        row.insert(row.end(), {"not run", "", "", ""});
+      }
+      t.rows.push_back(row);
+    }
+    return t;
+  }
+
+  void write_all_indices(const fs::path& out, std::vector<std::string>& files) const {
+    const auto all = db_.query(fmt::format(
+        "SELECT label, job, index_name, region, samples, mean_value, final_value, max_value, t90 "
+        "FROM study_index_summary WHERE study = {} ORDER BY position, index_name, region",
+        quote_sql(study_.name)));
+    Table t;
+    t.columns = all.columns;
+    for (const auto& row : all.rows) {
+      std::vector<std::string> cells;
+      for (const auto& cell : row) cells.push_back(cell.is_null() ? "" : cell.text);
+      t.rows.push_back(cells);
+    }
+    write_file(out / "cases_all_indices.csv", t.csv(), files);
+  }
+
+  // Per factor and level: the plain mean over the jobs at that level, and the effect against the
+  // reference level averaged over groups of jobs equal in every other factor.
+  std::vector<LevelRow> level_rows() const {
+    std::vector<LevelRow> rows;
+    for (const auto& factor : factors_) {
+      std::vector<std::string> levels;  // in case order
+      std::map<std::string, std::vector<double>> values;
+      std::map<std::string, std::map<std::string, double>> groups;  // others -> level -> mean
+      for (const auto& c : cases_) {
+        if (!c.measured || !c.factors.count(factor)) continue;
+        const std::string level = c.factors.at(factor);
+        if (std::find(levels.begin(), levels.end(), level) == levels.end()) levels.push_back(level);
+        values[level].push_back(c.mean);
+        std::string others;
+        for (const auto& [f, v] : c.factors) {
+          if (f != factor) others += f + "=" + v + ";";
+        }
+        groups[others][level] = c.mean;
+      }
+      if (levels.empty()) continue;
+      const std::string reference = references_.count(factor) ? references_.at(factor) : levels[0];
+      for (const auto& level : levels) {
+        LevelRow row{factor, level, values[level].size(), 0.0, std::nullopt};
+        for (double v : values[level]) row.mean += v / static_cast<double>(values[level].size());
+        double change = 0.0;
+        int pairs = 0;
+        for (const auto& [others, by_level] : groups) {
+          if (!by_level.count(level) || !by_level.count(reference)) continue;
+          const double ref = by_level.at(reference);
+          if (ref == 0.0) continue;
+          change += 100.0 * (by_level.at(level) - ref) / ref;
+          ++pairs;
+        }
+        if (pairs > 0) row.change_percent = change / pairs;
+        rows.push_back(row);
+      }
+    }
+    return rows;
+  }
+
+  Table factor_table(const std::vector<LevelRow>& levels) const {
+    Table t;
+    t.columns = {"factor",   "level", "jobs", "mean " + index_, "change vs reference [%]",
+                 "reference"};
+    std::map<std::string, std::vector<double>> means;
+    for (const auto& r : levels) {
+      const std::string reference = references_.count(r.factor) ? references_.at(r.factor) : "";
+      t.rows.push_back({r.factor, r.level, std::to_string(r.jobs), fixed(r.mean),
+                        r.change_percent ? fmt::format("{:+.1f}", *r.change_percent) : "",
+                        reference.empty() ? "first level" : reference});
+      means[r.factor].push_back(r.mean);
+    }
+    // The study's sensitivity to rolling friction: spread of the mean index over its levels.
+    for (const auto& [factor, m] : means) {
+      if (factor != "contact.rolling_friction" || m.size() < 2) continue;
+      double sum = 0.0;
+      for (double v : m) sum += v;
+      const double mean = sum / static_cast<double>(m.size());
+      const auto [lo, hi] = std::minmax_element(m.begin(), m.end());
+      t.rows.push_back({factor, "spread (max - min) / mean", std::to_string(m.size()),
+                        fmt::format("{:.4f}", mean != 0.0 ? (*hi - *lo) / mean : 0.0), "", ""});
+    }
+    return t;
+  }
+
+  void write_plots(const fs::path& out, const std::vector<LevelRow>& levels,
+                   std::vector<std::string>& files) const {
+    for (const auto& factor : factors_) {
+      std::string safe = factor;
+      std::replace(safe.begin(), safe.end(), '.', '_');
+      // The index against time of every job, one line per level of the factor.
+      plot::Figure series;
+      series.title = fmt::format("{}: {} ({}) by {}", study_.name, index_, region_, factor);
+      series.xlabel = "rotation time [s]";
+      series.ylabel = index_;
+      for (const auto& c : cases_) {
+        if (!c.measured || !c.factors.count(factor)) continue;
+        const auto samples = db_.query(fmt::format(
+            "SELECT t, value FROM samples WHERE job = {} AND index_name = {} AND region = {} "
+            "ORDER BY t",
+            quote_sql(c.job), quote_sql(index_), quote_sql(region_)));
+        plot::Series s;
+        s.label = c.label + " (" + factor + "=" + c.factors.at(factor) + ")";
+        for (const auto& row : samples.rows) {
+          s.xs.push_back(number(row[0]));
+          s.ys.push_back(number(row[1]));
+        }
+        series.series.push_back(s);
+      }
+      if (series.series.empty()) continue;
+      plot::Figure means;
+      means.title = fmt::format("{}: mean {} against {}", study_.name, index_, factor);
+      means.xlabel = factor;
+      means.ylabel = "mean " + index_;
+      plot::Series m;
+      m.label = "mean over its jobs";
+      m.style = plot::Style::kLinesPoints;
+      bool numeric = true;
+      for (const auto& r : levels) {
+        if (r.factor != factor) continue;
+        char* end = nullptr;
+        const double x = std::strtod(r.level.c_str(), &end);
+        if (end == r.level.c_str() || *end != '\0') numeric = false;
+        m.xs.push_back(numeric ? x : static_cast<double>(m.xs.size()));
+        m.ys.push_back(r.mean);
+      }
+      if (!numeric) {
+        means.xlabel = factor + " (level number, in the order of the cases table)";
+        for (std::size_t k = 0; k < m.xs.size(); ++k) m.xs[k] = static_cast<double>(k + 1);
+      }
+      means.series.push_back(m);
+      for (const auto format : {plot::Format::kPng, plot::Format::kSvg}) {
+        const std::string ext = format == plot::Format::kPng ? ".png" : ".svg";
+        const fs::path a = out / ("index_vs_time_" + safe + ext);
+        plot::write_plot(series, a, format);
+        files.push_back(a.string());
+        const fs::path b = out / ("mean_vs_" + safe + ext);
+        plot::write_plot(means, b, format);
+        files.push_back(b.string());
+      }
+    }
+  }
+
+  store::ResultsDatabase& db_;
+  store::StudyRecord study_;
+  std::string index_ = "nn";
+  std::string region_ = "all";
+  std::map<std::string, std::string> references_;
+  std::vector<std::string> factors_;
+  std::vector<CaseRow> cases_;
+};
+
+}  // namespace
+
+std::vector<std::string> write_study_report(store::ResultsDatabase& database,
+                                            const std::string& out, const std::string& format) {
+  std::vector<std::string> files;
+  const auto studies = database.studies();
+  if (studies.empty()) throw drumix::Error(database.path(), "the database holds no study");
+  for (const auto& study : studies) {
+    const fs::path folder = !out.empty()
+                                ? (studies.size() == 1 ? fs::path(out) : fs::path(out) / study.name)
+                                : fs::path("results") / study.name / "report";
+    StudyReport report(database, study);
+    const auto written = report.write(folder, format);
+    files.insert(files.end(), written.begin(), written.end());
+  }
+  return files;
+}
+
+}  // namespace report

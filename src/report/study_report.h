@@ -1,0 +1,24 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "store/results_database.h"
+
+namespace report {
+
+// Writes the report of every study in the database into `out` (default results/<study>/report):
+//   cases.{md,csv,json}    per case: mean index over the rotation, final, maximum, time to 90 %
+//                          of the final value (the study's report index and region, default
+//                          nn over the whole bed), plus every index in cases_all_indices.csv
+//   factors.{md,csv,json}  per factor and level: jobs, mean index, and the % change against the
+//                          reference level, averaged over groups of jobs that differ in this
+//                          factor only (so that other factors do not leak into the effect); for
+//                          contact.rolling_friction also the spread (max - min) / mean
+//   index_vs_time_<factor>.{png,svg}, mean_vs_<factor>.{png,svg}   the study's figures
+// `format` "md", "csv" or "json" writes tables in that format only; empty writes all three.
+// Returns the files written.
+std::vector<std::string> write_study_report(store::ResultsDatabase& database,
+                                            const std::string& out, const std::string& format);
+
+}  // namespace report

@@ -1,0 +1,41 @@
+#include "sched/study_database.h"
+
+#include <filesystem>
+
+namespace sched {
+
+std::string database_path(const study::Study& study, const std::string& db) {
+  if (!db.empty()) return db;
+  std::filesystem::create_directories(study.results_folder());
+  return study.results_folder() + "/study.sqlite";
+}
+
+store::JobFactor job_factor(const std::string& path, const nlohmann::json& value) {
+  store::JobFactor factor;
+  factor.factor = path;
+  factor.text = value.is_string() ? value.get<std::string>() : value.dump();
+  if (value.is_number()) factor.number = value.get<double>();
+  return factor;
+}
+
+void register_study(store::ResultsDatabase& database, const study::Study& study) {
+  store::ResultsDatabase::Transaction transaction(database);
+  database.register_study(study.name, study.file, study.text, study.factors);
+  for (const auto& job : study.jobs) {
+    store::JobRecord record;
+    record.id = job.id();
+    record.label = job.expanded.label;
+    record.spec_json = job.expanded.spec.dump();
+    record.particles = static_cast<std::int64_t>(job.job.bed.counts[0] + job.job.bed.counts[1]);
+    record.steps = static_cast<std::int64_t>(job.job.total_steps());
+    record.time_step = job.job.time_step;
+    record.estimated_core_hours = job.estimated_core_hours;
+    for (const auto& [path, value] : job.expanded.factors) {
+      record.factors.push_back(job_factor(path, value));
+    }
+    database.upsert_job(study.name, record);
+  }
+  transaction.commit();
+}
+
+}  // namespace sched

@@ -1,0 +1,127 @@
+#include "study/study_spec.h"
+
+#include <algorithm>
+#include <fstream>
+#include <sstream>
+
+#include "core/error.h"
+#include "core/version.h"
+#include "study/embedded_schemas.h"
+#include "study/json_document.h"
+
+namespace study {
+
+namespace {
+
+using nlohmann::json;
+
+// The schema node of a dotted path, following $ref into the definitions and oneOf branches.
+const json* schema_node(const json& schema, const json& node, const std::string& piece) {
+  const auto follow = [&](const json& n) -> const json* {
+    if (n.contains("$ref")) {
+      const std::string ref = n["$ref"].get<std::string>();  // "#/definitions/drum"
+      return &schema["definitions"][ref.substr(ref.rfind('/') + 1)];
+    }
+    return &n;
+  };
+  const json* here = follow(node);
+  if (here->contains("properties") && (*here)["properties"].contains(piece)) {
+    return follow((*here)["properties"][piece]);
+  }
+  if (here->contains("oneOf")) {
+    for (const auto& branch : (*here)["oneOf"]) {
+      const json* b = follow(branch);
+      if (b->contains("properties") && (*b)["properties"].contains(piece)) {
+        return follow((*b)["properties"][piece]);
+      }
+    }
+  }
+  return nullptr;
+}
+
+}  // namespace
+
+bool is_job_setting(const std::string& path) {
+  static const json schema = json::parse(job_schema_text());
+  const json* node = &schema;
+  std::stringstream pieces(path);
+  std::string piece;
+  bool any = false;
+  while (std::getline(pieces, piece, '.')) {
+    if (piece.empty()) return false;
+    node = schema_node(schema, *node, piece);
+    if (!node) return false;
+    any = true;
+  }
+  return any;
+}
+
+Study load_study(const std::string& path) {
+  JsonDocument document = read_json_file(path);
+  validate(document, study_schema_text());
+  const json& root = document.root;
+  Study study;
+  study.file = path;
+  study.name = root["name"].get<std::string>();
+  study.description = root.value("description", "");
+  {
+    std::ifstream in(path);
+    std::ostringstream text;
+    text << in.rdbuf();
+    study.text = text.str();
+  }
+  if (root.contains("report")) {
+    study.report_index = root["report"].value("index", study.report_index);
+    study.report_region = root["report"].value("region", study.report_region);
+  }
+  json base = root["base_job"];
+  if (!base.contains("kind")) base["kind"] = "drum";
+  // The base job alone must be a valid job: its errors are reported at /base_job.
+  resolve_drum_job(document, base, "/base_job");
+
+  std::map<std::string, DrumJob> resolved_jobs;
+  ExpansionContext context;
+  context.file = path;
+  context.model_version = drumix::kModelVersion;
+  context.check_path = [](const std::string& factor) -> std::optional<std::string> {
+    if (factor == "kind" || factor == "name" || factor == "description") {
+      return "not a factor (a label, not a setting)";
+    }
+    if (!is_job_setting(factor)) return "no such job setting (see schemas/job.schema.json)";
+    return std::nullopt;
+  };
+  context.resolve = [&](const json& job) {
+    DrumJob resolved = resolve_drum_job(document, job, "/base_job");
+    const std::string id = compute_job_id(resolved.resolved, drumix::kModelVersion).full;
+    const json spec = resolved.resolved;
+    resolved_jobs.emplace(id, std::move(resolved));
+    return spec;
+  };
+  // Factors keep the order they are written in.
+  const auto ordered_root = nlohmann::ordered_json::parse(study.text);
+  const auto expanded = expand_design(base, ordered_root["design"], context);
+  for (const auto& e : expanded) {
+    for (const auto& [factor, value] : e.factors) {
+      if (std::find(study.factors.begin(), study.factors.end(), factor) == study.factors.end()) {
+        study.factors.push_back(factor);
+      }
+    }
+    StudyJob job{e, resolved_jobs.at(e.id.full), 0.0};
+    job.job.name = e.label;
+    const double particles = static_cast<double>(job.job.bed.counts[0] + job.job.bed.counts[1]);
+    job.estimated_core_hours = particles * static_cast<double>(job.job.total_steps()) /
+                               kEstimatedParticleStepsPerSecond / 3600.0;
+    study.jobs.push_back(std::move(job));
+  }
+  if (root.contains("reference_levels")) {
+    for (const auto& [factor, level] : root["reference_levels"].items()) {
+      if (std::find(study.factors.begin(), study.factors.end(), factor) == study.factors.end()) {
+        fail_at(document, json_pointer({"reference_levels", factor}), "not a factor of the design");
+      }
+      study.reference_levels[factor] = level;
+    }
+  }
+  return study;
+}
+
+}  // namespace study

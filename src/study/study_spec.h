@@ -1,0 +1,47 @@
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "study/design_expansion.h"
+#include "study/drum_job.h"
+
+namespace study {
+
+// A job of a study: where it came from in the design and the drum job it runs.
+struct StudyJob {
+  ExpandedJob expanded;
+  DrumJob job;
+  double estimated_core_hours = 0.0;
+  std::string id() const { return expanded.id.short_id(); }
+};
+
+// A study file (schemas/study.schema.json), validated and expanded.
+struct Study {
+  std::string file;
+  std::string name;
+  std::string description;
+  std::string text;                  // the file's content, kept in the database
+  std::vector<std::string> factors;  // every factor path of the design, first appearance order
+  std::map<std::string, nlohmann::json> reference_levels;
+  std::string report_index = "nn";
+  std::string report_region = "all";
+  std::vector<StudyJob> jobs;  // distinct jobs, in design order
+  std::string results_folder() const { return "results/" + name; }
+};
+
+// The engine's throughput the plan's estimates assume [particle-steps per second and core],
+// measured with bench/engine_drum_bench on the study's beds (see README).
+inline constexpr double kEstimatedParticleStepsPerSecond = 8e6;
+
+// Reads, validates (schema; then the base job and every case as a drum job; factor paths against
+// the job schema) and expands a study. Throws drumix::Error "FILE: /json/pointer: problem".
+Study load_study(const std::string& path);
+
+// Whether a dotted job path ("rotation.rpm") names a setting of schemas/job.schema.json.
+bool is_job_setting(const std::string& path);
+
+}  // namespace study

@@ -1,0 +1,72 @@
+#include <gtest/gtest.h>
+
+#include <set>
+
+#include "study/study_spec.h"
+
+namespace study {
+namespace {
+
+const std::string kPaper = std::string(DRUMIX_SOURCE_DIR) + "/jobs/paper.json";
+
+std::string factor(const StudyJob& job, const std::string& path) {
+  for (const auto& [p, v] : job.expanded.factors) {
+    if (p == path) return v.is_string() ? v.get<std::string>() : v.dump();
+  }
+  return "";
+}
+
+// jobs/paper.json is the reference study: cases 1-15 of its Table 2 and five rolling-friction
+// cases, 20 distinct jobs.
+TEST(PaperStudy, ExpandsIntoTable2AndTheRollingFrictionBlock) {
+  const Study study = load_study(kPaper);
+  ASSERT_EQ(study.jobs.size(), 20u);
+  std::set<std::string> ids;
+  for (const auto& j : study.jobs) ids.insert(j.id());
+  EXPECT_EQ(ids.size(), 20u);
+  const char* drums[] = {"ordinary", "A", "B", "C"};
+  for (int k = 0; k < 8; ++k) {
+    const auto& j = study.jobs[k];
+    EXPECT_EQ(j.expanded.label, "case " + std::to_string(k + 1));
+    EXPECT_EQ(factor(j, "drum"), drums[k % 4]);
+    EXPECT_EQ(factor(j, "bed.dispersity"), k < 4 ? "mono" : "bi");
+    EXPECT_EQ(j.job.rotation.rpm, 8.0);
+    EXPECT_EQ(j.job.rotation.duration, 75.0);
+    EXPECT_EQ(j.job.drum.paddles.size(), std::vector<std::size_t>({0, 2, 4, 8})[k % 4]);
+  }
+  const double speeds[] = {16, 24, 32, 40, 48, 60, 80};
+  for (int k = 0; k < 7; ++k) {
+    const auto& j = study.jobs[8 + k];
+    EXPECT_EQ(j.expanded.label, "case " + std::to_string(9 + k));
+    EXPECT_EQ(j.job.rotation.rpm, speeds[k]);
+    EXPECT_EQ(j.job.drum.paddles.size(), 8u);
+    EXPECT_EQ(j.job.bed.dispersity, Dispersity::kBi);
+  }
+  const double mu[] = {0, 0.001, 0.005, 0.01, 0.025};
+  for (int k = 0; k < 5; ++k) {
+    const auto& j = study.jobs[15 + k];
+    EXPECT_EQ(j.job.contact.rolling_friction, mu[k]);
+    EXPECT_EQ(j.job.contact.rolling, k == 0 ? "none" : "cdt");
+    EXPECT_EQ(j.job.rotation.rpm, 60.0);
+    EXPECT_EQ(j.job.rotation.duration, 25.0);
+  }
+  // The full-size beds: 70 % fill, both species the same solid volume.
+  EXPECT_EQ(study.jobs[0].job.bed.counts[0], study.jobs[0].job.bed.counts[1]);
+  EXPECT_EQ(study.jobs[4].job.bed.counts[1], 8 * study.jobs[4].job.bed.counts[0] + 1);
+  EXPECT_EQ(study.factors,
+            std::vector<std::string>({"bed.dispersity", "drum", "rotation.rpm", "rotation.duration",
+                                      "contact.rolling_friction"}));
+}
+
+TEST(PaperStudy, FactorPathsAreCheckedAgainstTheJobSchema) {
+  EXPECT_TRUE(is_job_setting("rotation.rpm"));
+  EXPECT_TRUE(is_job_setting("contact.rolling_friction"));
+  EXPECT_TRUE(is_job_setting("drum"));
+  EXPECT_TRUE(is_job_setting("drum.width"));
+  EXPECT_FALSE(is_job_setting("rotation.rpmm"));
+  EXPECT_FALSE(is_job_setting("bed..dispersity"));
+  EXPECT_FALSE(is_job_setting("colour"));
+}
+
+}  // namespace
+}  // namespace study
