@@ -1,0 +1,361 @@
+// The drum job's spec: bead counts of the fill rule (through the library and through
+// `drumix simulate --dry-run`), resolution of defaults and errors that name file and pointer.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <string>
+
+#include "core/error.h"
+#include "job_test_support.h"
+#include "study/drum_job.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using jobtest::json;
+using jobtest::kPi;
+using jobtest::resolve;
+using jobtest::sphere_volume;
+using ::testing::HasSubstr;
+
+// The fill rule written out from the issue: per species floor(fill x packing x V_drum x share /
+// v_bead), V_drum the whole cylinder (internals not subtracted).
+std::array<std::size_t, 2> expected_counts(double D, double W, double fill, double packing,
+                                           std::array<double, 2> d, double ratio = 1.0) {
+  const double v_drum = kPi * 0.25 * D * D * W;
+  const double share0 = ratio / (1.0 + ratio);
+  const double n0 = fill * packing * v_drum * share0 / sphere_volume(d[0]);
+  const double n1 = fill * packing * v_drum * (1.0 - share0) / sphere_volume(d[1]);
+  // The floor is only unambiguous when the exact count is not within rounding of an integer.
+  EXPECT_GT(n0 - std::floor(n0), 1e-6);
+  EXPECT_GT(n1 - std::floor(n1), 1e-6);
+  return {static_cast<std::size_t>(std::floor(n0)), static_cast<std::size_t>(std::floor(n1))};
+}
+
+// Runs a shell command; its stdout, and its exit status in `status`.
+std::string run(const std::string& command, int& status) {
+  std::string out;
+  FILE* pipe = ::popen((command + " 2>&1").c_str(), "r");
+  if (!pipe) {
+    status = -1;
+    return out;
+  }
+  char buffer[4096];
+  while (const std::size_t n = std::fread(buffer, 1, sizeof buffer, pipe)) out.append(buffer, n);
+  status = ::pclose(pipe);
+  return out;
+}
+
+// The counts `drumix simulate FILE --dry-run` prints ("N0 + N1 beads of ...").
+std::array<std::size_t, 2> dry_run_counts(const json& job, const std::string& name) {
+  const fs::path folder = jobtest::fresh_folder("dry-" + name);
+  const fs::path file = folder / (name + ".json");
+  std::ofstream(file) << job.dump(2);
+  int status = 0;
+  const std::string out = run(std::string(DRUMIX_BINARY) + " simulate '" + file.string() +
+                                  "' --dry-run --out '" + (folder / "out").string() + "'",
+                              status);
+  EXPECT_EQ(status, 0) << out;
+  std::smatch m;
+  const std::regex counts(R"((\d+) \+ (\d+) beads of)");
+  EXPECT_TRUE(std::regex_search(out, m, counts)) << out;
+  // A dry run runs nothing, so it writes no output folder.
+  EXPECT_FALSE(fs::exists(folder / "out")) << out;
+  fs::remove_all(folder);
+  if (m.empty()) return {0, 0};
+  return {std::stoul(m[1].str()), std::stoul(m[2].str())};
+}
+
+// --- counts of the full-size study drum ------------------------------------------------------
+
+TEST(DrumJobCounts, FullSizeMonoAndBiMatchTheFillRuleThroughDryRun) {
+  // The study's drum (280 x 140 mm, 70 % fill, default packing 0.58): mono 10 + 10 mm, bi 10 +
+  // 5 mm. The dry run builds the engine with the first wave, so this is the real drum (~1 s).
+  const json mono = {{"kind", "drum"}, {"drum", "ordinary"}};
+  const json bi = {{"kind", "drum"}, {"drum", "ordinary"}, {"bed", {{"dispersity", "bi"}}}};
+  const auto want_mono = expected_counts(0.28, 0.14, 0.7, 0.58, {0.01, 0.01});
+  const auto want_bi = expected_counts(0.28, 0.14, 0.7, 0.58, {0.01, 0.005});
+  EXPECT_EQ(dry_run_counts(mono, "mono"), want_mono);
+  EXPECT_EQ(dry_run_counts(bi, "bi"), want_bi);
+  EXPECT_EQ(resolve(mono).bed.counts, want_mono);
+  EXPECT_EQ(resolve(bi).bed.counts, want_bi);
+  // The rule's size by hand: 0.7 x 0.58 x 8.62e-3 m3 / 2 / 5.236e-7 m3 = 3342.19 beads.
+  EXPECT_EQ(want_mono[0], 3342u);
+  EXPECT_EQ(want_bi[1], 26737u);
+}
+
+TEST(DrumJobCounts, SpeciesSolidVolumesAreOneToOneWithinOneBead) {
+  for (const char* dispersity : {"mono", "bi"}) {
+    const auto job =
+        resolve({{"kind", "drum"}, {"drum", "ordinary"}, {"bed", {{"dispersity", dispersity}}}});
+    const double v0 = sphere_volume(job.bed.diameters[0]);
+    const double v1 = sphere_volume(job.bed.diameters[1]);
+    const double solid0 = job.bed.counts[0] * v0;
+    const double solid1 = job.bed.counts[1] * v1;
+    // Each species is rounded down separately, so they differ by less than one (larger) bead.
+    EXPECT_LT(std::abs(solid0 - solid1), std::max(v0, v1)) << dispersity;
+    // And neither exceeds its share of the requested solid volume (rounded down, never up).
+    const double share = 0.5 * 0.7 * 0.58 * kPi * 0.14 * 0.14 * 0.14;
+    EXPECT_LE(solid0, share * (1.0 + 1e-12)) << dispersity;
+    EXPECT_LE(solid1, share * (1.0 + 1e-12)) << dispersity;
+  }
+}
+
+TEST(DrumJobCounts, ConfigurationCGetsTheSameBedAsTheOrdinaryDrum) {
+  // The rule takes the whole cylinder's volume, so the 8 paddles and the shaft of C change
+  // nothing; the dry run agrees for mono.
+  for (const char* dispersity : {"mono", "bi"}) {
+    const json ordinary = {
+        {"kind", "drum"}, {"drum", "ordinary"}, {"bed", {{"dispersity", dispersity}}}};
+    json c = ordinary;
+    c["drum"] = "C";
+    const auto jo = resolve(ordinary);
+    const auto jc = resolve(c);
+    EXPECT_EQ(jc.drum.paddles.size(), 8u);
+    EXPECT_EQ(jo.bed.counts, jc.bed.counts) << dispersity;
+    EXPECT_EQ(study::fill_counts(jc.drum, jc.bed), jo.bed.counts) << dispersity;
+    // The free volume is smaller with internals, the drum volume is not.
+    EXPECT_LT(study::free_volume(jc.drum), study::drum_volume(jc.drum));
+    EXPECT_DOUBLE_EQ(study::drum_volume(jc.drum), study::drum_volume(jo.drum));
+  }
+  EXPECT_EQ(dry_run_counts({{"kind", "drum"}, {"drum", "C"}}, "c-mono"),
+            expected_counts(0.28, 0.14, 0.7, 0.58, {0.01, 0.01}));
+}
+
+TEST(DrumJobCounts, FillCountsUseThePackingFractionAndVolumeRatioOfTheSpec) {
+  const auto job = resolve({{"kind", "drum"},
+                            {"drum", "ordinary"},
+                            {"bed",
+                             {{"dispersity", "bi"},
+                              {"packing_fraction", 0.62},
+                              {"fill_fraction", 0.5},
+                              {"volume_ratio", 2.0}}}});
+  EXPECT_DOUBLE_EQ(job.bed.packing_fraction, 0.62);
+  EXPECT_EQ(job.bed.counts, expected_counts(0.28, 0.14, 0.5, 0.62, {0.01, 0.005}, 2.0));
+  EXPECT_EQ(study::fill_counts(job.drum, job.bed), job.bed.counts);
+  // Volume ratio 2: species 0 holds twice the solid of species 1, within one large bead.
+  const double solid0 = job.bed.counts[0] * sphere_volume(0.01);
+  const double solid1 = job.bed.counts[1] * sphere_volume(0.005);
+  EXPECT_LT(std::abs(solid0 - 2.0 * solid1), 2.0 * sphere_volume(0.01));
+  // Without packing_fraction the documented default applies.
+  EXPECT_DOUBLE_EQ(resolve({{"kind", "drum"}, {"drum", "ordinary"}}).bed.packing_fraction,
+                   study::kDefaultPackingFraction);
+}
+
+TEST(DrumJobCounts, ExplicitCountsAreKept) {
+  const auto job =
+      resolve({{"kind", "drum"}, {"drum", "ordinary"}, {"bed", {{"counts", {7, 11}}}}});
+  EXPECT_TRUE(job.bed.counts_given);
+  EXPECT_EQ(job.bed.counts, (std::array<std::size_t, 2>{7, 11}));
+}
+
+// --- resolution -----------------------------------------------------------------------------
+
+TEST(DrumJobResolution, DefaultsSpelledOutResolveTheSame) {
+  const json bare = {{"kind", "drum"}, {"drum", "ordinary"}};
+  const json spelled = {
+      {"kind", "drum"},
+      {"name", "something-else"},
+      {"description", "labels are not part of the job's identity"},
+      {"drum",
+       {{"diameter", 0.28}, {"width", 0.14}, {"wall_material", "acrylic"}, {"shaft_radius", 0.0}}},
+      {"bed",
+       {{"dispersity", "mono"},
+        {"diameters", {0.01, 0.01}},
+        {"volume_ratio", 1.0},
+        {"fill_fraction", 0.7},
+        {"packing_fraction", 0.58},
+        {"material", "glass"}}},
+      {"contact",
+       {{"normal", "hooke"},
+        {"tangential", "history"},
+        {"rolling_friction", 0.0},
+        {"restitution", 0.67},
+        {"friction", {{"bead_bead", 0.95}, {"bead_wall", 0.8}}},
+        {"characteristic_velocity", 2.0}}},
+      {"protocol",
+       {{"splitter", "side-by-side"},
+        {"fill_time", 1.0},
+        {"settle_time", 1.0},
+        {"rest_energy", 1e-4}}},
+      {"rotation", {{"rpm", 8.0}, {"duration", 75.0}, {"ramp_time", 0.0}}},
+      {"time_step", {{"rayleigh_fraction", 0.2}}},
+      {"neighbour", {{"skin", 0.002}}},
+      {"sampling",
+       {{"every", 0.5},
+        {"neighbours", 12},
+        {"lacey_grids",
+         {{{"cartesian", {5, 5, 5}}}, {{"cartesian", {10, 10, 10}}}, {{"cylindrical", {3, 8, 4}}}}},
+        {"near_wall_diameters", 2.0},
+        {"middle_fraction", 0.2}}},
+      {"snapshots", {{"every", 5.0}, {"pictures", true}}},
+      {"seed", 1}};
+  const auto a = resolve(bare);
+  const auto b = resolve(spelled);
+  EXPECT_EQ(a.resolved, b.resolved) << a.resolved.dump(1) << "\n" << b.resolved.dump(1);
+  // And a changed value changes it (the comparison above is not vacuous).
+  json faster = bare;
+  faster["rotation"] = {{"rpm", 9.0}};
+  EXPECT_NE(resolve(faster).resolved, a.resolved);
+  // The Rayleigh rule: 20 % of pi r sqrt(rho/G) / (0.1631 nu + 0.8766) for r = 5 mm glass.
+  const double G = 1e7 / (2.0 * 1.22);
+  const double rayleigh = kPi * 0.005 * std::sqrt(2700.0 / G) / (0.1631 * 0.22 + 0.8766);
+  // 1e-12 relative: the same formula, evaluated in a different order.
+  EXPECT_NEAR(a.time_step, 0.2 * rayleigh, 1e-12 * rayleigh);
+  EXPECT_DOUBLE_EQ(a.resolved["time_step"]["value"].get<double>(), a.time_step);
+}
+
+TEST(DrumJobResolution, NoRollingFrictionResolvesToNoRollingModel) {
+  const json base = {{"kind", "drum"}, {"drum", "ordinary"}};
+  json zero = base;
+  zero["contact"] = {{"rolling_friction", 0.0}, {"rolling_model", "epsd2"}};
+  const auto j0 = resolve(zero);
+  EXPECT_EQ(j0.contact.rolling, "none");
+  EXPECT_EQ(j0.resolved["contact"]["rolling_model"], "none");
+  EXPECT_EQ(j0.resolved, resolve(base).resolved);
+  json some = base;
+  some["contact"] = {{"rolling_friction", 0.1}};
+  EXPECT_EQ(resolve(some).contact.rolling, "cdt");  // the documented default model
+  some["contact"]["rolling_model"] = "epsd2";
+  EXPECT_EQ(resolve(some).resolved["contact"]["rolling_model"], "epsd2");
+}
+
+TEST(DrumJobResolution, ScaledNamedDrumScalesEveryLength) {
+  const auto job = resolve({{"kind", "drum"}, {"drum", {{"like", "C"}, {"scale", 0.5}}}});
+  EXPECT_EQ(job.drum.name, "C");
+  // Exact: a multiplication by 0.5.
+  EXPECT_DOUBLE_EQ(job.drum.diameter, 0.14);
+  EXPECT_DOUBLE_EQ(job.drum.width, 0.07);
+  EXPECT_DOUBLE_EQ(job.drum.shaft_radius, 0.005);
+  ASSERT_EQ(job.drum.paddles.size(), 8u);
+  EXPECT_DOUBLE_EQ(job.drum.paddles[1].length, 0.05);
+  EXPECT_DOUBLE_EQ(job.drum.paddles[1].thickness, 0.002);
+  EXPECT_DOUBLE_EQ(job.drum.paddles[1].angle_deg, 67.5);  // angles are not lengths
+}
+
+TEST(DrumJobResolution, LibraryFoldersEndWithTheSourceTreesJobs) {
+  const auto folders = study::library_folders("/nowhere/at/all/job.json");
+  ASSERT_GE(folders.size(), 3u);
+  EXPECT_EQ(folders[0], "/nowhere/at/all");
+  EXPECT_EQ(folders[1], "/nowhere/at");
+  EXPECT_EQ(fs::path(folders.back()), fs::path(DRUMIX_SOURCE_DIR) / "jobs");
+  // A job anywhere finds the shipped drums.
+  const json j = {{"kind", "drum"}, {"drum", "A"}};
+  EXPECT_EQ(study::resolve_drum_job(study::JsonDocument{"/nowhere/at/all/job.json", j}, j)
+                .drum.paddles.size(),
+            2u);
+}
+
+TEST(DrumJobResolution, LoadsTheDemoJob) {
+  const auto job = study::load_drum_job(std::string(DRUMIX_SOURCE_DIR) + "/jobs/demo-job.json");
+  EXPECT_EQ(job.name, "demo-job");
+  EXPECT_EQ(job.drum.paddles.size(), 8u);
+  EXPECT_GT(job.bed.counts[0], 0u);
+  EXPECT_EQ(job.bed.counts[0], job.bed.counts[1]);  // mono 1:1: the same count per species
+}
+
+// --- errors name the file and the JSON pointer ------------------------------------------------
+
+// The job `j` fails to resolve with a drumix::Error located at "FILE: pointer".
+void expect_error_at(const json& j, const std::string& pointer, const std::string& words = "") {
+  SCOPED_TRACE(j.dump());
+  try {
+    resolve(j);
+    ADD_FAILURE() << "no error; expected one at " << pointer;
+  } catch (const drumix::Error& e) {
+    EXPECT_EQ(e.where(), jobtest::inline_path() + ": " + pointer) << e.what();
+    EXPECT_THAT(e.what(), HasSubstr(jobtest::inline_path() + ": " + pointer + ": ")) << e.what();
+    if (!words.empty()) {
+      EXPECT_THAT(e.what(), HasSubstr(words));
+    }
+  }
+}
+
+json with(const std::string& pointer, const json& value) {
+  json j = {{"kind", "drum"}, {"drum", "ordinary"}};
+  j[json::json_pointer(pointer)] = value;
+  return j;
+}
+
+TEST(DrumJobErrors, UnknownDrumName) {
+  expect_error_at({{"kind", "drum"}, {"drum", "nosuchdrum"}}, "/drum", "nosuchdrum");
+  expect_error_at({{"kind", "drum"}, {"drum", {{"like", "nosuchdrum"}}}}, "/drum/like",
+                  "nosuchdrum");
+}
+
+TEST(DrumJobErrors, UnknownMaterial) {
+  expect_error_at(with("/bed/material", "unobtainium"), "/bed/material", "unobtainium");
+  expect_error_at({{"kind", "drum"},
+                   {"drum", {{"diameter", 0.1}, {"width", 0.03}, {"wall_material", "cheese"}}}},
+                  "/drum", "cheese");
+}
+
+TEST(DrumJobErrors, FillFractionAboveOne) {
+  expect_error_at(with("/bed/fill_fraction", 1.2), "/bed/fill_fraction");
+}
+
+TEST(DrumJobErrors, NegativeRpm) { expect_error_at(with("/rotation/rpm", -8.0), "/rotation/rpm"); }
+
+TEST(DrumJobErrors, UnknownKeyIsAnError) {
+  // A typo must not silently fall back to the default rpm.
+  try {
+    resolve(with("/rotation/rpmm", 8.0));
+    ADD_FAILURE() << "a misspelt key was accepted";
+  } catch (const drumix::Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr(jobtest::inline_path() + ": /rotation")) << e.what();
+    EXPECT_THAT(e.what(), HasSubstr("rpmm")) << e.what();
+  }
+}
+
+TEST(DrumJobErrors, PaddleReachingTheWall) {
+  const json drum = {{"diameter", 0.1},
+                     {"width", 0.03},
+                     {"shaft_radius", 0.005},
+                     {"paddles",
+                      {{{"angle_deg", 0}, {"length", 0.02}, {"thickness", 0.002}},
+                       {{"angle_deg", 90}, {"length", 0.06}, {"thickness", 0.002}}}}};
+  expect_error_at({{"kind", "drum"}, {"drum", drum}, {"bed", {{"diameters", {0.005, 0.005}}}}},
+                  "/drum/paddles/1/length");
+  // Just short of the wall is fine: shaft 5 mm + 44 mm < R = 50 mm.
+  json ok = drum;
+  ok["paddles"][1]["length"] = 0.044;
+  EXPECT_NO_THROW(
+      resolve({{"kind", "drum"}, {"drum", ok}, {"bed", {{"diameters", {0.005, 0.005}}}}}));
+}
+
+TEST(DrumJobErrors, CountsAndFillFractionBoth) {
+  expect_error_at(with("/bed", {{"counts", {10, 10}}, {"fill_fraction", 0.3}}), "/bed/counts");
+}
+
+TEST(DrumJobErrors, TimeStepAboveTheRayleighTime) {
+  // r = 5 mm glass: Rayleigh time ~ 4.4e-4 s; 1e-3 s is beyond it, 1e-5 s is fine.
+  expect_error_at(with("/time_step", {{"value", 1e-3}}), "/time_step/value", "Rayleigh");
+  EXPECT_DOUBLE_EQ(resolve(with("/time_step", {{"value", 1e-5}})).time_step, 1e-5);
+}
+
+TEST(DrumJobErrors, SamplingLongerThanTheRotation) {
+  json j = with("/rotation", {{"duration", 1.0}});
+  j["sampling"] = {{"every", 2.0}};
+  expect_error_at(j, "/sampling/every");
+  j["sampling"]["every"] = 1.0;  // one sample at the end besides the one at 0: fine
+  EXPECT_NO_THROW(resolve(j));
+}
+
+TEST(DrumJobErrors, ErrorsInsideAStudyCarryThePointerPrefix) {
+  const json j = with("/rotation/rpm", -1.0);
+  try {
+    study::resolve_drum_job(study::JsonDocument{"study.json", {{"base_job", j}}}, j, "/base_job");
+    ADD_FAILURE() << "no error";
+  } catch (const drumix::Error& e) {
+    EXPECT_EQ(e.where(), "study.json: /base_job/rotation/rpm");
+  }
+}
+
+}  // namespace

@@ -1,0 +1,300 @@
+// What a drum job hands its sink: the files of DrumJobOutput (samples.csv, the snapshot series
+// and its XDMF, the section pictures), the stop hook, and determinism of the samples.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <regex>
+#include <set>
+#include <sstream>
+#include <string>
+
+#include "core/error.h"
+#include "job/drum_job_output.h"
+#include "job/drum_run.h"
+#include "job_test_support.h"
+#include "store/snapshot_series.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using jobtest::json;
+using jobtest::resolve;
+using ::testing::HasSubstr;
+
+// A tiny job: a 100 x 30 mm ordinary drum with 60 + 60 beads of 6 mm (one wave), short fill and
+// settle, 1 s at 16 rpm; samples every 0.25 s and snapshots every 0.5 s. ~1 s of stepping.
+json tiny_job() {
+  return {{"kind", "drum"},
+          {"name", "tiny"},
+          {"drum", {{"diameter", 0.1}, {"width", 0.03}}},
+          {"bed", {{"diameters", {0.006, 0.006}}, {"counts", {60, 60}}}},
+          {"protocol", {{"fill_time", 0.3}, {"settle_time", 0.3}}},
+          {"rotation", {{"rpm", 16}, {"duration", 1.0}}},
+          {"sampling", {{"every", 0.25}, {"lacey_grids", {{{"cartesian", {3, 2, 3}}}}}}},
+          {"snapshots", {{"every", 0.5}, {"pictures", true}}}};
+}
+
+std::string slurp(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::vector<std::string> split(const std::string& line, char sep) {
+  std::vector<std::string> out;
+  std::stringstream s(line);
+  std::string piece;
+  while (std::getline(s, piece, sep)) out.push_back(piece);
+  return out;
+}
+
+class DrumJobOutputTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    folder_ = new fs::path(jobtest::fresh_folder("output"));
+    job_ = new study::DrumJob(resolve(tiny_job()));
+    output_ = new job::DrumJobOutput(*job_, *folder_ / "run");
+    summary_ = new job::DrumJobSummary(job::run_drum_job(*job_, *output_));
+    csv_before_commit_ = fs::exists(*folder_ / "run" / "samples.csv");
+    files_ = new std::vector<fs::path>(output_->commit());
+  }
+  static void TearDownTestSuite() {
+    delete files_;
+    delete summary_;
+    delete output_;
+    delete job_;
+    fs::remove_all(*folder_);
+    delete folder_;
+  }
+  static fs::path run_folder() { return *folder_ / "run"; }
+
+  static fs::path* folder_;
+  static study::DrumJob* job_;
+  static job::DrumJobOutput* output_;
+  static job::DrumJobSummary* summary_;
+  static std::vector<fs::path>* files_;
+  static bool csv_before_commit_;
+};
+
+fs::path* DrumJobOutputTest::folder_ = nullptr;
+study::DrumJob* DrumJobOutputTest::job_ = nullptr;
+job::DrumJobOutput* DrumJobOutputTest::output_ = nullptr;
+job::DrumJobSummary* DrumJobOutputTest::summary_ = nullptr;
+std::vector<fs::path>* DrumJobOutputTest::files_ = nullptr;
+bool DrumJobOutputTest::csv_before_commit_ = true;
+
+TEST_F(DrumJobOutputTest, SamplesCsvIsLongFormAtEverySamplingTime) {
+  // Written under a temporary name until commit(): an interrupted run leaves no samples.csv.
+  EXPECT_FALSE(csv_before_commit_);
+  EXPECT_FALSE(fs::exists(run_folder() / "samples.csv.partial"));
+  ASSERT_TRUE(fs::exists(run_folder() / "samples.csv"));
+  std::ifstream in(run_folder() / "samples.csv");
+  std::string line;
+  ASSERT_TRUE(std::getline(in, line));
+  EXPECT_EQ(line, "t,index,region,value");
+  std::map<double, std::set<std::string>> keys;  // t -> "index/region"
+  std::size_t rows = 0;
+  while (std::getline(in, line)) {
+    const auto cells = split(line, ',');
+    ASSERT_EQ(cells.size(), 4u) << line;
+    std::size_t used = 0;
+    const double t = std::stod(cells[0], &used);
+    EXPECT_EQ(used, cells[0].size()) << line;
+    const double value = std::stod(cells[3], &used);
+    EXPECT_EQ(used, cells[3].size()) << line;
+    EXPECT_TRUE(std::isfinite(value)) << line;
+    EXPECT_FALSE(cells[1].empty());
+    EXPECT_THAT(cells[2], ::testing::AnyOf("all", "near_wall", "middle")) << line;
+    keys[t].insert(cells[1] + "/" + cells[2]);
+    ++rows;
+  }
+  EXPECT_EQ(rows, output_->all_samples().size());
+  // Samples at 0, every, 2 every, ... up to the duration: 0, 0.25, 0.5, 0.75, 1.
+  ASSERT_EQ(keys.size(), 5u);
+  std::size_t k = 0;
+  for (const auto& [t, names] : keys) {
+    // Printed with 6 significant digits: exact for these multiples of 1/4.
+    EXPECT_DOUBLE_EQ(t, 0.25 * static_cast<double>(k)) << k;
+    for (const char* want :
+         {"nn/all", "nn/near_wall", "nn/middle", "nn_normalised/all", "kinetic_energy/all",
+          "froude/all", "flow_regime/all", "lacey_3x2x3/all"}) {
+      EXPECT_TRUE(names.count(want)) << want << " missing at t = " << t;
+    }
+    ++k;
+  }
+}
+
+TEST_F(DrumJobOutputTest, CsvValuesAreTheSinksSamplesToFullPrecision) {
+  std::ifstream in(run_folder() / "samples.csv");
+  std::string line;
+  std::getline(in, line);
+  for (const auto& s : output_->all_samples()) {
+    ASSERT_TRUE(std::getline(in, line));
+    const auto cells = split(line, ',');
+    ASSERT_EQ(cells.size(), 4u);
+    EXPECT_EQ(cells[1], s.index);
+    EXPECT_EQ(cells[2], s.region);
+    // %.17g reads back as the same double.
+    EXPECT_EQ(std::stod(cells[3]), s.value) << line;
+  }
+}
+
+TEST_F(DrumJobOutputTest, XdmfListsTheFramesOfTheHdf5File) {
+  const std::string xdmf = slurp(run_folder() / "snapshots.xdmf");
+  ASSERT_FALSE(xdmf.empty());
+  EXPECT_THAT(xdmf, HasSubstr(R"(CollectionType="Temporal")"));
+  const std::regex grid_re(
+      R"re(<Grid Name="(step_\d+)" GridType="Uniform">\s*<Time Value="([^"]+)"/>\s*<Topology TopologyType="Polyvertex" NumberOfElements="(\d+)")re");
+  std::vector<std::tuple<std::string, double, std::size_t>> grids;
+  for (auto it = std::sregex_iterator(xdmf.begin(), xdmf.end(), grid_re);
+       it != std::sregex_iterator(); ++it) {
+    grids.emplace_back((*it)[1].str(), std::stod((*it)[2].str()), std::stoul((*it)[3].str()));
+  }
+  // Snapshots at rotation 0, 0.5 and 1 s.
+  ASSERT_EQ(grids.size(), 3u) << xdmf;
+  const std::size_t n = job_->bed.counts[0] + job_->bed.counts[1];
+  for (std::size_t k = 0; k < grids.size(); ++k) {
+    const auto& [name, time, count] = grids[k];
+    const store::SnapshotFrame frame = store::read_snapshot(run_folder() / "snapshots.h5", k);
+    EXPECT_EQ(time, frame.time) << name;  // the XDMF prints the shortest exact text
+    EXPECT_DOUBLE_EQ(frame.time, 0.5 * static_cast<double>(k));
+    EXPECT_EQ(count, n);
+    EXPECT_EQ(frame.positions.size(), n);
+    EXPECT_EQ(frame.velocities.size(), n);
+    EXPECT_EQ(frame.radii.size(), n);
+    EXPECT_EQ(frame.ids.size(), n);
+    // Every data item points into snapshots.h5 at this frame's group.
+    EXPECT_THAT(xdmf, HasSubstr("snapshots.h5:/" + name + "/positions"));
+    std::set<std::uint32_t> ids(frame.ids.begin(), frame.ids.end());
+    EXPECT_EQ(ids.size(), n);
+    for (double r : frame.radii) EXPECT_DOUBLE_EQ(r, 0.003);
+  }
+  // No frame beyond those listed.
+  EXPECT_THROW(store::read_snapshot(run_folder() / "snapshots.h5", grids.size()), drumix::Error);
+}
+
+TEST_F(DrumJobOutputTest, H5dumpSeesTheSameGroupsAsTheXdmf) {
+  // An outside reader of the file (Debian's hdf5-tools), so the file is plain HDF5.
+  const fs::path listing = *folder_ / "h5dump.txt";
+  const int status = std::system(("h5dump -n '" + (run_folder() / "snapshots.h5").string() +
+                                  "' > '" + listing.string() + "' 2>&1")
+                                     .c_str());
+  if (status != 0 && !fs::exists("/usr/bin/h5dump")) GTEST_SKIP() << "no h5dump";
+  ASSERT_EQ(status, 0) << slurp(listing);
+  const std::string text = slurp(listing);
+  std::set<std::string> groups;
+  const std::regex group_re(R"(group\s+/(step_\d+)\s)");
+  for (auto it = std::sregex_iterator(text.begin(), text.end(), group_re);
+       it != std::sregex_iterator(); ++it) {
+    groups.insert((*it)[1].str());
+  }
+  EXPECT_EQ(groups, (std::set<std::string>{"step_000000", "step_000001", "step_000002"})) << text;
+}
+
+TEST_F(DrumJobOutputTest, SectionPicturesArePngsOnePerSnapshot) {
+  std::vector<fs::path> pngs;
+  for (const auto& entry : fs::directory_iterator(run_folder() / "sections")) {
+    pngs.push_back(entry.path());
+  }
+  ASSERT_EQ(pngs.size(), 3u);
+  for (const auto& png : pngs) {
+    EXPECT_EQ(png.extension(), ".png");
+    const std::string bytes = slurp(png);
+    ASSERT_GT(bytes.size(), 8u);
+    EXPECT_EQ(bytes.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8)) << png;
+  }
+  // commit() lists what it wrote.
+  EXPECT_THAT(*files_, ::testing::Contains(run_folder() / "samples.csv"));
+  EXPECT_THAT(*files_, ::testing::Contains(run_folder() / "snapshots.h5"));
+  EXPECT_THAT(*files_, ::testing::Contains(run_folder() / "snapshots.xdmf"));
+}
+
+TEST(DrumJobOutput, NoSnapshotsMeansNoSeriesAndNoPictures) {
+  json j = tiny_job();
+  j["rotation"]["duration"] = 0.1;
+  j["sampling"]["every"] = 0.1;
+  j["snapshots"] = {{"every", 0}};
+  const auto job = resolve(j);
+  const fs::path folder = jobtest::fresh_folder("no-snapshots");
+  job::DrumJobOutput output(job, folder);
+  job::run_drum_job(job, output);
+  const auto files = output.commit();
+  EXPECT_EQ(files, std::vector<fs::path>{folder / "samples.csv"});
+  EXPECT_FALSE(fs::exists(folder / "snapshots.h5"));
+  EXPECT_FALSE(fs::exists(folder / "sections"));
+  fs::remove_all(folder);
+}
+
+// --- the stop hook and determinism -----------------------------------------------------------
+
+TEST(DrumJobStop, StopRequestThrowsJobStoppedAtOnce) {
+  const auto job = resolve(tiny_job());
+  jobtest::MemorySink sink;
+  sink.stop_after_samples = 1;  // ask to stop once the sample at rotation time 0 is in
+  EXPECT_THROW(job::run_drum_job(job, sink), job::JobStopped);
+  // Stopped in the chunk after that sample: no later one came in (the next is 0.25 s, thousands
+  // of steps, away).
+  EXPECT_EQ(sink.batches, 1);
+  ASSERT_FALSE(sink.all.empty());
+  EXPECT_EQ(sink.all.back().t, 0.0);
+}
+
+TEST(DrumJobStop, StopDuringFillingStopsBeforeAnySample) {
+  const auto job = resolve(tiny_job());
+  jobtest::MemorySink sink;
+  sink.stop_after_samples = 0;  // at the first poll
+  EXPECT_THROW(job::run_drum_job(job, sink), job::JobStopped);
+  EXPECT_EQ(sink.polls, 1);
+  EXPECT_TRUE(sink.all.empty());
+  EXPECT_TRUE(sink.frames.empty());
+}
+
+TEST(DrumJobDeterminism, TwoRunsGiveBitIdenticalSamplesAndBeds) {
+  json j = tiny_job();
+  j["rotation"]["duration"] = 0.5;
+  const auto job = resolve(j);
+  jobtest::MemorySink a;
+  jobtest::MemorySink b;
+  const auto sa = job::run_drum_job(job, a);
+  const auto sb = job::run_drum_job(job, b);
+  EXPECT_EQ(sa.steps, sb.steps);
+  ASSERT_EQ(a.all.size(), b.all.size());
+  ASSERT_FALSE(a.all.empty());
+  for (std::size_t i = 0; i < a.all.size(); ++i) {
+    EXPECT_EQ(a.all[i].index, b.all[i].index);
+    EXPECT_EQ(a.all[i].region, b.all[i].region);
+    EXPECT_EQ(std::memcmp(&a.all[i].t, &b.all[i].t, sizeof(double)), 0);
+    EXPECT_EQ(std::memcmp(&a.all[i].value, &b.all[i].value, sizeof(double)), 0)
+        << a.all[i].index << " " << a.all[i].region << " " << a.all[i].value << " vs "
+        << b.all[i].value;
+  }
+  ASSERT_EQ(a.frames.size(), b.frames.size());
+  for (std::size_t k = 0; k < a.frames.size(); ++k) {
+    EXPECT_EQ(a.frames[k].ids, b.frames[k].ids);
+    ASSERT_EQ(a.frames[k].positions.size(), b.frames[k].positions.size());
+    EXPECT_EQ(std::memcmp(a.frames[k].positions.data(), b.frames[k].positions.data(),
+                          a.frames[k].positions.size() * sizeof(jobtest::Vec3)),
+              0);
+  }
+  // The bed moved between the first frame and the last (identical frames are not a frozen bed):
+  // some bead, found by id, went more than a millimetre.
+  ASSERT_GE(a.frames.size(), 2u);
+  const auto& first = a.frames.front();
+  const auto& last = a.frames.back();
+  std::map<std::uint32_t, jobtest::Vec3> start;
+  for (std::size_t i = 0; i < first.ids.size(); ++i) start[first.ids[i]] = first.positions[i];
+  double moved = 0.0;
+  for (std::size_t i = 0; i < last.ids.size(); ++i) {
+    moved = std::max(moved, (last.positions[i] - start.at(last.ids[i])).norm());
+  }
+  EXPECT_GT(moved, 1e-3);
+}
+
+}  // namespace
