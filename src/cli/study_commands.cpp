@@ -11,6 +11,7 @@
 #include "core/error.h"
 #include "report/study_report.h"
 #include "sched/local_executor.h"
+#include "sched/mpi_executor.h"
 #include "sched/study_database.h"
 #include "store/results_database.h"
 #include "study/study_spec.h"
@@ -28,6 +29,7 @@ struct StudyOptions {
   bool csv_output = false;
   int jobs = 0;
   int retries = 1;
+  double checkpoint_every = 5.0;
   std::string sql;
   std::string out;
   std::string format;
@@ -106,7 +108,9 @@ void run_run(const StudyOptions& o) {
   options.database = o.db;
   options.jobs = o.jobs;
   options.retries = o.retries;
-  command_exit_code() = sched::run_study(s, options);
+  options.checkpoint_every = o.checkpoint_every;
+  command_exit_code() = sched::launched_with_several_ranks() ? sched::run_study_mpi(s, options)
+                                                             : sched::run_study(s, options);
 }
 
 void run_status(const StudyOptions& o) {
@@ -219,6 +223,9 @@ void add_study_commands(CLI::App& app) {
   run->add_option("--jobs,-j", o->jobs, "Jobs at a time (default: the machine's cores)")
       ->check(CLI::NonNegativeNumber);
   run->add_option("--retries", o->retries, "Extra attempts of a failed job (default 1)")
+      ->check(CLI::NonNegativeNumber);
+  run->add_option("--checkpoint-every", o->checkpoint_every,
+                  "Simulated seconds between a job's checkpoints (default 5; 0: none)")
       ->check(CLI::NonNegativeNumber);
   run->callback([o] { run_run(*o); });
 

@@ -56,15 +56,38 @@ void write_section_picture(const study::DrumJob& job, const dem::Engine& engine,
   plot::write_section_picture(picture, png);
 }
 
-DrumJobOutput::DrumJobOutput(const study::DrumJob& job, fs::path folder)
+DrumJobOutput::DrumJobOutput(const study::DrumJob& job, fs::path folder,
+                             const JobResumeState* resume)
     : job_(job), folder_(std::move(folder)) {
   std::error_code error;
   fs::create_directories(folder_, error);
   if (error) throw drumix::Error(folder_.string(), "cannot create the folder: " + error.message());
-  csv_.open(folder_ / "samples.csv.partial", std::ios::trunc);
-  if (!csv_) throw drumix::Error((folder_ / "samples.csv.partial").string(), "cannot write");
+  const fs::path partial = folder_ / "samples.csv.partial";
+  // The lines of the stopped run before the resumed one's first sample are kept.
+  std::vector<std::string> kept;
+  if (resume) {
+    const double first_new = resume->resume_sample_time(job);
+    std::ifstream old(partial);
+    std::string line;
+    std::getline(old, line);  // header
+    while (std::getline(old, line)) {
+      if (!line.empty() && std::stod(line.substr(0, line.find(','))) < first_new - 1e-9) {
+        kept.push_back(line);
+      }
+    }
+  }
+  csv_.open(partial, std::ios::trunc);
+  if (!csv_) throw drumix::Error(partial.string(), "cannot write");
   csv_ << "t,index,region,value\n";
-  if (job_.snapshots.every > 0.0) series_.emplace(folder_);
+  for (const auto& line : kept) csv_ << line << "\n";
+  if (job_.snapshots.every > 0.0) {
+    if (resume && resume->next_snapshot > 0) {
+      series_.emplace(store::SnapshotSeries::resume(
+          folder_, (static_cast<double>(resume->next_snapshot) - 0.5) * job_.snapshots.every));
+    } else {
+      series_.emplace(folder_);
+    }
+  }
 }
 
 void DrumJobOutput::samples(double, const std::vector<Sample>& samples) {

@@ -24,7 +24,10 @@ void write_section_picture(const study::DrumJob& job, const dem::Engine& engine,
 // never leaves a series that looks complete.
 class DrumJobOutput : public DrumJobSink {
  public:
-  DrumJobOutput(const study::DrumJob& job, std::filesystem::path folder);
+  // With `resume`, continues the files of a run stopped at that state: samples from its first new
+  // sample time on and snapshot frames from its next snapshot on are dropped (written again).
+  DrumJobOutput(const study::DrumJob& job, std::filesystem::path folder,
+                const JobResumeState* resume = nullptr);
 
   void samples(double rotation_time, const std::vector<Sample>& samples) override;
   void snapshot(double rotation_time, const dem::Engine& engine) override;

@@ -71,14 +71,16 @@ double DrumJobSummary::particle_steps_per_second() const {
                             : 0.0;
 }
 
-DrumJobSummary run_drum_job(const study::DrumJob& job, DrumJobSink& sink) {
+DrumJobSummary run_drum_job(const study::DrumJob& job, DrumJobSink& sink,
+                            const RunControl& control) {
   DrumJobSummary summary;
   summary.counts = job.bed.counts;
   DrumSetup setup = prepare_drum(job);
   const dem::Scene& scene = setup.scene;
   std::unique_ptr<dem::Engine> engine;
+  const JobResumeState* resume = control.resume;
   try {
-    engine = dem::make_engine(scene);
+    engine = resume ? dem::restore_engine(scene, resume->engine) : dem::make_engine(scene);
   } catch (const drumix::Error& e) {
     throw drumix::Error(job.file, e.message());
   }
@@ -93,7 +95,7 @@ DrumJobSummary run_drum_job(const study::DrumJob& job, DrumJobSink& sink) {
                                       " steps; at least 5 needed)");
   }
   summary.warnings = engine->warnings();
-  summary.max_initial_overlap = largest_overlap(*engine);
+  summary.max_initial_overlap = resume ? resume->max_initial_overlap : largest_overlap(*engine);
 
   const BedSampler sampler(job);
   const double dt = engine->time_step();
@@ -125,8 +127,42 @@ DrumJobSummary run_drum_job(const study::DrumJob& job, DrumJobSink& sink) {
     return step_at(kWaveFractions[k] * job.protocol.fill_time);
   };
 
-  Clock::time_point last_progress = Clock::now();
   bool checked_rest = false;
+  // Checkpoints at multiples of a whole number of steps.
+  const std::uint64_t checkpoint_steps =
+      control.checkpoint_every > 0.0 ? std::max<std::uint64_t>(1, step_at(control.checkpoint_every))
+                                     : 0;
+  std::uint64_t next_checkpoint = 1;
+  if (resume) {
+    next_sample = resume->next_sample;
+    next_snapshot = resume->next_snapshot;
+    next_wave = resume->next_wave;
+    setup.filler.restore(resume->placed, resume->filler_waves);
+    checked_rest = resume->checked_rest;
+    summary.rest_energy_at_rotation = resume->rest_energy_at_rotation;
+    summary.step_seconds = resume->step_seconds;
+    summary.sample_seconds = resume->sample_seconds;
+    summary.snapshot_seconds = resume->snapshot_seconds;
+    if (checkpoint_steps > 0) next_checkpoint = engine->step_count() / checkpoint_steps + 1;
+  }
+  const auto state = [&] {
+    JobResumeState s;
+    s.engine = engine->state();
+    s.next_sample = next_sample;
+    s.next_snapshot = next_snapshot;
+    s.next_wave = next_wave;
+    s.placed = setup.filler.placed();
+    s.filler_waves = setup.filler.waves();
+    s.checked_rest = checked_rest;
+    s.rest_energy_at_rotation = summary.rest_energy_at_rotation;
+    s.max_initial_overlap = summary.max_initial_overlap;
+    s.step_seconds = summary.step_seconds;
+    s.sample_seconds = summary.sample_seconds;
+    s.snapshot_seconds = summary.snapshot_seconds;
+    return s;
+  };
+
+  Clock::time_point last_progress = Clock::now();
   while (true) {
     const std::uint64_t now = engine->step_count();
     if (next_wave < wave_count && now == wave_step(next_wave)) {
@@ -172,6 +208,10 @@ DrumJobSummary run_drum_job(const study::DrumJob& job, DrumJobSink& sink) {
       summary.snapshot_seconds += seconds_since(t0);
       ++next_snapshot;
     }
+    if (checkpoint_steps > 0 && now == next_checkpoint * checkpoint_steps) {
+      sink.checkpoint(state());
+      ++next_checkpoint;
+    }
     if (now >= end_step) break;
 
     std::uint64_t target = std::min(end_step, now + kChunkSteps);
@@ -179,6 +219,7 @@ DrumJobSummary run_drum_job(const study::DrumJob& job, DrumJobSink& sink) {
     if (next_wave < wave_count) target = std::min(target, wave_step(next_wave));
     if (next_sample <= sample_count) target = std::min(target, sample_step(next_sample));
     if (next_snapshot <= snapshot_count) target = std::min(target, snapshot_step(next_snapshot));
+    if (checkpoint_steps > 0) target = std::min(target, next_checkpoint * checkpoint_steps);
     const auto t0 = Clock::now();
     try {
       engine->run(target - now);
@@ -187,7 +228,11 @@ DrumJobSummary run_drum_job(const study::DrumJob& job, DrumJobSink& sink) {
     }
     summary.step_seconds += seconds_since(t0);
     summary.steps = engine->step_count();
-    if (sink.stop_requested()) throw JobStopped{};
+    if (sink.stop_requested()) {
+      // The state before this step's events: a resumed run handles them first.
+      sink.checkpoint(state());
+      throw JobStopped{};
+    }
     if (seconds_since(last_progress) >= 1.0) {
       last_progress = Clock::now();
       check_contained(job, *engine);
@@ -202,6 +247,7 @@ DrumJobSummary run_drum_job(const study::DrumJob& job, DrumJobSink& sink) {
     }
   }
   check_contained(job, *engine);
+  sink.checkpoint(state());
   summary.steps = engine->step_count();
   summary.neighbour_builds = engine->neighbour_builds();
   summary.engine_bytes = engine->memory_bytes();

@@ -19,6 +19,37 @@ struct JobProgress {
   double particle_steps_per_second = 0.0;  // of the stepping so far
 };
 
+// Where a job stands, beyond the engine: enough to continue it bit-identically (store/ writes it
+// into checkpoint.h5). Step numbers pin every event, so the cursor is a few counters.
+struct JobResumeState {
+  dem::EngineState engine;
+  std::uint64_t next_sample = 0;    // index of the next sample (t = index x sampling.every)
+  std::uint64_t next_snapshot = 0;  // likewise for snapshots
+  std::uint64_t next_wave = 1;      // next insertion wave
+  std::array<std::size_t, 2> placed{0, 0};
+  int filler_waves = 0;
+  bool checked_rest = false;
+  double rest_energy_at_rotation = 0.0;
+  double max_initial_overlap = 0.0;
+  double step_seconds = 0.0;  // timings so far (not part of the results)
+  double sample_seconds = 0.0;
+  double snapshot_seconds = 0.0;
+  // The rotation time of the first sample a resumed run produces: samples from here on are
+  // replaced.
+  double resume_sample_time(const study::DrumJob& job) const {
+    return static_cast<double>(next_sample) * job.sampling.every;
+  }
+};
+
+// How run_drum_job checkpoints and resumes.
+struct RunControl {
+  // Simulated seconds (since the start of filling) between checkpoints; 0: none. Checkpoints are
+  // pinned to steps (multiples of round(every / dt)), so they do not change the run.
+  double checkpoint_every = 0.0;
+  // Continue from this state instead of starting afresh.
+  const JobResumeState* resume = nullptr;
+};
+
 // Where a running drum job reports. The file writer of `drumix simulate` and the study workers
 // implement it; tests keep everything in memory.
 class DrumJobSink {
@@ -30,8 +61,11 @@ class DrumJobSink {
   virtual void snapshot(double rotation_time, const dem::Engine& engine) = 0;
   // Now and then (about once a second of wall time).
   virtual void progress(const JobProgress&) {}
-  // Polled between chunks of steps: true stops the job at once (run_drum_job throws JobStopped).
+  // Polled between chunks of steps: true stops the job (after a checkpoint, run_drum_job throws
+  // JobStopped).
   virtual bool stop_requested() { return false; }
+  // The job's state every RunControl::checkpoint_every, when stopped, and at its end.
+  virtual void checkpoint(const JobResumeState&) {}
 };
 
 // Thrown when the sink asked to stop.
@@ -60,6 +94,7 @@ struct DrumJobSummary {
 // naming the job's file, when the time step is unstable for the contact stiffness (fewer than 5
 // steps per contact), a bead leaves the drum, a position becomes NaN, or the bed is not at rest
 // when rotation should start.
-DrumJobSummary run_drum_job(const study::DrumJob& job, DrumJobSink& sink);
+DrumJobSummary run_drum_job(const study::DrumJob& job, DrumJobSink& sink,
+                            const RunControl& control = {});
 
 }  // namespace job

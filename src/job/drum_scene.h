@@ -29,6 +29,12 @@ class DrumFiller {
 
   bool complete() const;
   const std::array<std::size_t, 2>& placed() const { return placed_; }
+  int waves() const { return wave_; }
+  // Continues a filler that had placed `placed` beads in `waves` waves (a resumed job).
+  void restore(const std::array<std::size_t, 2>& placed, int waves) {
+    placed_ = placed;
+    wave_ = waves;
+  }
 
  private:
   const study::DrumJob* job_;

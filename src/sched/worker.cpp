@@ -4,6 +4,7 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <exception>
@@ -11,6 +12,7 @@
 
 #include "core/error.h"
 #include "job/drum_job_output.h"
+#include "sched/job_checkpoint.h"
 
 namespace sched {
 
@@ -37,8 +39,15 @@ void write_line(int fd, const std::string& line) {
 
 class StreamingOutput final : public job::DrumJobOutput {
  public:
-  StreamingOutput(const study::DrumJob& job, const std::string& folder, int fd)
-      : DrumJobOutput(job, folder), fd_(fd) {}
+  StreamingOutput(const study::StudyJob& job, const std::string& folder,
+                  const job::JobResumeState* resume,
+                  const std::function<void(const std::string&)>& write,
+                  const std::function<bool()>& stop)
+      : DrumJobOutput(job.job, folder, resume),
+        study_job_(job),
+        folder_(folder),
+        write_(write),
+        stop_(stop) {}
 
   void samples(double rotation_time, const std::vector<job::Sample>& samples) override {
     DrumJobOutput::samples(rotation_time, samples);
@@ -46,42 +55,79 @@ class StreamingOutput final : public job::DrumJobOutput {
     for (const auto& s : samples) {
       text += fmt::format("S {:.17g} {} {} {:.17g}\n", s.t, s.index, s.region, s.value);
     }
-    write_line(fd_, text);
+    // The end of this sample time's batch: the coordinator writes it in one transaction.
+    text += fmt::format("T {:.17g}\n", rotation_time);
+    write_(text);
   }
   void progress(const job::JobProgress& p) override {
-    write_line(fd_, fmt::format("P {:.6g} {:.6g} {:.6g}\n", p.time, p.end_time,
-                                p.particle_steps_per_second));
+    write_(
+        fmt::format("P {:.6g} {:.6g} {:.6g}\n", p.time, p.end_time, p.particle_steps_per_second));
   }
-  bool stop_requested() override { return g_stop != 0; }
+  bool stop_requested() override { return stop_(); }
+  void checkpoint(const job::JobResumeState& state) override {
+    const auto start = std::chrono::steady_clock::now();
+    store::write_checkpoint(folder_, to_checkpoint(study_job_, state));
+    write_(fmt::format(
+        "C {:.6g}\n",
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()));
+  }
 
  private:
-  int fd_;
+  const study::StudyJob& study_job_;
+  std::string folder_;
+  const std::function<void(const std::string&)>& write_;
+  const std::function<bool()>& stop_;
 };
 
 }  // namespace
 
-void run_worker(const study::StudyJob& job, const std::string& folder, int fd) {
-  struct sigaction action {};
-  action.sa_handler = on_term;
-  sigaction(SIGTERM, &action, nullptr);
-  signal(SIGINT, SIG_IGN);  // Ctrl-C reaches the coordinator, which stops us with SIGTERM
-  int status = 0;
+int run_job_streaming(const study::StudyJob& job, const std::string& folder,
+                      double checkpoint_every, const std::function<void(const std::string&)>& write,
+                      const std::function<bool()>& stop) {
   try {
-    StreamingOutput output(job.job, folder, fd);
-    const auto summary = job::run_drum_job(job.job, output);
+    const ResumePoint resume = find_resume_point(job, folder);
+    for (const auto& problem : resume.problems) {
+      std::string text = problem;
+      for (char& c : text) {
+        if (c == '\n') c = ' ';
+      }
+      write("W " + text + "\n");
+    }
+    job::RunControl control;
+    control.checkpoint_every = checkpoint_every;
+    if (resume.state) control.resume = &*resume.state;
+    // Always first: where the samples of this run start (0 for a fresh start).
+    write(
+        fmt::format("R {:.17g}\n", resume.state ? resume.state->resume_sample_time(job.job) : 0.0));
+    StreamingOutput output(job, folder, control.resume, write, stop);
+    const auto summary = job::run_drum_job(job.job, output, control);
     output.commit();
-    write_line(fd, fmt::format("D {} {} {:.17g} {:.17g}\n", summary.counts[0] + summary.counts[1],
-                               summary.steps, summary.time_step, summary.step_seconds));
+    write(fmt::format("D {} {} {:.17g} {:.17g}\n", summary.counts[0] + summary.counts[1],
+                      summary.steps, summary.time_step, summary.step_seconds));
+    return 0;
   } catch (const job::JobStopped&) {
-    status = 4;
+    return 4;
   } catch (const std::exception& e) {
     std::string message = e.what();
     for (char& c : message) {
       if (c == '\n') c = ' ';
     }
-    write_line(fd, "E " + message + "\n");
-    status = 3;
+    write("E " + message + "\n");
+    return 3;
   }
+}
+
+void run_worker(const study::StudyJob& job, const std::string& folder, int fd,
+                double checkpoint_every) {
+  struct sigaction action {};
+  action.sa_handler = on_term;
+  sigaction(SIGTERM, &action, nullptr);
+  signal(SIGINT, SIG_IGN);  // Ctrl-C reaches the coordinator, which stops us with SIGTERM
+  const std::function<void(const std::string&)> write = [fd](const std::string& line) {
+    write_line(fd, line);
+  };
+  const std::function<bool()> stop = [] { return g_stop != 0; };
+  const int status = run_job_streaming(job, folder, checkpoint_every, write, stop);
   ::close(fd);
   std::fflush(nullptr);
   _exit(status);

@@ -1,0 +1,201 @@
+#include "sched/study_book.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <iostream>
+#include <sstream>
+
+#include "sched/study_database.h"
+
+namespace sched {
+
+using Clock = std::chrono::steady_clock;
+
+StudyBook::StudyBook(const study::Study& study, const std::string& database, int retries)
+    : study_(study), database_(database_path(study, database)), retries_(retries) {}
+
+void StudyBook::log(const std::string& line) const { std::cerr << "drumix: " << line << std::endl; }
+
+std::vector<const study::StudyJob*> StudyBook::open(std::size_t workers) {
+  register_study(database_, study_);
+  const int orphans = database_.interrupt_running_jobs("the coordinator stopped while it ran");
+  if (orphans > 0) {
+    log(fmt::format("{} job(s) left running by an earlier run: resuming them", orphans));
+  }
+  std::map<std::string, const study::StudyJob*> by_id;
+  for (const auto& job : study_.jobs) by_id[job.id()] = &job;
+  std::vector<const study::StudyJob*> queue;
+  for (const auto& record : database_.jobs(study_.name)) {
+    if (!by_id.count(record.id)) continue;  // a job of another version of the study
+    if (record.state == store::JobState::kDone) {
+      ++done_;
+    } else {
+      queue.push_back(by_id[record.id]);
+    }
+  }
+  std::stable_sort(queue.begin(), queue.end(), [](const auto* a, const auto* b) {
+    return a->estimated_core_hours > b->estimated_core_hours;
+  });
+  total_ = done_ + queue.size();
+  log(fmt::format("study {}: {} jobs, {} done, {} to run, {} at a time", study_.name, total_, done_,
+                  queue.size(), workers));
+  return queue;
+}
+
+void StudyBook::started(const study::StudyJob& job, const std::string& worker) {
+  store::ResultsDatabase::Transaction transaction(database_);
+  database_.mark_running(job.id(), worker);
+  transaction.commit();
+  Live live;
+  live.end_time = job.job.end_time();
+  live.started = Clock::now();
+  live_[job.id()] = live;
+  log(fmt::format("started {} ({}) on {}", job.expanded.label, job.id(), worker));
+}
+
+void StudyBook::flush(const study::StudyJob& job, Live& live) {
+  if (live.pending.empty()) return;
+  store::ResultsDatabase::Transaction transaction(database_);
+  database_.record_samples(job.id(), live.pending);
+  database_.update_progress(job.id(), std::min(1.0, live.time / std::max(live.end_time, 1e-300)));
+  transaction.commit();
+  live.pending.clear();
+}
+
+void StudyBook::output(const study::StudyJob& job, const std::string& text) {
+  Live& live = live_[job.id()];
+  live.buffer += text;
+  std::size_t start = 0;
+  for (std::size_t end; (end = live.buffer.find('\n', start)) != std::string::npos;
+       start = end + 1) {
+    handle(job, live, live.buffer.substr(start, end - start));
+  }
+  live.buffer.erase(0, start);
+}
+
+void StudyBook::handle(const study::StudyJob& job, Live& live, const std::string& line) {
+  std::istringstream in(line.substr(std::min<std::size_t>(2, line.size())));
+  switch (line.empty() ? ' ' : line[0]) {
+    case 'S': {
+      store::Sample s;
+      in >> s.t >> s.index_name >> s.region >> s.value;
+      live.pending.push_back(s);
+      break;
+    }
+    case 'T':
+      // The sample time is complete: written in one transaction, so the database never holds
+      // part of one.
+      flush(job, live);
+      break;
+    case 'P':
+      in >> live.time >> live.end_time >> live.rate;
+      break;
+    case 'D':
+      in >> live.summary.particles >> live.summary.steps >> live.summary.time_step >>
+          live.summary.wall_seconds;
+      live.done = true;
+      break;
+    case 'E':
+      live.error = line.substr(2);
+      break;
+    case 'R': {
+      // The worker's samples start here (0, or where its checkpoint left off): what the
+      // database holds from there on is replaced.
+      double t = 0.0;
+      in >> t;
+      store::ResultsDatabase::Transaction transaction(database_);
+      database_.replace_samples_from(job.id(), t, {});
+      if (t > 0.0) {
+        database_.log_event(job.id(), "resumed", fmt::format("from its checkpoint, t = {} s", t));
+      }
+      transaction.commit();
+      if (t > 0.0) {
+        log(fmt::format("resumed {} from its checkpoint at t = {} s", job.expanded.label, t));
+      }
+      break;
+    }
+    case 'W': {
+      store::ResultsDatabase::Transaction transaction(database_);
+      database_.log_event(job.id(), "checkpoint_refused", line.substr(2));
+      transaction.commit();
+      log(fmt::format("{}: {}", job.expanded.label, line.substr(2)));
+      break;
+    }
+    case 'C': {
+      double seconds = 0.0;
+      in >> seconds;
+      live.checkpoint_seconds += seconds;
+      break;
+    }
+    default:
+      break;
+  }
+}
+
+bool StudyBook::finished(const study::StudyJob& job, int status, const std::string& failure) {
+  Live& live = live_[job.id()];
+  const std::string id = job.id();
+  if (live.done && status == 0) {
+    store::ResultsDatabase::Transaction transaction(database_);
+    flush(job, live);
+    database_.mark_done(id, live.summary);
+    transaction.commit();
+    ++done_;
+    const double rate = live.summary.wall_seconds > 0
+                            ? static_cast<double>(live.summary.particles) *
+                                  static_cast<double>(live.summary.steps) /
+                                  live.summary.wall_seconds
+                            : 0.0;
+    log(
+        fmt::format("done {} ({}) in {:.1f} s, {:.3g} particle-steps/s, checkpoints {:.2f} s "
+                    "[{}/{}]",
+                    job.expanded.label, id, live.summary.wall_seconds, rate,
+                    live.checkpoint_seconds, done_, total_));
+    live_.erase(id);
+    return false;
+  }
+  std::string error = live.error.empty() ? failure : live.error;
+  if (error.empty()) error = fmt::format("the worker ended with status {}", status);
+  {
+    // Samples of an unfinished sample time are dropped: the retry writes them again.
+    store::ResultsDatabase::Transaction transaction(database_);
+    database_.mark_failed(id, error);
+    transaction.commit();
+  }
+  live_.erase(id);
+  if (++attempts_[id] <= retries_) {
+    log(fmt::format("failed {} ({}): {}; retrying", job.expanded.label, id, error));
+    return true;
+  }
+  ++failed_;
+  log(fmt::format("failed {} ({}): {}", job.expanded.label, id, error));
+  return false;
+}
+
+void StudyBook::interrupted(const study::StudyJob& job, const std::string& reason) {
+  store::ResultsDatabase::Transaction transaction(database_);
+  database_.mark_interrupted(job.id(), reason);
+  transaction.commit();
+  live_.erase(job.id());
+}
+
+void StudyBook::print_status(std::size_t queued) const {
+  for (const auto& job : study_.jobs) {
+    const auto it = live_.find(job.id());
+    if (it == live_.end()) continue;
+    const Live& r = it->second;
+    const double elapsed = std::chrono::duration<double>(Clock::now() - r.started).count();
+    const double eta = r.time > 0 ? elapsed * (r.end_time - r.time) / r.time : 0.0;
+    log(fmt::format("  {:<28} t = {:7.2f} / {:.2f} s  {:9.3g} particle-steps/s  ETA {:.0f} s",
+                    job.expanded.label, r.time, r.end_time, r.rate, eta));
+  }
+  log(fmt::format("study {}: {}/{} done, {} running, {} queued", study_.name, done_, total_,
+                  live_.size(), queued));
+}
+
+void StudyBook::summary() const {
+  log(fmt::format("study {}: {} of {} jobs done, {} failed", study_.name, done_, total_, failed_));
+}
+
+}  // namespace sched

@@ -1,0 +1,67 @@
+#pragma once
+
+#include <chrono>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "store/results_database.h"
+#include "study/study_spec.h"
+
+namespace sched {
+
+// The coordinator's side of a study run, whatever runs the jobs (worker processes, MPI ranks): the
+// one writer of the results database. It takes the workers' protocol lines (sched/worker.h),
+// writes each sample time in one transaction, records starts, completions, failures, resumes and
+// interruptions, decides retries, and reports progress on stderr.
+class StudyBook {
+ public:
+  StudyBook(const study::Study& study, const std::string& database, int retries);
+
+  // Registers the study and its jobs, marks jobs a dead coordinator left running as interrupted,
+  // and returns the jobs to run (not done), largest estimated cost first so that the long jobs
+  // do not end up last on an otherwise idle machine.
+  std::vector<const study::StudyJob*> open(std::size_t workers);
+
+  void started(const study::StudyJob& job, const std::string& worker);
+  // Protocol text (whole lines or parts of them) from the job's worker.
+  void output(const study::StudyJob& job, const std::string& text);
+  // The worker ended with `status` (0 done, 3 failed, 4 stopped; a signal as 128 + signal) or
+  // `failure` (its description when the worker died). Returns true when the job is to be retried.
+  bool finished(const study::StudyJob& job, int status, const std::string& failure = {});
+  // The job was stopped by a signal; it resumes from its checkpoint next time.
+  void interrupted(const study::StudyJob& job, const std::string& reason);
+
+  void print_status(std::size_t queued) const;
+  void summary() const;
+  void log(const std::string& line) const;
+  // 0 when every job is done, 1 when some failed for good.
+  int exit_code() const { return failed_ > 0 ? 1 : 0; }
+
+ private:
+  struct Live {
+    std::string buffer;
+    std::vector<store::Sample> pending;
+    std::string error;
+    bool done = false;
+    store::JobSummary summary;
+    double time = 0.0;
+    double end_time = 0.0;
+    double rate = 0.0;
+    double checkpoint_seconds = 0.0;
+    std::chrono::steady_clock::time_point started;
+  };
+  void handle(const study::StudyJob& job, Live& live, const std::string& line);
+  void flush(const study::StudyJob& job, Live& live);
+
+  const study::Study& study_;
+  store::ResultsDatabase database_;
+  int retries_;
+  std::map<std::string, Live> live_;
+  std::map<std::string, int> attempts_;
+  std::size_t total_ = 0;
+  std::size_t done_ = 0;
+  std::size_t failed_ = 0;
+};
+
+}  // namespace sched
