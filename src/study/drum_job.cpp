@@ -152,6 +152,11 @@ class DrumJobReader {
     bed.dispersity = b.value("dispersity", "mono") == "bi" ? Dispersity::kBi : Dispersity::kMono;
     bed.diameters = bed.dispersity == Dispersity::kBi ? std::array<double, 2>{0.01, 0.005}
                                                       : std::array<double, 2>{0.01, 0.01};
+    if (b.contains("diameter_scale")) {
+      if (b.contains("diameters")) fail("/bed/diameter_scale", "give diameters or diameter_scale");
+      const double scale = b["diameter_scale"].get<double>();
+      bed.diameters = {scale * bed.diameters[0], scale * bed.diameters[1]};
+    }
     if (b.contains("diameters")) bed.diameters = {b["diameters"][0], b["diameters"][1]};
     if (bed.dispersity == Dispersity::kMono && bed.diameters[0] != bed.diameters[1]) {
       fail("/bed/diameters", "a mono-disperse bed has one diameter for both species");
