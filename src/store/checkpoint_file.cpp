@@ -14,12 +14,21 @@
 #include <utility>
 
 #include "core/error.h"
+#include "store/hdf5_support.h"
 
 namespace store {
 
 namespace {
 
 namespace fs = std::filesystem;
+
+using hdf5::checked;
+using hdf5::fail;
+using hdf5::Handle;
+using hdf5::silence_hdf5;
+using hdf5::take_error_stack;
+using hdf5::write_scalar_attribute;
+using hdf5::write_string_attribute;
 
 constexpr const char* kFormatName = "drumix-checkpoint";
 constexpr const char* kFileName = "checkpoint.h5";
@@ -34,39 +43,12 @@ constexpr hsize_t kChunkBytes = hsize_t{1} << 20;
 // Vec3 arrays are written as (N,3) doubles straight from the vector's storage.
 static_assert(sizeof(drumix::Vec3) == 3 * sizeof(double));
 
-// HDF5 prints its error stack to stderr by default, which would bury drumix's own message. The
-// setting is per thread in thread-safe builds, so every entry point turns it off.
-void silence_hdf5() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
-
-herr_t collect_error(unsigned /*n*/, const H5E_error2_t* err, void* client) {
-  auto* descriptions = static_cast<std::vector<std::string>*>(client);
-  if (err->desc != nullptr && err->desc[0] != '\0') descriptions->emplace_back(err->desc);
-  return 0;
-}
-
-// Must run right after the failing call: closing any handle clears the error stack. Ordered from
-// the API call down to the innermost detail.
-std::vector<std::string> take_error_stack() {
-  std::vector<std::string> descriptions;
-  H5Ewalk2(H5E_DEFAULT, H5E_WALK_DOWNWARD, collect_error, &descriptions);
-  H5Eclear2(H5E_DEFAULT);
-  return descriptions;
-}
-
 // The first description that contains `text`, or nullptr.
 const std::string* find_description(const std::vector<std::string>& descriptions,
                                     std::string_view text) {
   const auto it = std::find_if(descriptions.begin(), descriptions.end(),
                                [&](const auto& d) { return d.find(text) != std::string::npos; });
   return it == descriptions.end() ? nullptr : &*it;
-}
-
-// Writer side: the innermost description says why (for a file: errno and its text).
-[[noreturn]] void fail(const fs::path& file, const std::string& what) {
-  const std::vector<std::string> descriptions = take_error_stack();
-  std::string message = what;
-  if (!descriptions.empty()) message += ": " + descriptions.back();
-  throw drumix::Error(file.string(), message);
 }
 
 // Reader side: a checkpoint is refused for a reason the job layer records, so the two kinds of
@@ -94,31 +76,6 @@ const std::string* find_description(const std::vector<std::string>& descriptions
   std::string message = what;
   if (!descriptions.empty()) message += ": " + descriptions.back();
   throw drumix::Error(file.string(), message);
-}
-
-class Handle {
- public:
-  using Closer = herr_t (*)(hid_t);
-  Handle(hid_t id, Closer closer) : id_(id), closer_(closer) {}
-  Handle(const Handle&) = delete;
-  Handle& operator=(const Handle&) = delete;
-  Handle(Handle&& other) noexcept : id_(std::exchange(other.id_, -1)), closer_(other.closer_) {}
-  ~Handle() {
-    if (id_ >= 0) closer_(id_);
-  }
-  hid_t get() const { return id_; }
-  bool valid() const { return id_ >= 0; }
-  // Closing a file writes what HDF5 still holds, so a failed close is a failed write.
-  herr_t close() { return closer_(std::exchange(id_, -1)); }
-
- private:
-  hid_t id_;
-  Closer closer_;
-};
-
-Handle checked(hid_t id, Handle::Closer closer, const fs::path& file, const std::string& what) {
-  if (id < 0) fail(file, what);
-  return Handle(id, closer);
 }
 
 Handle checked_read(hid_t id, Handle::Closer closer, const fs::path& file,
@@ -191,25 +148,6 @@ void write_names(hid_t group, const char* name, const std::vector<std::string>& 
   Handle type = checked(H5Tcopy(H5T_C_S1), H5Tclose, file, "cannot make string type");
   if (H5Tset_size(type.get(), width) < 0) fail(file, "cannot size string type");
   write_dataset(group, name, type.get(), type.get(), buffer.data(), names.size(), 0, file);
-}
-
-void write_scalar_attribute(hid_t object, const char* name, hid_t file_type, hid_t memory_type,
-                            const void* value, const fs::path& file) {
-  Handle space = checked(H5Screate(H5S_SCALAR), H5Sclose, file, "cannot describe attribute");
-  Handle attribute =
-      checked(H5Acreate2(object, name, file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose,
-              file, fmt::format("cannot create attribute {}", name));
-  if (H5Awrite(attribute.get(), memory_type, value) < 0) {
-    fail(file, fmt::format("cannot write attribute {}", name));
-  }
-}
-
-void write_string_attribute(hid_t object, const char* name, const std::string& value,
-                            const fs::path& file) {
-  Handle type = checked(H5Tcopy(H5T_C_S1), H5Tclose, file, "cannot make string type");
-  // One byte more for the terminator: without room for it HDF5 readers drop the last character.
-  if (H5Tset_size(type.get(), value.size() + 1) < 0) fail(file, "cannot size string type");
-  write_scalar_attribute(object, name, type.get(), type.get(), value.c_str(), file);
 }
 
 void write_double_attribute(hid_t object, const char* name, double value, const fs::path& file) {
