@@ -56,9 +56,12 @@ std::vector<ParticleInit> lattice_fill_up_to(std::size_t count, double radius, s
   for (std::size_t s = 0; s < sites.size() && beads.size() < count; ++s) {
     const auto& [z, y, x] = sites[s];
     ParticleInit bead;
-    bead.position =
-        drumix::Vec3(x, y, z) +
-        play * drumix::Vec3(random.uniform(-1, 1), random.uniform(-1, 1), random.uniform(-1, 1));
+    const drumix::Vec3 site(x, y, z);
+    bead.position = site + play * drumix::Vec3(random.uniform(-1, 1), random.uniform(-1, 1),
+                                               random.uniform(-1, 1));
+    // The region was checked at the site; a jitter that takes the bead out of it (closer to a
+    // wall than the region allows) is not applied.
+    if (!inside(bead.position)) bead.position = site;
     bead.velocity = velocity;
     bead.radius = radius;
     bead.species = species;

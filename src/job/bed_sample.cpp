@@ -111,7 +111,10 @@ std::vector<Sample> BedSampler::sample(double rotation_time, const dem::Engine& 
   }
   const double froude = mixing::froude_number(omega, R);
   add("froude", "all", froude);
-  add("flow_regime", "all", static_cast<double>(mixing::classify_flow(froude, fit, corotation)));
+  // At rotation time 0 the bed has not yet felt the drum's speed: no regime to speak of.
+  if (rotation_time > 0.0) {
+    add("flow_regime", "all", static_cast<double>(mixing::classify_flow(froude, fit, corotation)));
+  }
   return out;
 }
 

@@ -18,7 +18,7 @@ namespace {
 
 using drumix::Vec3;
 
-// Half thickness of the filling's splitter plate [m]: thin against a bead, thick against a step.
+// Thickness of the filling's splitter plate [m]: thin against a bead, thick against a step.
 constexpr double kSplitterThickness = 0.002;
 // Spacing of the fill lattice over touching (1.05: packing 0.64, beads 5 % of a diameter apart)
 // and the clearance to walls, as fractions of the bead's radius.

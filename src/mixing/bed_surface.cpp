@@ -347,11 +347,19 @@ FlowRegime classify_flow(double froude, const SurfaceFit& fit,
   // Corotation alone does not mean a ring: below the surface a slumping or rolling bed turns with
   // the wall as a solid body, so nearly all its wall beads corotate too. What a ring adds is that
   // it lines the whole wall, which the surface fit detects.
-  if (wall_corotation_fraction && *wall_corotation_fraction >= 0.9 &&
+  // The threshold allows for the beads of a ring nearest the axis, which lead the wall by up to
+  // ~10 % (measured on centrifuged drum beds: fractions of 0.85-0.89 within 10 % of omega).
+  if (wall_corotation_fraction && *wall_corotation_fraction >= 0.8 &&
       fit.problem == SurfaceProblem::kNoFreeSurface) {
     return FlowRegime::kCentrifuging;
   }
   if (predicted == FlowRegime::kCentrifuging && fit.valid) return FlowRegime::kCataracting;
+  // Above the critical speed, a bed whose wall beads mostly do not turn with the wall has not
+  // formed its ring yet (or cannot): it is thrown, not held.
+  if (predicted == FlowRegime::kCentrifuging && wall_corotation_fraction &&
+      *wall_corotation_fraction < 0.5) {
+    return FlowRegime::kCataracting;
+  }
   // A bed that keeps its surface but whose wall beads do not follow the wall is sliding on it.
   // Above cataracting speeds beads leave the wall in flight, so a low fraction means nothing there.
   if (wall_corotation_fraction && *wall_corotation_fraction < 0.1 && fit.valid &&

@@ -94,10 +94,11 @@ double critical_speed_rpm(double drum_diameter);
 FlowRegime regime_from_froude(double froude);
 
 // The regime from the Froude number, refined by what was measured:
-// - centrifuging when the wall corotation fraction is >= 0.9 and the fit found beads lining the
+// - centrifuging when the wall corotation fraction is >= 0.8 and the fit found beads lining the
 //   whole wall (kNoFreeSurface), whatever Fr says;
-// - cataracting instead of centrifuging when Fr >= 1 but the fit found a free surface: the bed has
-//   not formed a ring (it slips on the wall, or fill and friction shift the critical speed);
+// - cataracting instead of centrifuging when Fr >= 1 but the fit found a free surface, or fewer
+//   than half the wall beads turn with the wall: the bed has not formed a ring (it slips on the
+//   wall, or fill and friction shift the critical speed);
 // - slipping when the corotation fraction is < 0.1, the fit found a free surface and Fr predicts
 //   less than cataracting: the bed keeps its place while the wall slides under it.
 // `wall_corotation_fraction` is in [0, 1] (see wall_corotation_fraction()); leave it empty when no

@@ -362,7 +362,8 @@ std::string LaceyGridSpec::name() const {
 }
 
 std::uint64_t DrumJob::total_steps() const {
-  return static_cast<std::uint64_t>(std::ceil(end_time() / time_step - 1e-9));
+  // As run_drum_job pins the end: the step nearest the end time.
+  return static_cast<std::uint64_t>(std::llround(end_time() / time_step));
 }
 
 std::vector<std::string> library_folders(const std::string& file) {

@@ -237,7 +237,9 @@ json narrow_job() {
           {"name", "narrow"},
           {"drum", {{"diameter", 0.1}, {"width", 0.014}}},
           {"bed", {{"diameters", {0.006, 0.006}}, {"fill_fraction", 0.6}}},
-          {"protocol", {{"fill_time", 0.5}, {"settle_time", 0.5}}},
+          // 0.3 s: eight waves 37.5 ms apart, each fallen clear of the next; 0.3 s of settling
+          // brings the bed to ~1e-8 J/kg, far below the 1e-4 J/kg of rest.
+          {"protocol", {{"fill_time", 0.3}, {"settle_time", 0.3}}},
           {"rotation", {{"rpm", 8}, {"duration", 0.05}}},
           {"sampling", {{"every", 0.05}}},
           {"snapshots", {{"every", 0.05}, {"pictures", false}}}};
@@ -293,7 +295,7 @@ TEST(DrumFill, NarrowDrumGetsEveryBeadInOverTheWaves) {
 }
 
 TEST(DrumFill, DrumTooNarrowForItsBedIsAClearError) {
-  // 60 mm x 12 mm, 6 mm beads, 90 % fill: far more than eight waves can bring in (or than fits).
+  // 60 mm x 12 mm, 6 mm beads, 90 % fill: more than eight waves can bring in. (~0.1 s)
   json j = narrow_job();
   j["drum"] = {{"diameter", 0.06}, {"width", 0.012}};
   j["bed"]["fill_fraction"] = 0.9;
@@ -302,9 +304,54 @@ TEST(DrumFill, DrumTooNarrowForItsBedIsAClearError) {
     job::run_drum_job(resolve(j), sink);
     ADD_FAILURE() << "an overfull narrow drum ran";
   } catch (const drumix::Error& e) {
-    EXPECT_THAT(e.what(), ::testing::HasSubstr(jobtest::inline_path())) << e.what();
-    EXPECT_THAT(e.what(), ::testing::HasSubstr("/bed")) << e.what();
+    // Named as the bed's fault, with what was placed.
+    EXPECT_EQ(e.where(), jobtest::inline_path() + ": /bed") << e.what();
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("insertion waves")) << e.what();
   }
+}
+
+}  // namespace
+
+namespace {
+
+// --- the run refuses what it cannot do well ---------------------------------------------------
+
+TEST(DrumRunErrors, TimeStepUnstableForTheContactStiffnessIsAnErrorBeforeStepping) {
+  json j = narrow_job();
+  // The Rayleigh rule gives 0.2 of the Rayleigh time, ~11 steps per contact here; 0.6 of it
+  // passes the spec's check (below the Rayleigh time) but leaves < 4 steps per contact, below the
+  // run's 5.
+  const double rayleigh = resolve(j).time_step / 0.2;
+  j["time_step"] = {{"value", 0.6 * rayleigh}};
+  jobtest::MemorySink sink;
+  try {
+    job::run_drum_job(resolve(j), sink);
+    ADD_FAILURE() << "an unstable time step ran";
+  } catch (const drumix::Error& e) {
+    EXPECT_EQ(e.where(), jobtest::inline_path()) << e.what();
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("unstable")) << e.what();
+  }
+  EXPECT_EQ(sink.polls, 0);  // refused before the first chunk of steps
+}
+
+TEST(DrumRunErrors, BedNotAtRestWhenRotationShouldStartIsAnError) {
+  // 50 ms of fill and 50 ms of settling: the bed (one wave, 60 + 60 beads of 6 mm in a 100 x 30
+  // mm drum) is still falling.
+  const json j = {{"kind", "drum"},
+                  {"drum", {{"diameter", 0.1}, {"width", 0.03}}},
+                  {"bed", {{"diameters", {0.006, 0.006}}, {"counts", {60, 60}}}},
+                  {"protocol", {{"fill_time", 0.05}, {"settle_time", 0.05}}},
+                  {"rotation", {{"duration", 0.1}}},
+                  {"sampling", {{"every", 0.1}}}};
+  jobtest::MemorySink sink;
+  try {
+    job::run_drum_job(resolve(j), sink);
+    ADD_FAILURE() << "a falling bed was rotated";
+  } catch (const drumix::Error& e) {
+    EXPECT_EQ(e.where(), jobtest::inline_path() + ": /protocol/settle_time") << e.what();
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("not at rest")) << e.what();
+  }
+  EXPECT_TRUE(sink.all.empty());  // no sample of a bed that never came to rest
 }
 
 }  // namespace

@@ -3,12 +3,14 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 
 #include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <regex>
 #include <string>
 
@@ -156,6 +158,20 @@ TEST(DrumJobCounts, ExplicitCountsAreKept) {
   EXPECT_EQ(job.bed.counts, (std::array<std::size_t, 2>{7, 11}));
 }
 
+TEST(DrumJobCli, BadJobExitsWithTwoNamingFileAndPointer) {
+  const fs::path folder = jobtest::fresh_folder("cli-error");
+  const fs::path file = folder / "bad.json";
+  std::ofstream(file)
+      << json{{"kind", "drum"}, {"drum", "ordinary"}, {"rotation", {{"rpm", -8}}}}.dump();
+  int status = 0;
+  const std::string out =
+      run(std::string(DRUMIX_BINARY) + " simulate '" + file.string() + "' --dry-run", status);
+  ASSERT_TRUE(WIFEXITED(status)) << out;
+  EXPECT_EQ(WEXITSTATUS(status), 2) << out;  // bad input, as the README says
+  EXPECT_THAT(out, HasSubstr("drumix: " + file.string() + ": /rotation/rpm: ")) << out;
+  fs::remove_all(folder);
+}
+
 // --- resolution -----------------------------------------------------------------------------
 
 TEST(DrumJobResolution, DefaultsSpelledOutResolveTheSame) {
@@ -251,6 +267,29 @@ TEST(DrumJobResolution, LibraryFoldersEndWithTheSourceTreesJobs) {
   EXPECT_EQ(study::resolve_drum_job(study::JsonDocument{"/nowhere/at/all/job.json", j}, j)
                 .drum.paddles.size(),
             2u);
+}
+
+TEST(DrumJobResolution, ShippedDrumsAreTheFourConfigurations) {
+  // job_physics_tests runs each of these; a new file in jobs/drums/ must be added there too.
+  std::map<std::string, std::size_t> found;
+  for (const auto& entry : fs::directory_iterator(fs::path(DRUMIX_SOURCE_DIR) / "jobs" / "drums")) {
+    if (entry.path().extension() != ".json") continue;
+    const std::string name = entry.path().stem().string();
+    const auto job = resolve({{"kind", "drum"}, {"drum", name}});
+    found[name] = job.drum.paddles.size();
+    // The study's drum, every one: the paddles are all that differs.
+    EXPECT_DOUBLE_EQ(job.drum.diameter, 0.28) << name;
+    EXPECT_DOUBLE_EQ(job.drum.width, 0.14) << name;
+    // Our own paddle geometry is an assumption, and each file says so.
+    EXPECT_FALSE(job.drum.description.empty()) << name;
+    for (const auto& p : job.drum.paddles) {
+      // Thin plates that leave a gap of at least three 10 mm beads to the wall.
+      EXPECT_LT(p.thickness, 0.01) << name;
+      EXPECT_LE(job.drum.shaft_radius + p.length, job.drum.radius() - 0.03 + 1e-12) << name;
+    }
+  }
+  EXPECT_EQ(found,
+            (std::map<std::string, std::size_t>{{"ordinary", 0}, {"A", 2}, {"B", 4}, {"C", 8}}));
 }
 
 TEST(DrumJobResolution, LoadsTheDemoJob) {

@@ -102,8 +102,10 @@ TEST(DrumPhysics, OrdinaryDrumAt8RpmStartsSegregatedMixesAndKeepsEveryBead) {
 
   // Mass and beads conserved: the same ids, count and total mass at every snapshot as the job
   // asked for (1e-12 relative: sums of the same masses in another order).
-  const double mass = 2700.0 * (job.bed.counts[0] * jobtest::sphere_volume(kBead) +
-                                job.bed.counts[1] * jobtest::sphere_volume(kBead));
+  EXPECT_EQ(job.bed.material.density, 2700.0);  // glass, Table 1
+  const double mass =
+      job.bed.material.density * (job.bed.counts[0] * jobtest::sphere_volume(kBead) +
+                                  job.bed.counts[1] * jobtest::sphere_volume(kBead));
   ASSERT_EQ(sink.frames.size(), 5u);  // 0, 2.5, 5, 7.5, 10 s
   for (const auto& f : sink.frames) {
     EXPECT_EQ(f.ids.size(), job.bed.counts[0] + job.bed.counts[1]) << f.rotation_time;

@@ -28,16 +28,17 @@ using jobtest::resolve;
 using ::testing::HasSubstr;
 
 // A tiny job: a 100 x 30 mm ordinary drum with 60 + 60 beads of 6 mm (one wave), short fill and
-// settle, 1 s at 16 rpm; samples every 0.25 s and snapshots every 0.5 s. ~1 s of stepping.
+// settle, 0.5 s at 16 rpm; samples every 0.125 s and snapshots every 0.25 s. ~0.4 s of stepping
+// (~10 s under AddressSanitizer, where each test of the fixture below runs it once).
 json tiny_job() {
   return {{"kind", "drum"},
           {"name", "tiny"},
           {"drum", {{"diameter", 0.1}, {"width", 0.03}}},
           {"bed", {{"diameters", {0.006, 0.006}}, {"counts", {60, 60}}}},
           {"protocol", {{"fill_time", 0.3}, {"settle_time", 0.3}}},
-          {"rotation", {{"rpm", 16}, {"duration", 1.0}}},
-          {"sampling", {{"every", 0.25}, {"lacey_grids", {{{"cartesian", {3, 2, 3}}}}}}},
-          {"snapshots", {{"every", 0.5}, {"pictures", true}}}};
+          {"rotation", {{"rpm", 16}, {"duration", 0.5}}},
+          {"sampling", {{"every", 0.125}, {"lacey_grids", {{{"cartesian", {3, 2, 3}}}}}}},
+          {"snapshots", {{"every", 0.25}, {"pictures", true}}}};
 }
 
 std::string slurp(const fs::path& path) {
@@ -116,17 +117,19 @@ TEST_F(DrumJobOutputTest, SamplesCsvIsLongFormAtEverySamplingTime) {
     ++rows;
   }
   EXPECT_EQ(rows, output_->all_samples().size());
-  // Samples at 0, every, 2 every, ... up to the duration: 0, 0.25, 0.5, 0.75, 1.
+  // Samples at 0, every, 2 every, ... up to the duration: 0, 0.125, 0.25, 0.375, 0.5.
   ASSERT_EQ(keys.size(), 5u);
   std::size_t k = 0;
   for (const auto& [t, names] : keys) {
-    // Printed with 6 significant digits: exact for these multiples of 1/4.
-    EXPECT_DOUBLE_EQ(t, 0.25 * static_cast<double>(k)) << k;
+    // Printed with 6 significant digits: exact for these multiples of 1/8.
+    EXPECT_DOUBLE_EQ(t, 0.125 * static_cast<double>(k)) << k;
     for (const char* want :
          {"nn/all", "nn/near_wall", "nn/middle", "nn_normalised/all", "kinetic_energy/all",
-          "froude/all", "flow_regime/all", "lacey_3x2x3/all"}) {
+          "froude/all", "lacey_3x2x3/all"}) {
       EXPECT_TRUE(names.count(want)) << want << " missing at t = " << t;
     }
+    // The regime from the first revolution on: at t = 0 the bed has not felt the drum's speed.
+    EXPECT_EQ(names.count("flow_regime/all"), k == 0 ? 0u : 1u) << t;
     ++k;
   }
 }
@@ -157,14 +160,14 @@ TEST_F(DrumJobOutputTest, XdmfListsTheFramesOfTheHdf5File) {
        it != std::sregex_iterator(); ++it) {
     grids.emplace_back((*it)[1].str(), std::stod((*it)[2].str()), std::stoul((*it)[3].str()));
   }
-  // Snapshots at rotation 0, 0.5 and 1 s.
+  // Snapshots at rotation 0, 0.25 and 0.5 s.
   ASSERT_EQ(grids.size(), 3u) << xdmf;
   const std::size_t n = job_->bed.counts[0] + job_->bed.counts[1];
   for (std::size_t k = 0; k < grids.size(); ++k) {
     const auto& [name, time, count] = grids[k];
     const store::SnapshotFrame frame = store::read_snapshot(run_folder() / "snapshots.h5", k);
     EXPECT_EQ(time, frame.time) << name;  // the XDMF prints the shortest exact text
-    EXPECT_DOUBLE_EQ(frame.time, 0.5 * static_cast<double>(k));
+    EXPECT_DOUBLE_EQ(frame.time, 0.25 * static_cast<double>(k));
     EXPECT_EQ(count, n);
     EXPECT_EQ(frame.positions.size(), n);
     EXPECT_EQ(frame.velocities.size(), n);
@@ -198,6 +201,41 @@ TEST_F(DrumJobOutputTest, H5dumpSeesTheSameGroupsAsTheXdmf) {
   EXPECT_EQ(groups, (std::set<std::string>{"step_000000", "step_000001", "step_000002"})) << text;
 }
 
+TEST_F(DrumJobOutputTest, ParaViewOpensTheSeries) {
+  // ParaView's own XDMF readers (Debian's paraview), through the script the snapshot-series
+  // tests use (tests/store/pv_read_snapshots.py); ~2.5 s.
+  const fs::path pvpython = "/usr/bin/pvpython";
+  if (!fs::exists(pvpython)) GTEST_SKIP() << "no /usr/bin/pvpython (Debian package paraview)";
+  const fs::path script = fs::path(DRUMIX_SOURCE_DIR) / "tests" / "store" / "pv_read_snapshots.py";
+  const fs::path listing = *folder_ / "pvpython.txt";
+  const int status = std::system(("env -u DISPLAY " + pvpython.string() + " '" + script.string() +
+                                  "' '" + (run_folder() / "snapshots.xdmf").string() + "' > '" +
+                                  listing.string() + "' 2>&1")
+                                     .c_str());
+  const std::string text = slurp(listing);
+  ASSERT_EQ(status, 0) << text;
+  const std::size_t n = job_->bed.counts[0] + job_->bed.counts[1];
+  std::map<std::string, std::vector<double>> times;  // reader -> frame times
+  std::istringstream lines(text);
+  std::string line;
+  while (std::getline(lines, line)) {
+    std::istringstream words(line);
+    std::string kind, reader, arrays;
+    std::size_t index = 0, points = 0, cells = 0;
+    std::string time;
+    if (!(words >> kind) || kind != "frame") continue;
+    ASSERT_TRUE(words >> reader >> index >> time >> points >> cells >> arrays) << line;
+    EXPECT_EQ(points, n) << line;
+    EXPECT_EQ(cells, n) << line;  // one Polyvertex cell per bead
+    EXPECT_EQ(arrays, "id,radius,species,velocity") << line;
+    times[reader].push_back(std::stod(time));
+  }
+  ASSERT_EQ(times.size(), 2u) << text;  // XDMFReader and Xdmf3ReaderS
+  for (const auto& [reader, t] : times) {
+    EXPECT_EQ(t, (std::vector<double>{0.0, 0.25, 0.5})) << reader;
+  }
+}
+
 TEST_F(DrumJobOutputTest, SectionPicturesArePngsOnePerSnapshot) {
   std::vector<fs::path> pngs;
   for (const auto& entry : fs::directory_iterator(run_folder() / "sections")) {
@@ -214,6 +252,19 @@ TEST_F(DrumJobOutputTest, SectionPicturesArePngsOnePerSnapshot) {
   EXPECT_THAT(*files_, ::testing::Contains(run_folder() / "samples.csv"));
   EXPECT_THAT(*files_, ::testing::Contains(run_folder() / "snapshots.h5"));
   EXPECT_THAT(*files_, ::testing::Contains(run_folder() / "snapshots.xdmf"));
+}
+
+TEST_F(DrumJobOutputTest, SummaryMatchesTheJob) {
+  EXPECT_EQ(summary_->counts, job_->bed.counts);
+  EXPECT_EQ(summary_->time_step, job_->time_step);
+  // The step count that --dry-run announces (DrumJob::total_steps) is the one the run makes.
+  EXPECT_EQ(summary_->steps, job_->total_steps());
+  // 0.3 + 0.3 + 0.5 s at the resolved step, to within one step of rounding.
+  EXPECT_NEAR(static_cast<double>(summary_->steps) * job_->time_step, 1.1, job_->time_step);
+  EXPECT_LE(summary_->max_initial_overlap, 0.01);
+  EXPECT_LE(summary_->rest_energy_at_rotation, job_->protocol.rest_energy);
+  EXPECT_GT(summary_->step_seconds, 0.0);
+  EXPECT_GT(summary_->particle_steps_per_second(), 0.0);
 }
 
 TEST(DrumJobOutput, NoSnapshotsMeansNoSeriesAndNoPictures) {
@@ -239,8 +290,8 @@ TEST(DrumJobStop, StopRequestThrowsJobStoppedAtOnce) {
   jobtest::MemorySink sink;
   sink.stop_after_samples = 1;  // ask to stop once the sample at rotation time 0 is in
   EXPECT_THROW(job::run_drum_job(job, sink), job::JobStopped);
-  // Stopped in the chunk after that sample: no later one came in (the next is 0.25 s, thousands
-  // of steps, away).
+  // Stopped in the chunk after that sample: no later one came in (the next is 0.125 s, over
+  // two thousand steps, away).
   EXPECT_EQ(sink.batches, 1);
   ASSERT_FALSE(sink.all.empty());
   EXPECT_EQ(sink.all.back().t, 0.0);
@@ -258,7 +309,9 @@ TEST(DrumJobStop, StopDuringFillingStopsBeforeAnySample) {
 
 TEST(DrumJobDeterminism, TwoRunsGiveBitIdenticalSamplesAndBeds) {
   json j = tiny_job();
-  j["rotation"]["duration"] = 0.5;
+  j["rotation"]["duration"] = 0.2;
+  j["sampling"]["every"] = 0.1;
+  j["snapshots"] = {{"every", 0.1}, {"pictures", false}};
   const auto job = resolve(j);
   jobtest::MemorySink a;
   jobtest::MemorySink b;
