@@ -8,29 +8,14 @@
 #include <thread>
 
 #include "store/results_database.h"
+#include "study_runner.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-// Runs `drumix args` in `dir`, stdout/stderr to log, and returns its pid (not waited for).
-pid_t spawn_drumix(const fs::path& dir, const std::string& args, const fs::path& log) {
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    fs::current_path(dir);
-    const std::string command =
-        "exec " + std::string(DRUMIX_BINARY) + " " + args + " >>" + log.string() + " 2>&1";
-    ::execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
-    _exit(127);
-  }
-  return pid;
-}
-
-int wait_exit(pid_t pid) {
-  int status = 0;
-  ::waitpid(pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-}
+using integration::spawn;
+using integration::wait_exit;
 
 // The quick-start study end to end with real drum jobs: the coordinator is killed with SIGKILL
 // once a job has finished and others are running, the same command is run again, and every job
@@ -41,9 +26,9 @@ TEST(DemoStudy, SurvivesAKilledCoordinatorAndFinishesEveryJobOnce) {
   fs::create_directories(dir);
   const std::string study = std::string(DRUMIX_SOURCE_DIR) + "/jobs/demo.json";
   const fs::path db = dir / "results/demo/study.sqlite";
-  const fs::path log = dir / "run.log";
+  const fs::path log = dir / "run.log";  // where spawn() writes
 
-  const pid_t first = spawn_drumix(dir, "run " + study + " --jobs 2", log);
+  const pid_t first = spawn(dir, std::string(DRUMIX_BINARY) + " run " + study + " --jobs 2");
   // Wait for the first finished job (the demo's jobs take 10-25 s each on one core).
   bool one_done = false;
   for (int k = 0; k < 600 && !one_done; ++k) {
@@ -66,7 +51,7 @@ TEST(DemoStudy, SurvivesAKilledCoordinatorAndFinishesEveryJobOnce) {
     ASSERT_GT(unfinished, 0) << "the kill came too late to test a resume";
   }
 
-  const pid_t second = spawn_drumix(dir, "run " + study + " --jobs 2", log);
+  const pid_t second = spawn(dir, std::string(DRUMIX_BINARY) + " run " + study + " --jobs 2");
   ASSERT_EQ(wait_exit(second), 0) << "see " << log;
   store::ResultsDatabase database(db.string(), store::ResultsDatabase::Mode::kReadOnly);
   const auto jobs = database.jobs("demo");
@@ -90,7 +75,7 @@ TEST(DemoStudy, SurvivesAKilledCoordinatorAndFinishesEveryJobOnce) {
     EXPECT_EQ(per_time.rows[0][0].text, "9") << j.label;
   }
 
-  const pid_t report = spawn_drumix(dir, "report --db " + db.string(), log);
+  const pid_t report = spawn(dir, std::string(DRUMIX_BINARY) + " report --db " + db.string());
   ASSERT_EQ(wait_exit(report), 0) << "see " << log;
   for (const char* file : {"cases.md", "cases.csv", "cases.json", "factors.md",
                            "index_vs_time_rotation_rpm.png", "mean_vs_rotation_rpm.svg"}) {

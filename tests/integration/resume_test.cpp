@@ -1,0 +1,197 @@
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <thread>
+
+#include "store/checkpoint_file.h"
+#include "store/results_database.h"
+#include "study_runner.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+// Two small jobs (a 100 mm x 30 mm drum, ~850 beads of 6 mm, 2 s of rotation at 10 and 20 rpm)
+// checkpointed every 0.3 simulated seconds: a few seconds each, many checkpoints to resume from.
+constexpr const char* kStudy = R"({
+  "kind": "study", "name": "resume",
+  "base_job": {"kind": "drum", "drum": {"diameter": 0.1, "width": 0.03},
+               "bed": {"diameters": [0.006, 0.006]},
+               "protocol": {"fill_time": 0.5, "settle_time": 0.5},
+               "rotation": {"rpm": 10, "duration": 2}, "sampling": {"every": 0.25},
+               "snapshots": {"every": 1}},
+  "design": [{"factors": {"rotation.rpm": [10, 20]}}]
+})";
+
+using integration::spawn;
+using integration::wait_exit;
+
+// A folder with the study above.
+struct Folder : integration::Folder {
+  explicit Folder(const std::string& name) : integration::Folder(name, kStudy) {}
+  fs::path db() const { return integration::Folder::db("resume"); }
+};
+
+pid_t spawn(const Folder& f, const std::string& command) { return spawn(f.dir, command); }
+
+const std::string kRun =
+    std::string(DRUMIX_BINARY) + " run study.json --jobs 2 --checkpoint-every 0.3";
+const std::string kMpiRun =
+    "env OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 mpirun -n 3 --oversubscribe " +
+    std::string(DRUMIX_BINARY) + " run study.json --checkpoint-every 0.3";
+
+// Every sample of the study as exact text, ordered.
+std::vector<std::string> samples(const Folder& f) {
+  store::ResultsDatabase db(f.db().string(), store::ResultsDatabase::Mode::kReadOnly);
+  const auto rows = db.query(
+      "SELECT job || ' ' || quote(t) || ' ' || index_name || ' ' || region || ' ' || quote(value) "
+      "FROM samples ORDER BY job, t, index_name, region");
+  std::vector<std::string> out;
+  for (const auto& r : rows.rows) out.push_back(r[0].text);
+  return out;
+}
+
+void expect_all_done(const Folder& f) {
+  store::ResultsDatabase db(f.db().string(), store::ResultsDatabase::Mode::kReadOnly);
+  const auto jobs = db.jobs("resume");
+  ASSERT_EQ(jobs.size(), 2u);
+  for (const auto& j : jobs) EXPECT_EQ(j.state, store::JobState::kDone) << j.label;
+}
+
+// The final state of every job (its last checkpoint), compared bit for bit.
+void expect_same_final_states(const Folder& a, const Folder& b) {
+  for (const auto& entry : fs::directory_iterator(a.dir / "results/resume/jobs")) {
+    const auto name = entry.path().filename();
+    const auto x = store::read_checkpoint(entry.path() / "checkpoint.h5").engine;
+    const auto y =
+        store::read_checkpoint(b.dir / "results/resume/jobs" / name / "checkpoint.h5").engine;
+    EXPECT_EQ(x.step, y.step);
+    EXPECT_EQ(x.id, y.id);
+    EXPECT_EQ(0, std::memcmp(x.position.data(), y.position.data(),
+                             x.position.size() * sizeof(x.position[0])))
+        << name;
+    EXPECT_EQ(0, std::memcmp(x.velocity.data(), y.velocity.data(),
+                             x.velocity.size() * sizeof(x.velocity[0])))
+        << name;
+    EXPECT_EQ(0, std::memcmp(x.angular_velocity.data(), y.angular_velocity.data(),
+                             x.angular_velocity.size() * sizeof(x.angular_velocity[0])))
+        << name;
+    ASSERT_EQ(x.pair_histories.size(), y.pair_histories.size());
+    for (std::size_t k = 0; k < x.pair_histories.size(); ++k) {
+      EXPECT_EQ(x.pair_histories[k].values, y.pair_histories[k].values);
+    }
+  }
+}
+
+class Resume : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    straight_ = new Folder("straight");
+    const auto start = Clock::now();
+    ASSERT_EQ(wait_exit(spawn(*straight_, kRun)), 0);
+    run_seconds_ = std::chrono::duration<double>(Clock::now() - start).count();
+  }
+  static void TearDownTestSuite() {
+    fs::remove_all(straight_->dir.parent_path());
+    delete straight_;
+  }
+  static Folder* straight_;
+  static double run_seconds_;
+};
+Folder* Resume::straight_ = nullptr;
+double Resume::run_seconds_ = 0.0;
+
+// Killed with SIGKILL at three random moments and resumed each time: every sample and the final
+// state equal the uninterrupted run's bit for bit.
+TEST_F(Resume, ThreeKillsGiveTheUninterruptedResult) {
+  Folder f("killed");
+  std::mt19937 random(2026);
+  for (int k = 0; k < 3; ++k) {
+    const double at = std::uniform_real_distribution<double>(0.15, 0.3)(random) * run_seconds_;
+    const pid_t pid = spawn(f, kRun);
+    std::this_thread::sleep_for(std::chrono::duration<double>(at));
+    ::kill(pid, SIGKILL);
+    wait_exit(pid);
+  }
+  ASSERT_EQ(wait_exit(spawn(f, kRun)), 0);
+  expect_all_done(f);
+  EXPECT_EQ(samples(f), samples(*straight_));
+  expect_same_final_states(*straight_, f);
+}
+
+// SIGTERM: the workers checkpoint and stop, the coordinator exits 0 with the jobs interrupted; the
+// next run resumes them to the same result.
+TEST_F(Resume, SigtermStopsCleanlyAndResumesExactly) {
+  Folder f("terminated");
+  const pid_t pid = spawn(f, kRun);
+  std::this_thread::sleep_for(std::chrono::duration<double>(0.4 * run_seconds_));
+  ::kill(pid, SIGTERM);
+  EXPECT_EQ(wait_exit(pid), 0);
+  {
+    store::ResultsDatabase db(f.db().string(), store::ResultsDatabase::Mode::kReadOnly);
+    int interrupted = 0;
+    for (const auto& j : db.jobs("resume")) interrupted += j.state == store::JobState::kInterrupted;
+    EXPECT_GT(interrupted, 0);
+  }
+  ASSERT_EQ(wait_exit(spawn(f, kRun)), 0);
+  expect_all_done(f);
+  EXPECT_EQ(samples(f), samples(*straight_));
+  expect_same_final_states(*straight_, f);
+}
+
+// A truncated newest checkpoint is detected; the job falls back to the previous one, says why in
+// the database, and still ends with the uninterrupted result.
+TEST_F(Resume, TruncatedCheckpointFallsBackWithItsReasonRecorded) {
+  Folder f("truncated");
+  const pid_t pid = spawn(f, kRun);
+  std::this_thread::sleep_for(std::chrono::duration<double>(0.5 * run_seconds_));
+  ::kill(pid, SIGKILL);
+  wait_exit(pid);
+  int truncated = 0;
+  for (const auto& entry : fs::directory_iterator(f.dir / "results/resume/jobs")) {
+    const auto file = entry.path() / "checkpoint.h5";
+    if (fs::exists(file) && fs::exists(entry.path() / "checkpoint.prev.h5")) {
+      fs::resize_file(file, fs::file_size(file) / 2);
+      ++truncated;
+    }
+  }
+  ASSERT_GT(truncated, 0) << "no job had two checkpoints yet";
+  ASSERT_EQ(wait_exit(spawn(f, kRun)), 0);
+  store::ResultsDatabase db(f.db().string(), store::ResultsDatabase::Mode::kReadOnly);
+  const auto events = db.query("SELECT detail FROM job_events WHERE event = 'checkpoint_refused'");
+  ASSERT_EQ(events.rows.size(), static_cast<std::size_t>(truncated));
+  EXPECT_NE(events.rows[0][0].text.find("truncated"), std::string::npos) << events.rows[0][0].text;
+  EXPECT_NE(events.rows[0][0].text.find("checkpoint.prev.h5"), std::string::npos);
+  expect_all_done(f);
+  EXPECT_EQ(samples(f), samples(*straight_));
+}
+
+// mpirun -n 3 (oversubscribed on 2 cores): the same samples as the local executor; a SIGTERM
+// mid-study and a relaunch complete it with identical results.
+TEST_F(Resume, MpiRunMatchesTheLocalExecutorAndResumesAfterSigterm) {
+  Folder whole("mpi");
+  ASSERT_EQ(wait_exit(spawn(whole, kMpiRun)), 0) << "see " << whole.dir / "run.log";
+  expect_all_done(whole);
+  EXPECT_EQ(samples(whole), samples(*straight_));
+
+  Folder f("mpi-terminated");
+  const pid_t pid = spawn(f, kMpiRun);
+  std::this_thread::sleep_for(std::chrono::duration<double>(0.5 * run_seconds_ + 1.0));
+  // As Slurm does before a time limit: SIGTERM to mpirun, which forwards it to every rank.
+  ::kill(pid, SIGTERM);
+  wait_exit(pid);
+  ASSERT_EQ(wait_exit(spawn(f, kMpiRun)), 0) << "see " << f.dir / "run.log";
+  expect_all_done(f);
+  EXPECT_EQ(samples(f), samples(*straight_));
+  expect_same_final_states(*straight_, f);
+}
+
+}  // namespace
