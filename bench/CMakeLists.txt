@@ -10,3 +10,9 @@ target_link_libraries(mixing_bench PRIVATE drumix_mixing drumix_bench_support be
 add_executable(engine_drum_bench engine_drum_bench.cpp)
 target_link_libraries(engine_drum_bench PRIVATE drumix_dem drumix_geometry drumix_mixing drumix_bench_support
                                                 drumix_build_flags)
+
+# The whole drum-job protocol (fill, settle, rotation) as `drumix simulate` runs it, timed per phase
+# (bench/drum_protocol_vs_liggghts.sh).
+add_executable(drum_protocol_bench drum_protocol_bench.cpp)
+target_link_libraries(drum_protocol_bench PRIVATE drumix_job drumix_bench_support fmt::fmt
+                                                  drumix_build_flags)

@@ -104,7 +104,9 @@ DrumJobSummary run_drum_job(const study::DrumJob& job, DrumJobSink& sink,
   // split into chunks.
   const auto step_at = [dt](double t) { return static_cast<std::uint64_t>(std::llround(t / dt)); };
   const std::uint64_t rotation_step = step_at(start);
-  const std::uint64_t end_step = std::max(rotation_step, step_at(job.end_time()));
+  // The end pinned like every sample (rotation start + whole steps of rotation), so the last sample
+  // at t = duration always falls inside the run.
+  const std::uint64_t end_step = rotation_step + step_at(job.rotation.duration);
   const auto sample_count =
       static_cast<std::uint64_t>(std::floor(job.rotation.duration / job.sampling.every + 1e-9));
   const auto snapshot_count = job.snapshots.every > 0.0

@@ -362,8 +362,9 @@ std::string LaceyGridSpec::name() const {
 }
 
 std::uint64_t DrumJob::total_steps() const {
-  // As run_drum_job pins the end: the step nearest the end time.
-  return static_cast<std::uint64_t>(std::llround(end_time() / time_step));
+  // As run_drum_job pins the end: the rotation's start and its duration, each to the nearest step.
+  return static_cast<std::uint64_t>(std::llround(rotation_start() / time_step)) +
+         static_cast<std::uint64_t>(std::llround(rotation.duration / time_step));
 }
 
 std::vector<std::string> library_folders(const std::string& file) {
