@@ -152,8 +152,14 @@ std::vector<dem::ParticleInit> DrumFiller::next_wave(const dem::Particles* exist
       if (!occupied.clear(x, r, (kLatticeSpacing - 1.0) * r)) return false;
       return dem::clear_of_walls(walls_, x, r, kWallClearance * r);
     };
-    const auto beads = dem::lattice_fill_up_to(wanted, r, s, Vec3(-R, 0.0, -R), Vec3(R, W, R),
-                                               inside, random, kLatticeSpacing);
+    // Each wave shifts its lattice by a different fraction of the site spacing, so the gaps the
+    // fallen beads leave (against curved walls and paddles) are tried at new positions.
+    const int index = wave_ - 1;
+    const double pitch = kLatticeSpacing * 2.0 * r;
+    const Vec3 shift =
+        pitch * Vec3(0.25 * (index % 4), 0.5 * ((index / 2) % 2), 0.25 * ((index + 2) % 4));
+    const auto beads = dem::lattice_fill_up_to(wanted, r, s, Vec3(-R, 0.0, -R) - shift,
+                                               Vec3(R, W, R), inside, random, kLatticeSpacing);
     placed_[s] += beads.size();
     wave.insert(wave.end(), beads.begin(), beads.end());
   }

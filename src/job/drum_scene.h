@@ -60,6 +60,7 @@ DrumSetup prepare_drum(const study::DrumJob& job);
 
 // Insertion waves come at these fractions of the fill time; a bed not complete after the last is
 // an error (the drum is too narrow for its beads in that time).
-inline constexpr double kWaveFractions[] = {0.0, 0.125, 0.25, 0.375, 0.5, 0.625, 0.75, 0.875};
+inline constexpr double kWaveFractions[] = {0.0,    0.0625, 0.125,  0.1875, 0.25,   0.3125,
+                                           0.375,  0.4375, 0.5,    0.5625, 0.625,  0.6875};
 
 }  // namespace job
