@@ -130,8 +130,10 @@ DrumJob resolve_drum_job(const JsonDocument& document, const nlohmann::json& job
 // Reads a job file (kind "drum").
 DrumJob load_drum_job(const std::string& path);
 
-// The settled bed's bulk solid fraction that the fill rule assumes when none is given; calibrated
-// against drumix's own settled beds (see the .cpp).
+// The settled bed's bulk solid fraction that the fill rule assumes when none is given: between
+// the LIGGGHTS anchor's assumed 0.6 (which gave a bed filling ~78 % of the cross-section) and the
+// ~0.54 its frictional beads really settled to (DESIGN.md). Not yet calibrated on drumix's own
+// settled beds; give bed.packing_fraction to use another value.
 inline constexpr double kDefaultPackingFraction = 0.58;
 
 // Bead counts for a fill fraction: species volumes in the ratio, total solid volume =
