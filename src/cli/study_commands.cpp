@@ -152,12 +152,7 @@ void run_query(const StudyOptions& o) {
     return;
   }
   if (o.csv_output) {
-    const auto csv = [](const std::string& text) {
-      if (text.find_first_of(",\"\n") == std::string::npos) return text;
-      std::string quoted = "\"";
-      for (char c : text) quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
-      return quoted + "\"";
-    };
+    const auto csv = report::csv_field;
     for (std::size_t c = 0; c < result.columns.size(); ++c) {
       std::cout << (c ? "," : "") << csv(result.columns[c]);
     }

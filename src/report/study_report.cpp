@@ -65,12 +65,7 @@ struct Table {
     return out;
   }
   std::string csv() const {
-    const auto field = [](const std::string& text) {
-      if (text.find_first_of(",\"\n") == std::string::npos) return text;
-      std::string q = "\"";
-      for (char c : text) q += c == '"' ? std::string("\"\"") : std::string(1, c);
-      return q + "\"";
-    };
+    const auto field = csv_field;
     std::string out;
     for (std::size_t k = 0; k < columns.size(); ++k) out += (k ? "," : "") + field(columns[k]);
     out += "\n";
@@ -349,6 +344,13 @@ class StudyReport {
 };
 
 }  // namespace
+
+std::string csv_field(const std::string& text) {
+  if (text.find_first_of(",\"\n") == std::string::npos) return text;
+  std::string quoted = "\"";
+  for (char c : text) quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return quoted + "\"";
+}
 
 std::vector<std::string> write_study_report(store::ResultsDatabase& database,
                                             const std::string& out, const std::string& format) {

@@ -21,4 +21,8 @@ namespace report {
 std::vector<std::string> write_study_report(store::ResultsDatabase& database,
                                             const std::string& out, const std::string& format);
 
+// `text` as one CSV field (RFC 4180): quoted, with doubled quotes, when it holds a comma, a quote
+// or a line break.
+std::string csv_field(const std::string& text);
+
 }  // namespace report

@@ -99,10 +99,16 @@ class DrumJobReader {
     drum.diameter = scale * spec.value("diameter", 0.0);
     drum.width = scale * spec.value("width", 0.0);
     drum.shaft_radius = scale * spec.value("shaft_radius", 0.0);
-    for (const auto& p : spec.value("paddles", json::array())) {
-      drum.paddles.push_back({p["angle_deg"].get<double>(), scale * p["length"].get<double>(),
-                              scale * p["thickness"].get<double>()});
-    }
+    // Angles are not lengths: a scaled drum keeps its paddles' directions.
+    const auto read_paddles = [&drum](const json& list, double length_scale) {
+      drum.paddles.clear();
+      for (const auto& p : list) {
+        drum.paddles.push_back({p["angle_deg"].get<double>(),
+                                length_scale * p["length"].get<double>(),
+                                length_scale * p["thickness"].get<double>()});
+      }
+    };
+    read_paddles(spec.value("paddles", json::array()), scale);
     drum.wall_material_name = spec.value("wall_material", "acrylic");
     if (given.is_object()) {
       if (given.contains("description")) drum.description = given["description"];
@@ -110,13 +116,7 @@ class DrumJobReader {
       if (given.contains("width")) drum.width = given["width"];
       if (given.contains("shaft_radius")) drum.shaft_radius = given["shaft_radius"];
       if (given.contains("wall_material")) drum.wall_material_name = given["wall_material"];
-      if (given.contains("paddles")) {
-        drum.paddles.clear();
-        for (const auto& p : given["paddles"]) {
-          drum.paddles.push_back({p["angle_deg"].get<double>(), p["length"].get<double>(),
-                                  p["thickness"].get<double>()});
-        }
-      }
+      if (given.contains("paddles")) read_paddles(given["paddles"], 1.0);
       if (given.contains("stl")) {
         const fs::path base = fs::path(doc_.path).parent_path();
         for (std::size_t k = 0; k < given["stl"].size(); ++k) {
