@@ -12,6 +12,8 @@ packages=(
   libspdlog-dev libfmt-dev libgtest-dev libgmock-dev libbenchmark-dev
   # pictures; ParaView's pvpython (snapshot test) is python3-paraview, only a Recommends of paraview
   gnuplot-nox paraview python3-paraview
+  # a single-node Slurm for the sbatch template's test (tests/slurm, scripts/slurm/local-cluster.sh)
+  slurm-wlm munge python3 time
 )
 
 if [[ "${1:-}" != "--no-install" ]]; then

@@ -1,0 +1,8 @@
+# scripts/slurm/drumix.sbatch on a real single-node Slurm started by the test
+# (scripts/slurm/local-cluster.sh; needs root and Debian's slurm-wlm and munge, which
+# scripts/setup.sh installs): sbatch, SIGTERM before the time limit, requeue, resume. About 40 s.
+add_test(NAME slurm_cluster_requeue
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_cluster_test.sh $<TARGET_FILE:drumix>
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(slurm_cluster_requeue PROPERTIES LABELS integration SKIP_RETURN_CODE 77
+                                                      TIMEOUT 600)

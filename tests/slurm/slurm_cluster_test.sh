@@ -1,0 +1,105 @@
+#!/usr/bin/env bash
+# scripts/slurm/drumix.sbatch on a real single-node Slurm (scripts/slurm/local-cluster.sh): a
+# two-job study submitted with sbatch on 2 tasks (rank 0 and one worker), stopped midway as Slurm
+# stops a job at its time limit (SIGTERM to the batch shell, `scancel -b --signal=TERM`), requeues
+# itself, and on its second start finishes the study. The database must then hold every job done,
+# every sample time once, and the very values of an uninterrupted run of the same study.
+#
+# usage: slurm_cluster_test.sh DRUMIX_BINARY SOURCE_DIR
+# exit 0 pass, 1 fail, 77 skipped (not root: the cluster's daemons need root).
+set -euo pipefail
+drumix=$1 source_dir=$2
+
+fail() { echo "FAIL: $*" >&2; exit 1; }
+[[ $(id -u) == 0 ]] || { echo "SKIP: a local Slurm cluster needs root"; exit 77; }
+command -v sbatch >/dev/null || fail "sbatch not found: scripts/setup.sh installs slurm-wlm and munge"
+command -v sqlite3 >/dev/null || fail "sqlite3 not found: scripts/setup.sh installs it"
+
+work=$(mktemp -d /tmp/drumix-slurm-test.XXXXXX)
+cluster=$work/cluster
+cleanup() {
+  "$source_dir/scripts/slurm/local-cluster.sh" down "$cluster" >/dev/null 2>&1 || true
+  if [[ ${keep:-0} == 1 ]]; then echo "kept $work"; else rm -rf "$work"; fi
+}
+trap cleanup EXIT
+keep=1  # until the end: on a failure the logs stay for a look
+
+"$source_dir/scripts/slurm/local-cluster.sh" up "$cluster"
+export SLURM_CONF=$cluster/etc/slurm.conf
+
+# Two jobs of ~850 beads (7 s each on one core), 3 s of rotation sampled every 0.25 s.
+mkdir -p "$work/slurm" "$work/reference"
+cat >"$work/study.json" <<'EOF'
+{
+  "kind": "study", "name": "slurm",
+  "base_job": {"kind": "drum", "drum": {"diameter": 0.1, "width": 0.03},
+               "bed": {"diameters": [0.006, 0.006]},
+               "protocol": {"fill_time": 0.5, "settle_time": 0.5},
+               "rotation": {"rpm": 10, "duration": 3}, "sampling": {"every": 0.25},
+               "snapshots": {"every": 0}},
+  "design": [{"factors": {"rotation.rpm": [10, 20]}}]
+}
+EOF
+cp "$work/study.json" "$work/slurm/study.json"
+cp "$work/study.json" "$work/reference/study.json"
+
+# The template's own #SBATCH lines, with what a 2-core machine needs on the command line.
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+export STUDY=study.json DRUMIX=$drumix DRUMIX_ARGS="--checkpoint-every 0.3"
+job=$(sbatch --parsable --ntasks=2 --time=30 --chdir="$work/slurm" --output="$work/slurm/slurm.log" \
+  "$source_dir/scripts/slurm/drumix.sbatch")
+echo "submitted Slurm job $job"
+db=$work/slurm/results/slurm/study.sqlite
+
+job_field() {  # FIELD: one field of `scontrol show job`
+  scontrol show job "$job" -o 2>/dev/null | tr ' ' '\n' | sed -n "s/^$1=//p"
+}
+wait_for() {  # SECONDS DESCRIPTION COMMAND...: polls COMMAND every 0.5 s
+  local seconds=$1 what=$2
+  shift 2
+  for _ in $(seq $((seconds * 2))); do "$@" && return 0; sleep 0.5; done
+  cat "$work/slurm/slurm.log" >&2 || true
+  fail "no $what after $seconds s (Slurm job $job: $(job_field JobState))"
+}
+sampling() {
+  [[ -f $db ]] && [[ $(sqlite3 "$db" "SELECT COUNT(*) FROM samples" 2>/dev/null || echo 0) -gt 0 ]]
+}
+in_state() { [[ $(job_field JobState) == "$1" ]]; }
+
+# Stop it once the first job is sampling its rotation, as Slurm does before the time limit.
+wait_for 120 "sample in the database" sampling
+scancel -b --signal=TERM "$job"
+wait_for 60 "requeue" in_state PENDING
+[[ $(job_field Restarts) == 1 ]] || fail "the job was not requeued once (Restarts=$(job_field Restarts))"
+grep -q "drumix.sbatch: stopped by a signal" "$work/slurm/slurm.log" || fail "no stop message in the log"
+grep -q "drumix.sbatch: requeued $job" "$work/slurm/slurm.log" || fail "no requeue message in the log"
+interrupted=$(sqlite3 "$db" "SELECT COUNT(*) FROM jobs WHERE state = 'interrupted'")
+[[ $interrupted == 1 ]] || fail "expected 1 interrupted job after the SIGTERM, found $interrupted"
+
+# Slurm holds a requeued job for ~2 minutes; an operator's `StartTime=now` skips the wait.
+scontrol update JobId="$job" StartTime=now
+wait_for 180 "end of the requeued run" in_state COMPLETED
+[[ $(job_field ExitCode) == 0:0 ]] || fail "the requeued run exited $(job_field ExitCode)"
+
+# The uninterrupted reference, with the local executor.
+(cd "$work/reference" && "$drumix" run --jobs 1 study.json >run.log 2>&1) || fail "reference run failed"
+reference=$work/reference/results/slurm/study.sqlite
+
+done_jobs=$(sqlite3 "$db" "SELECT COUNT(*) FROM jobs WHERE state = 'done'")
+[[ $done_jobs == 2 ]] || fail "expected 2 done jobs, found $done_jobs"
+# 3 s sampled every 0.25 s: 13 sample times per job, each once (the primary key forbids twins).
+times=$(sqlite3 "$db" "SELECT COUNT(DISTINCT job || ' ' || t) FROM samples")
+[[ $times == 26 ]] || fail "expected 26 (job, time) samples, found $times"
+count=$(sqlite3 "$db" "SELECT COUNT(*) FROM samples")
+reference_count=$(sqlite3 "$reference" "SELECT COUNT(*) FROM samples")
+[[ $count == "$reference_count" ]] || fail "$count samples against $reference_count uninterrupted"
+# Every value equal to the uninterrupted run's, as doubles (SQL = on REAL is exact).
+equal=$(sqlite3 "$db" "ATTACH '$reference' AS ref;
+  SELECT COUNT(*) FROM samples a JOIN ref.samples b USING (job, t, index_name, region)
+  WHERE a.value = b.value")
+[[ $equal == "$count" ]] || fail "only $equal of $count samples equal the uninterrupted run's"
+resumed=$(sqlite3 "$db" "SELECT COUNT(*) FROM job_events WHERE event = 'samples_replaced' AND detail NOT LIKE 'from t = 0 s%'")
+[[ $resumed -ge 1 ]] || fail "no job resumed from a checkpoint"
+
+keep=0
+echo "PASS: sbatch run stopped by SIGTERM, requeued and finished; $count samples equal the uninterrupted run's"
