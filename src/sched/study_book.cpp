@@ -18,7 +18,13 @@ StudyBook::StudyBook(const study::Study& study, const std::string& database, int
 void StudyBook::log(const std::string& line) const { std::cerr << "drumix: " << line << std::endl; }
 
 std::vector<const study::StudyJob*> StudyBook::open(std::size_t workers) {
-  register_study(database_, study_);
+  const std::vector<std::string> unlisted = register_study(database_, study_);
+  if (!unlisted.empty()) {
+    log(
+        fmt::format("{} job(s) of an earlier version of study {} are no longer in its design: "
+                    "kept in the database with their results, but not listed under the study",
+                    unlisted.size(), study_.name));
+  }
   const int orphans = database_.interrupt_running_jobs("the coordinator stopped while it ran");
   if (orphans > 0) {
     log(fmt::format("{} job(s) left running by an earlier run: resuming them", orphans));

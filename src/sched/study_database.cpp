@@ -18,9 +18,13 @@ store::JobFactor job_factor(const std::string& path, const nlohmann::json& value
   return factor;
 }
 
-void register_study(store::ResultsDatabase& database, const study::Study& study) {
+std::vector<std::string> register_study(store::ResultsDatabase& database,
+                                        const study::Study& study) {
   store::ResultsDatabase::Transaction transaction(database);
   database.register_study(study.name, study.file, study.text, study.factors);
+  std::vector<std::string> ids;
+  for (const auto& job : study.jobs) ids.push_back(job.id());
+  const std::vector<std::string> unlisted = database.keep_only_study_jobs(study.name, ids);
   for (const auto& job : study.jobs) {
     store::JobRecord record;
     record.id = job.id();
@@ -36,6 +40,7 @@ void register_study(store::ResultsDatabase& database, const study::Study& study)
     database.upsert_job(study.name, record);
   }
   transaction.commit();
+  return unlisted;
 }
 
 }  // namespace sched

@@ -719,6 +719,29 @@ std::vector<std::string> ResultsDatabase::study_factors(const std::string& name)
   return out;
 }
 
+std::vector<std::string> ResultsDatabase::keep_only_study_jobs(
+    const std::string& study, const std::vector<std::string>& ids) {
+  const std::set<std::string> keep(ids.begin(), ids.end());
+  Transaction transaction(*this);
+  std::vector<std::string> unlisted;
+  {
+    Statement listed =
+        impl_->prepare("SELECT job FROM study_jobs WHERE study = ?1 ORDER BY position");
+    listed.bind(1, study);
+    while (listed.step()) {
+      if (!keep.count(listed.text(0))) unlisted.push_back(listed.text(0));
+    }
+  }
+  for (const std::string& id : unlisted) {
+    impl_->prepare("DELETE FROM study_jobs WHERE study = ?1 AND job = ?2")
+        .bind(1, study)
+        .bind(2, id)
+        .run();
+  }
+  transaction.commit();
+  return unlisted;
+}
+
 void ResultsDatabase::upsert_job(const std::string& study, const JobRecord& job) {
   if (job.id.empty()) {
     throw drumix::Error(impl_->path, "a job needs an id", drumix::Error::Kind::kInternal);

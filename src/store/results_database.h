@@ -178,6 +178,12 @@ class ResultsDatabase {
   // (particles, steps, time_step, estimated_core_hours, when given) and the given factors are
   // updated. The record's `study` field is ignored; `state` and the run fields are not written.
   void upsert_job(const std::string& study, const JobRecord& job);
+  // Unlists from `study` every job whose id is not in `ids` (an edited design no longer has it),
+  // so that its views, status and report describe the study as it now is. The jobs themselves,
+  // their events and samples stay in the database (listed again if the design brings them back).
+  // Returns their ids.
+  std::vector<std::string> keep_only_study_jobs(const std::string& study,
+                                                const std::vector<std::string>& ids);
 
   // State changes; each logs a job event. mark_running needs a job that is pending, failed or
   // interrupted, counts an attempt and clears the last error; the others need a running job.

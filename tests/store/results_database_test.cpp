@@ -237,6 +237,31 @@ TEST_F(ResultsDatabaseTest, UpsertingAgainKeepsStateAndUpdatesLabel) {
   EXPECT_EQ(db.jobs("paper").size(), 2u);
 }
 
+// A study whose design was edited: the job it dropped leaves the study's listing (and so its
+// views, status and report) but keeps its results, and comes back done if the design returns it.
+TEST_F(ResultsDatabaseTest, JobDroppedFromTheDesignIsUnlistedButKeepsItsResults) {
+  ResultsDatabase db(path_);
+  register_paper(db);
+  db.mark_running("aaaa", "w");
+  db.record_samples("aaaa", {{0.0, "nn", "bed", 0.1}, {0.5, "nn", "bed", 0.3}});
+  db.mark_done("aaaa", {});
+  db.upsert_job("paper", make_job("cccc", "case 9", "C", 16));
+
+  EXPECT_EQ(db.keep_only_study_jobs("paper", {"bbbb", "cccc"}), std::vector<std::string>{"aaaa"});
+  std::vector<std::string> listed;
+  for (const auto& job : db.jobs("paper")) listed.push_back(job.id);
+  EXPECT_EQ(listed, (std::vector<std::string>{"bbbb", "cccc"}));
+  EXPECT_EQ(scalar(db, "SELECT COUNT(*) FROM jobs_wide WHERE job = 'aaaa'"), "0");
+  ASSERT_TRUE(db.job("aaaa").has_value());
+  EXPECT_EQ(db.job("aaaa")->state, JobState::kDone);
+  EXPECT_EQ(db.samples("aaaa").size(), 2u);
+  EXPECT_TRUE(db.keep_only_study_jobs("paper", {"bbbb", "cccc"}).empty());
+
+  db.upsert_job("paper", make_job("aaaa", "case 1", "ordinary", 8));
+  EXPECT_EQ(db.jobs("paper").size(), 3u);
+  EXPECT_EQ(db.job("aaaa")->state, JobState::kDone);
+}
+
 TEST_F(ResultsDatabaseTest, KilledWriterLeavesTheLastCommittedState) {
   {
     ResultsDatabase db(path_);
