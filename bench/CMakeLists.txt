@@ -16,3 +16,9 @@ target_link_libraries(engine_drum_bench PRIVATE drumix_dem drumix_geometry drumi
 add_executable(drum_protocol_bench drum_protocol_bench.cpp)
 target_link_libraries(drum_protocol_bench PRIVATE drumix_job drumix_bench_support fmt::fmt
                                                   drumix_build_flags)
+
+# What checkpoints cost a drum job (write and read time, size, share of the run at the default
+# cadence): bench/jobs/full_bi_C.json is the study's largest bed.
+add_executable(checkpoint_bench checkpoint_bench.cpp)
+target_link_libraries(checkpoint_bench PRIVATE drumix_job drumix_store drumix_bench_support fmt::fmt
+                                               drumix_build_flags)
