@@ -9,9 +9,12 @@
 #include <array>
 #include <cerrno>
 #include <cstring>
+#include <string>
 #include <string_view>
 #include <system_error>
+#include <tuple>
 #include <utility>
+#include <vector>
 
 #include "core/error.h"
 #include "store/hdf5_support.h"
@@ -135,6 +138,44 @@ void write_vec3s(hid_t group, const char* name, const std::vector<drumix::Vec3>&
                 values.empty() ? nullptr : values.data()->data(), values.size(), 3, file);
 }
 
+// A contact history's key as one row of its <prefix>_ids dataset: (id_a, id_b) for a pair,
+// (id, wall, group) for a wall contact.
+std::array<std::uint32_t, 2> history_key(const dem::EngineState::PairHistory& h) {
+  return {h.id_a, h.id_b};
+}
+std::array<std::uint32_t, 3> history_key(const dem::EngineState::WallHistory& h) {
+  return {h.id, h.wall, h.group};
+}
+void set_history_key(dem::EngineState::PairHistory& h, const std::array<std::uint32_t, 2>& key) {
+  h.id_a = key[0];
+  h.id_b = key[1];
+}
+void set_history_key(dem::EngineState::WallHistory& h, const std::array<std::uint32_t, 3>& key) {
+  h.id = key[0];
+  h.wall = key[1];
+  h.group = key[2];
+}
+
+// Writes <prefix>_ids (M, key width) u32 and <prefix>_values (M, 6) f64.
+template <class History>
+void write_histories(hid_t group, const std::string& prefix, const std::vector<History>& histories,
+                     const fs::path& file) {
+  constexpr std::size_t kKeyWidth = std::tuple_size_v<decltype(history_key(History{}))>;
+  std::vector<std::uint32_t> ids;
+  std::vector<double> values;
+  ids.reserve(kKeyWidth * histories.size());
+  values.reserve(6 * histories.size());
+  for (const History& h : histories) {
+    const auto key = history_key(h);
+    ids.insert(ids.end(), key.begin(), key.end());
+    values.insert(values.end(), h.values.begin(), h.values.end());
+  }
+  write_dataset(group, (prefix + "_ids").c_str(), H5T_STD_U32LE, H5T_NATIVE_UINT32, ids.data(),
+                histories.size(), kKeyWidth, file);
+  write_dataset(group, (prefix + "_values").c_str(), H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE,
+                values.data(), histories.size(), 6, file);
+}
+
 // Fixed-length rather than variable-length strings: the bytes of a variable-length string live in
 // the global heap, outside the chunk, where Fletcher-32 would not see them.
 void write_names(hid_t group, const char* name, const std::vector<std::string>& names,
@@ -200,36 +241,8 @@ void write_engine(hid_t file_id, const dem::EngineState& engine, const fs::path&
   write_vec3s(g, "torque", engine.torque, file);
   write_vec3s(g, "position_at_build", engine.position_at_build, file);
 
-  const std::size_t m = engine.pair_histories.size();
-  std::vector<std::uint32_t> pair_ids;
-  std::vector<double> pair_values;
-  pair_ids.reserve(2 * m);
-  pair_values.reserve(6 * m);
-  for (const auto& h : engine.pair_histories) {
-    pair_ids.push_back(h.id_a);
-    pair_ids.push_back(h.id_b);
-    pair_values.insert(pair_values.end(), h.values.begin(), h.values.end());
-  }
-  write_dataset(g, "pair_history_ids", H5T_STD_U32LE, H5T_NATIVE_UINT32, pair_ids.data(), m, 2,
-                file);
-  write_dataset(g, "pair_history_values", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, pair_values.data(), m,
-                6, file);
-
-  const std::size_t k = engine.wall_histories.size();
-  std::vector<std::uint32_t> wall_ids;
-  std::vector<double> wall_values;
-  wall_ids.reserve(3 * k);
-  wall_values.reserve(6 * k);
-  for (const auto& h : engine.wall_histories) {
-    wall_ids.push_back(h.id);
-    wall_ids.push_back(h.wall);
-    wall_ids.push_back(h.group);
-    wall_values.insert(wall_values.end(), h.values.begin(), h.values.end());
-  }
-  write_dataset(g, "wall_history_ids", H5T_STD_U32LE, H5T_NATIVE_UINT32, wall_ids.data(), k, 3,
-                file);
-  write_dataset(g, "wall_history_values", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, wall_values.data(), k,
-                6, file);
+  write_histories(g, "pair_history", engine.pair_histories, file);
+  write_histories(g, "wall_history", engine.wall_histories, file);
 
   write_dataset(g, "random", H5T_STD_U64LE, H5T_NATIVE_UINT64, engine.random.data(),
                 engine.random.size(), 0, file);
@@ -514,6 +527,29 @@ void check_version(const Reader& reader, int version, int supported, const std::
   if (version < 1) reader.refuse(fmt::format("{} version {} is not supported", what, version));
 }
 
+// Reads what write_histories wrote.
+template <class History>
+std::vector<History> read_histories(const Reader& reader, hid_t group, const std::string& path,
+                                    const std::string& prefix) {
+  using Key = decltype(history_key(History{}));
+  constexpr std::size_t kKeyWidth = std::tuple_size_v<Key>;
+  const auto ids =
+      reader.vector<std::uint32_t>(group, path, (prefix + "_ids").c_str(), Stored::kU32,
+                                   H5T_NATIVE_UINT32, kKeyWidth, std::nullopt);
+  const std::size_t count = ids.size() / kKeyWidth;
+  const auto values = reader.vector<double>(group, path, (prefix + "_values").c_str(), Stored::kF64,
+                                            H5T_NATIVE_DOUBLE, 6, count);
+  std::vector<History> histories(count);
+  for (std::size_t i = 0; i < count; ++i) {
+    Key key;
+    std::copy_n(ids.begin() + static_cast<std::ptrdiff_t>(kKeyWidth * i), kKeyWidth, key.begin());
+    set_history_key(histories[i], key);
+    std::copy_n(values.begin() + static_cast<std::ptrdiff_t>(6 * i), 6,
+                histories[i].values.begin());
+  }
+  return histories;
+}
+
 dem::EngineState read_engine(const Reader& reader, hid_t file_id) {
   const std::string path = "/engine";
   Handle group = reader.open_group(file_id, path);
@@ -549,32 +585,10 @@ dem::EngineState read_engine(const Reader& reader, hid_t file_id) {
   engine.torque = reader.vec3s(g, path, "torque", n);
   engine.position_at_build = reader.vec3s(g, path, "position_at_build", n);
 
-  const auto pair_ids = reader.vector<std::uint32_t>(g, path, "pair_history_ids", Stored::kU32,
-                                                     H5T_NATIVE_UINT32, 2, std::nullopt);
-  const std::size_t m = pair_ids.size() / 2;
-  const auto pair_values =
-      reader.vector<double>(g, path, "pair_history_values", Stored::kF64, H5T_NATIVE_DOUBLE, 6, m);
-  engine.pair_histories.resize(m);
-  for (std::size_t i = 0; i < m; ++i) {
-    auto& h = engine.pair_histories[i];
-    h.id_a = pair_ids[2 * i];
-    h.id_b = pair_ids[2 * i + 1];
-    std::copy_n(pair_values.begin() + 6 * i, 6, h.values.begin());
-  }
-
-  const auto wall_ids = reader.vector<std::uint32_t>(g, path, "wall_history_ids", Stored::kU32,
-                                                     H5T_NATIVE_UINT32, 3, std::nullopt);
-  const std::size_t k = wall_ids.size() / 3;
-  const auto wall_values =
-      reader.vector<double>(g, path, "wall_history_values", Stored::kF64, H5T_NATIVE_DOUBLE, 6, k);
-  engine.wall_histories.resize(k);
-  for (std::size_t i = 0; i < k; ++i) {
-    auto& h = engine.wall_histories[i];
-    h.id = wall_ids[3 * i];
-    h.wall = wall_ids[3 * i + 1];
-    h.group = wall_ids[3 * i + 2];
-    std::copy_n(wall_values.begin() + 6 * i, 6, h.values.begin());
-  }
+  engine.pair_histories =
+      read_histories<dem::EngineState::PairHistory>(reader, g, path, "pair_history");
+  engine.wall_histories =
+      read_histories<dem::EngineState::WallHistory>(reader, g, path, "wall_history");
 
   const auto random = reader.vector<std::uint64_t>(g, path, "random", Stored::kU64,
                                                    H5T_NATIVE_UINT64, 0, engine.random.size());
