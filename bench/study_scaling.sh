@@ -32,6 +32,7 @@ command -v python3 >/dev/null || die 3 "python3 not found"
 [[ -x /usr/bin/time ]] || die 3 "/usr/bin/time not found (apt-get install time)"
 
 study=$REPO/jobs/paper-scaled.json workers=2 only=""
+declare -A rate  # worker count -> particle-steps per second
 while (($#)); do
   case "$1" in
     --workers) [[ $# -ge 2 ]] || die 2 "--workers needs a number"; workers=$2; shift ;;
@@ -51,7 +52,7 @@ particle_steps=$("$drumix" plan --json "$study" |
 echo "study $study: $particle_steps particle-steps"
 echo "machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs)"
 
-# run_study W: runs the study on W worker ranks; sets wall, cpu, rss_kib, load.
+# run_study W: runs the study on W worker ranks, prints its figures and sets rate[W].
 run_study() {
   local w=$1 dir=$work/workers-$1
   rm -rf "$dir" && mkdir -p "$dir"
@@ -72,12 +73,11 @@ run_study() {
   load=$(awk '{s += $1; n++} END {printf "%.2f", n ? s / n : 0}' "$dir/load.txt")
   local done_jobs
   done_jobs=$(cd "$dir" && "$drumix" status "$study" | grep -cE '^ +[0-9a-f]{16} .* done ' || true)
-  local rate rate_cpu
-  rate=$(python3 -c "print(f'{$particle_steps / $wall:.3e}')")
+  local rate_cpu
+  rate[$w]=$(python3 -c "print(f'{$particle_steps / $wall:.3e}')")
   rate_cpu=$(python3 -c "print(f'{$particle_steps / $cpu:.3e}')")
-  echo "workers=$w wall_s=$wall cpu_s=$cpu jobs_done=$done_jobs throughput=$rate particle-steps/s" \
+  echo "workers=$w wall_s=$wall cpu_s=$cpu jobs_done=$done_jobs throughput=${rate[$w]} particle-steps/s" \
     "per_cpu_s=$rate_cpu peak_rss_rank=$((rss_kib / 1024))MiB mean_load=$load"
-  eval "rate_$w=$rate"
 }
 
 if [[ -n $only ]]; then
@@ -86,7 +86,7 @@ if [[ -n $only ]]; then
 fi
 run_study 1
 run_study "$workers"
-python3 - "$rate_1" "$(eval echo "\$rate_$workers")" "$workers" <<'EOF'
+python3 - "${rate[1]}" "${rate[$workers]}" "$workers" <<'EOF'
 import sys
 one, many, w = float(sys.argv[1]), float(sys.argv[2]), int(sys.argv[3])
 ratio = many / one
