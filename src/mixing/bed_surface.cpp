@@ -276,6 +276,7 @@ SurfaceFit fit_free_surface(const ParticleBed& bed, const Selection& selection, 
   fit.angle_deg = std::atan(std::abs(line.slope)) * 180.0 / std::numbers::pi;
   fit.residual_rms = line.rms;
   fit.surface_points = points.size();
+  fit.bead_diameter = diameter;
   fit.valid = true;
   fit.problem = SurfaceProblem::kNone;
   return fit;
@@ -354,6 +355,15 @@ FlowRegime classify_flow(double froude, const SurfaceFit& fit,
     return FlowRegime::kCentrifuging;
   }
   if (predicted == FlowRegime::kCentrifuging && fit.valid) return FlowRegime::kCataracting;
+  // Mellmann's rolling and cascading ranges overlap over a decade of Fr (1e-4..1e-2 and
+  // 1e-3..1e-1): the surface's shape, not Fr, tells them apart there.
+  const bool rolling_or_cascading =
+      predicted == FlowRegime::kRolling || predicted == FlowRegime::kCascading;
+  if (rolling_or_cascading && fit.valid && fit.bead_diameter > 0.0 &&
+      !(wall_corotation_fraction && *wall_corotation_fraction < 0.1)) {
+    return fit.residual_rms <= kFlatSurfaceDiameters * fit.bead_diameter ? FlowRegime::kRolling
+                                                                         : FlowRegime::kCascading;
+  }
   // Above the critical speed, a bed whose wall beads mostly do not turn with the wall has not
   // formed its ring yet (or cannot): it is thrown, not held.
   if (predicted == FlowRegime::kCentrifuging && wall_corotation_fraction &&
@@ -367,6 +377,118 @@ FlowRegime classify_flow(double froude, const SurfaceFit& fit,
     return FlowRegime::kSlipping;
   }
   return predicted;
+}
+
+ReposeMeasure conventional_repose_angle(const ParticleBed& bed, const Selection& selection,
+                                        const ReposeOptions& options) {
+  if (!(options.window > 0.0 && options.window <= 1.0)) {
+    throw drumix::Error(kWhere, "the repose window must lie in (0, 1]");
+  }
+  if (!(options.bin_width >= 0.0) || !std::isfinite(options.bin_width)) {
+    throw drumix::Error(kWhere, "the bin width must be >= 0 and finite");
+  }
+  SurfaceOptions checked;
+  checked.slab_half_width = options.slab_half_width;
+  check_arguments(bed, selection, 1.0, checked);
+  ReposeMeasure measure;
+  if (selection.empty()) {
+    measure.reason = "no bead selected";
+    return measure;
+  }
+  double r_max = 0.0;
+  double y_min = std::numeric_limits<double>::infinity();
+  double y_max = -std::numeric_limits<double>::infinity();
+  for (auto i : selection) {
+    r_max = std::max(r_max, bed.radii[i]);
+    y_min = std::min(y_min, bed.positions[i].y());
+    y_max = std::max(y_max, bed.positions[i].y());
+  }
+  const double diameter = 2.0 * r_max;
+  const double y_mid = 0.5 * (y_min + y_max);
+  const double half_width =
+      options.slab_half_width > 0.0 ? options.slab_half_width : 2.0 * diameter;
+  double x_lo = std::numeric_limits<double>::infinity();
+  double x_hi = -std::numeric_limits<double>::infinity();
+  Selection slab;
+  for (auto i : selection) {
+    if (std::abs(bed.positions[i].y() - y_mid) > half_width) continue;
+    slab.push_back(i);
+    x_lo = std::min(x_lo, bed.positions[i].x());
+    x_hi = std::max(x_hi, bed.positions[i].x());
+  }
+  const double extent = x_hi - x_lo;
+  if (slab.empty() || !(extent > 0.0)) {
+    measure.reason = "the mid slab holds no horizontal extent of beads";
+    return measure;
+  }
+  const double window_lo = x_lo + 0.5 * (1.0 - options.window) * extent;
+  const double window = options.window * extent;
+  const double wanted = options.bin_width > 0.0 ? options.bin_width : diameter;
+  const int bins = std::max(1, static_cast<int>(std::lround(window / wanted)));
+  const double bin = window / bins;
+  std::vector<double> highest(static_cast<std::size_t>(bins),
+                              -std::numeric_limits<double>::infinity());
+  std::vector<double> highest_x(static_cast<std::size_t>(bins), 0.0);
+  for (auto i : slab) {
+    const auto& p = bed.positions[i];
+    const double offset = p.x() - window_lo;
+    if (offset < 0.0 || offset > window) continue;
+    const auto b =
+        static_cast<std::size_t>(std::clamp(static_cast<int>(offset / bin), 0, bins - 1));
+    // Ties go to the smaller x, so that the result does not depend on the beads' order.
+    if (p.z() > highest[b] || (p.z() == highest[b] && p.x() < highest_x[b])) {
+      highest[b] = p.z();
+      highest_x[b] = p.x();
+    }
+  }
+  std::vector<Point> points;
+  for (std::size_t b = 0; b < highest.size(); ++b) {
+    if (std::isfinite(highest[b])) points.push_back({highest_x[b], highest[b]});
+  }
+  if (points.size() < 3) {
+    measure.reason = std::to_string(points.size()) + " bins with a bead, fewer than 3";
+    return measure;
+  }
+  const Line line = least_squares(points);
+  measure.valid = true;
+  measure.signed_slope = line.slope;
+  measure.intercept = line.intercept;
+  measure.angle_deg = std::atan(std::abs(line.slope)) * 180.0 / std::numbers::pi;
+  measure.bins = points.size();
+  return measure;
+}
+
+double corotation_fraction(const ParticleBed& bed, const std::vector<drumix::Vec3>& velocities,
+                           double drum_radius, double depth, double omega, double tolerance) {
+  if (velocities.size() != bed.size()) {
+    throw drumix::Error(kWhere, "the bed has " + std::to_string(bed.size()) + " beads but " +
+                                    std::to_string(velocities.size()) + " velocities");
+  }
+  if (!(drum_radius > 0.0) || !std::isfinite(drum_radius)) {
+    throw drumix::Error(kWhere, "the drum radius must be positive and finite");
+  }
+  if (!(depth > 0.0) || !std::isfinite(depth)) {
+    throw drumix::Error(kWhere, "the wall depth must be positive and finite");
+  }
+  if (!(tolerance > 0.0) || !std::isfinite(tolerance)) {
+    throw drumix::Error(kWhere, "the tolerance must be positive and finite");
+  }
+  if (omega == 0.0 || !std::isfinite(omega)) {
+    throw drumix::Error(kWhere, "omega must be non-zero and finite");
+  }
+  const double wall_speed = omega * drum_radius;
+  std::size_t near_wall = 0;
+  std::size_t corotating = 0;
+  for (std::size_t i = 0; i < bed.size(); ++i) {
+    const auto& p = bed.positions[i];
+    const double rho = std::hypot(p.x(), p.z());
+    if (drum_radius - rho > depth || rho == 0.0) continue;
+    ++near_wall;
+    const auto& v = velocities[i];
+    const double tangential = (p.z() * v.x() - p.x() * v.z()) / rho;
+    if (std::abs(tangential - wall_speed) <= tolerance * std::abs(wall_speed)) ++corotating;
+  }
+  return near_wall == 0 ? 0.0 : static_cast<double>(corotating) / static_cast<double>(near_wall);
 }
 
 double wall_corotation_fraction(const ParticleBed& bed, const std::vector<drumix::Vec3>& velocities,

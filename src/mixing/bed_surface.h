@@ -47,6 +47,7 @@ struct SurfaceFit {
   double intercept = 0.0;          // [m] height of the line at the axis, x = 0
   double residual_rms = 0.0;       // [m] rms vertical distance of the surface points from the line
   std::size_t surface_points = 0;  // columns the line was fitted to
+  double bead_diameter = 0.0;      // [m] of the largest selected bead
   bool valid = false;
   SurfaceProblem problem = SurfaceProblem::kNotFitted;
   std::string reason;  // for an invalid fit, what was wrong, in words
@@ -73,6 +74,31 @@ struct SurfaceFit {
 SurfaceFit fit_free_surface(const ParticleBed& bed, const Selection& selection, double drum_radius,
                             const SurfaceOptions& options = {});
 
+// The dynamic angle of repose as the field measures it: in the mid-width slab (centred on the
+// middle of the selected centres' axial extent), the highest bead centre in each of equal bins
+// about one bead diameter wide across the central `window` share of the slab's horizontal extent
+// (its centres' x range), a least-squares line z = intercept + slope x through those centres,
+// angle = atan|slope|.
+struct ReposeOptions {
+  double slab_half_width = 0.0;  // [m]; 0 = two of the largest bead diameters
+  double bin_width = 0.0;        // [m]; 0 = one largest bead diameter (rounded to equal bins)
+  double window = 0.6;           // central share of the horizontal extent, in (0, 1]
+};
+
+struct ReposeMeasure {
+  bool valid = false;
+  std::string reason;  // why not, when not valid
+  double angle_deg = 0.0;
+  double signed_slope = 0.0;  // dz/dx
+  double intercept = 0.0;     // [m] at x = 0
+  std::size_t bins = 0;       // bins with a bead, the points of the line
+};
+
+// Not valid with fewer than three bins holding a bead. Throws drumix::Error for bad arguments
+// (as fit_free_surface, and a window outside (0, 1] or a negative bin width).
+ReposeMeasure conventional_repose_angle(const ParticleBed& bed, const Selection& selection,
+                                        const ReposeOptions& options = {});
+
 enum class FlowRegime { kSlipping, kSlumping, kRolling, kCascading, kCataracting, kCentrifuging };
 
 // "slipping", "slumping", "rolling", "cascading", "cataracting", "centrifuging".
@@ -93,7 +119,14 @@ double critical_speed_rpm(double drum_diameter);
 // or non-finite Fr.
 FlowRegime regime_from_froude(double froude);
 
+// A free surface is flat (the rolling regime's straight surface) when its rms distance from the
+// fitted line is at most this many bead diameters; a cascading surface bends (kidney shape).
+inline constexpr double kFlatSurfaceDiameters = 0.5;
+
 // The regime from the Froude number, refined by what was measured:
+// - rolling or cascading, where Fr predicts either (3.16e-4 <= Fr < 0.1, where Mellmann's ranges
+//   overlap), by the shape of the valid surface fit: flat (residual rms at most
+//   kFlatSurfaceDiameters of the fit's bead diameter) is rolling, bent is cascading;
 // - centrifuging when the wall corotation fraction is >= 0.8 and the fit found beads lining the
 //   whole wall (kNoFreeSurface), whatever Fr says;
 // - cataracting instead of centrifuging when Fr >= 1 but the fit found a free surface, or fewer
@@ -106,8 +139,18 @@ FlowRegime regime_from_froude(double froude);
 FlowRegime classify_flow(double froude, const SurfaceFit& fit,
                          std::optional<double> wall_corotation_fraction);
 
-// Among the beads whose centre lies within `depth` [m] > 0 of the wall (drum_radius minus distance
-// from the axis <= depth), the fraction turning with the wall: angular velocity about +y,
+// Wall corotation as the field measures it: among the beads whose centre lies within `depth` [m]
+// > 0 of the shell (drum_radius minus distance from the axis <= depth), the share whose
+// tangential speed about +y, (z v_x - x v_z) / sqrt(x^2 + z^2) (positive the way a positive omega
+// turns), is within `tolerance` x |omega| R of the wall speed omega R. 0 if no bead lies that
+// near the wall. Throws drumix::Error for bad arguments (omega zero or non-finite, depth or
+// tolerance <= 0, velocities not one per bead).
+double corotation_fraction(const ParticleBed& bed, const std::vector<drumix::Vec3>& velocities,
+                           double drum_radius, double depth, double omega, double tolerance = 0.2);
+
+// The angular variant (sample "corotation_angular"): among the beads whose centre lies within
+// `depth` [m] > 0 of the wall (drum_radius minus distance from the axis <= depth), the fraction
+// turning with the wall: angular velocity about +y,
 // (z v_x - x v_z) / (x^2 + z^2), within 10 % of `omega` [rad/s], which must be non-zero.
 // `velocities` [m/s] are one per bead. 0 if no bead lies that near the wall. Throws drumix::Error
 // for bad arguments.

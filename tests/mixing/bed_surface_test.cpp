@@ -307,9 +307,101 @@ TEST(FlowRegime, ABedWhoseWallBeadsStandStillIsSlipping) {
   EXPECT_EQ(classify_flow(0.3, surface, 0.02), FlowRegime::kCataracting);
 }
 
+TEST(FlowRegime, AFlatSurfaceIsRollingAndABentOneCascadingWhereTheFroudeRangesOverlap) {
+  // The study's drum at 8 rpm (Fr = 0.01): Mellmann's rolling and cascading ranges overlap there.
+  SurfaceFit flat;
+  flat.valid = true;
+  flat.problem = SurfaceProblem::kNone;
+  flat.bead_diameter = 0.01;
+  flat.residual_rms = 0.003;  // a straight line fits within a third of a bead
+  SurfaceFit bent = flat;
+  bent.residual_rms = 0.008;  // an S-shaped surface strays from any line
+  for (double froude : {4e-4, 3e-3, 0.01, 0.05}) {
+    SCOPED_TRACE(froude);
+    EXPECT_EQ(classify_flow(froude, flat, 0.9), FlowRegime::kRolling);
+    EXPECT_EQ(classify_flow(froude, bent, 0.9), FlowRegime::kCascading);
+  }
+  // Half a diameter is still flat.
+  flat.residual_rms = kFlatSurfaceDiameters * flat.bead_diameter;
+  EXPECT_EQ(classify_flow(0.01, flat, std::nullopt), FlowRegime::kRolling);
+  // Outside the overlap the shape does not decide: slumping, cataracting, slipping stay.
+  EXPECT_EQ(classify_flow(1e-5, bent, 0.9), FlowRegime::kSlumping);
+  EXPECT_EQ(classify_flow(0.3, flat, 0.9), FlowRegime::kCataracting);
+  EXPECT_EQ(classify_flow(0.01, flat, 0.02), FlowRegime::kSlipping);
+}
+
 TEST(FlowRegime, RejectsAFractionOutsideTheUnitInterval) {
   EXPECT_THROW(classify_flow(0.01, SurfaceFit{}, 1.2), drumix::Error);
   EXPECT_THROW(classify_flow(0.01, SurfaceFit{}, -0.1), drumix::Error);
+}
+
+// --- the conventional measures -----------------------------------------------------------------
+
+TEST(ConventionalRepose, RecoversTheAngleOfAnInclinedBed) {
+  for (double theta : {0.0, 20.0, 35.0}) {
+    for (double sign : {1.0, -1.0}) {
+      for (std::uint64_t seed : {1u, 2u}) {
+        SCOPED_TRACE(::testing::Message() << "theta " << sign * theta << " seed " << seed);
+        const auto bed = inclined_bed(sign * theta, 0.0, seed);
+        const auto m = conventional_repose_angle(bed, select_all(bed));
+        ASSERT_TRUE(m.valid) << m.reason;
+        EXPECT_NEAR(m.angle_deg, theta, 2.0);
+        if (theta > 0.0) {
+          EXPECT_EQ(m.signed_slope > 0.0, sign > 0.0);
+        }
+        // Bead-wide bins over 60 % of a ~0.28 m chord: about 17 of them.
+        EXPECT_GE(m.bins, 12u);
+        EXPECT_LE(m.bins, 20u);
+      }
+    }
+  }
+}
+
+TEST(ConventionalRepose, UsesTheHighestCentreOfEachBinOverTheCentralWindow) {
+  // Beads on a line z = 0.5 x + 0.01 across x in [-0.1, 0.1], one per 2.5 mm (two per bin),
+  // each with a bead 2 cm below it: the highest centres are the line. A bead far above the line
+  // outside the central 60 % is not seen; inside it, it is.
+  ParticleBed bed;
+  for (int i = 0; i <= 80; ++i) {
+    const double x = -0.1 + 0.0025 * i;
+    for (double dz : {0.0, -0.02}) {
+      bed.positions.push_back(Vec3(x, 0.01, 0.5 * x + 0.01 + dz));
+      bed.radii.push_back(0.0025);
+      bed.species.push_back(0);
+    }
+  }
+  auto m = conventional_repose_angle(bed, select_all(bed));
+  ASSERT_TRUE(m.valid) << m.reason;
+  EXPECT_NEAR(m.signed_slope, 0.5, 1e-9);
+  EXPECT_NEAR(m.intercept, 0.01, 1e-9);
+  EXPECT_NEAR(m.angle_deg, std::atan(0.5) * 180.0 / std::numbers::pi, 1e-7);
+  // 60 % of 0.2 m in 5 mm bins: 24.
+  EXPECT_EQ(m.bins, 24u);
+  ParticleBed outlier = bed;
+  outlier.positions.push_back(Vec3(-0.095, 0.01, 0.09));
+  outlier.radii.push_back(0.0025);
+  outlier.species.push_back(0);
+  m = conventional_repose_angle(outlier, select_all(outlier));
+  EXPECT_NEAR(m.signed_slope, 0.5, 1e-9);
+  outlier.positions.back() = Vec3(0.0, 0.01, 0.09);
+  m = conventional_repose_angle(outlier, select_all(outlier));
+  EXPECT_GT(std::abs(m.signed_slope - 0.5), 1e-3);
+  // A narrower window, given bins.
+  m = conventional_repose_angle(bed, select_all(bed), {.bin_width = 0.01, .window = 0.5});
+  EXPECT_EQ(m.bins, 10u);
+  EXPECT_NEAR(m.signed_slope, 0.5, 1e-9);
+}
+
+TEST(ConventionalRepose, NeedsThreeBinsAndChecksItsOptions) {
+  ParticleBed bed;
+  bed.positions = {Vec3(0, 0, 0), Vec3(0.001, 0, 0.01)};
+  bed.radii = {0.005, 0.005};
+  bed.species = {0, 1};
+  EXPECT_FALSE(conventional_repose_angle(bed, select_all(bed)).valid);
+  EXPECT_FALSE(conventional_repose_angle(bed, {}).valid);
+  EXPECT_THROW(conventional_repose_angle(bed, select_all(bed), {.window = 0.0}), drumix::Error);
+  EXPECT_THROW(conventional_repose_angle(bed, select_all(bed), {.window = 1.5}), drumix::Error);
+  EXPECT_THROW(conventional_repose_angle(bed, select_all(bed), {.bin_width = -1.0}), drumix::Error);
 }
 
 TEST(DrumSpeed, CriticalSpeedOfTheStudysDrum) {
@@ -394,6 +486,34 @@ TEST(WallCorotation, RejectsBadArguments) {
   EXPECT_THROW(wall_corotation_fraction(ring, v, kDrumRadius, 0.01, 0.0), drumix::Error);
   EXPECT_THROW(wall_corotation_fraction(ring, v, kDrumRadius, 0.0, 2.0), drumix::Error);
   EXPECT_THROW(wall_corotation_fraction(ring, v, 0.0, 0.01, 2.0), drumix::Error);
+}
+
+TEST(ConventionalCorotation, CountsBeadsNearTheShellMovingAtTheWallSpeed) {
+  const auto ring = ring_bed(1);
+  const double omega = 2.0;
+  // A ring of beads touching the wall, turning with it: tangential speed omega (R - r), within
+  // 20 % of omega R.
+  EXPECT_DOUBLE_EQ(corotation_fraction(ring, solid_body(ring, omega), kDrumRadius, 0.02, omega),
+                   1.0);
+  // The wrong way round, at rest, or at 70 % of the wall's speed: none.
+  EXPECT_DOUBLE_EQ(corotation_fraction(ring, solid_body(ring, -omega), kDrumRadius, 0.02, omega),
+                   0.0);
+  EXPECT_DOUBLE_EQ(corotation_fraction(ring, std::vector<Vec3>(ring.size(), Vec3::Zero()),
+                                       kDrumRadius, 0.02, omega),
+                   0.0);
+  EXPECT_DOUBLE_EQ(
+      corotation_fraction(ring, solid_body(ring, 0.7 * omega), kDrumRadius, 0.02, omega), 0.0);
+  // 85 % of the wall speed is within the default 20 %, not within 10 %.
+  EXPECT_DOUBLE_EQ(
+      corotation_fraction(ring, solid_body(ring, 0.85 * omega), kDrumRadius, 0.02, omega), 1.0);
+  EXPECT_DOUBLE_EQ(
+      corotation_fraction(ring, solid_body(ring, 0.85 * omega), kDrumRadius, 0.02, omega, 0.1),
+      0.0);
+  EXPECT_THROW(corotation_fraction(ring, {}, kDrumRadius, 0.02, omega), drumix::Error);
+  EXPECT_THROW(corotation_fraction(ring, solid_body(ring, omega), kDrumRadius, 0.02, 0.0),
+               drumix::Error);
+  EXPECT_THROW(corotation_fraction(ring, solid_body(ring, omega), kDrumRadius, 0.02, omega, 0.0),
+               drumix::Error);
 }
 
 }  // namespace
