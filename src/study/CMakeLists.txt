@@ -1,7 +1,7 @@
 # The JSON schemas under schemas/ are compiled into the program, so validation needs no files
 # beside the binary and always matches the code that reads the documents.
 set(schema_sources "")
-foreach(schema scene job drum material study)
+foreach(schema scene job drum material study packing)
   file(READ ${PROJECT_SOURCE_DIR}/schemas/${schema}.schema.json DRUMIX_SCHEMA_TEXT)
   set(DRUMIX_SCHEMA_NAME ${schema})
   configure_file(embedded_schema.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/${schema}_schema.cpp @ONLY)
@@ -11,7 +11,7 @@ foreach(schema scene job drum material study)
 endforeach()
 
 drumix_module(study
-  SOURCES json_document.cpp scene_spec.cpp design_expansion.cpp job_id.cpp drum_job.cpp study_spec.cpp ${schema_sources}
+  SOURCES json_document.cpp scene_spec.cpp design_expansion.cpp job_id.cpp drum_job.cpp packing_table.cpp study_spec.cpp ${schema_sources}
   DEPENDS drumix_core drumix_dem drumix_geometry nlohmann_json::nlohmann_json valijson
           OpenSSL::Crypto)
 

@@ -8,6 +8,7 @@
 #include "contact/rayleigh_time.h"
 #include "core/error.h"
 #include "study/embedded_schemas.h"
+#include "study/packing_table.h"
 
 namespace study {
 
@@ -58,9 +59,9 @@ class DrumJobReader {
     job.file = doc_.path;
     job.name = root_.value("name", fs::path(doc_.path).stem().string());
     read_drum(job.drum);
-    read_bed(job.bed, job.drum);
     read_contact(job.contact);
     read_protocol(job);
+    read_bed(job);
     read_sampling(job);
     job.seed = root_.value("seed", 1ull);
     job.skin = root_.contains("neighbour") ? root_["neighbour"].value("skin", job.skin) : job.skin;
@@ -147,7 +148,9 @@ class DrumJobReader {
     }
   }
 
-  void read_bed(BedSpec& bed, const DrumSpec& drum) {
+  void read_bed(DrumJob& job) {
+    BedSpec& bed = job.bed;
+    const DrumSpec& drum = job.drum;
     const json b = root_.value("bed", json::object());
     bed.dispersity = b.value("dispersity", "mono") == "bi" ? Dispersity::kBi : Dispersity::kMono;
     bed.diameters = bed.dispersity == Dispersity::kBi ? std::array<double, 2>{0.01, 0.005}
@@ -172,9 +175,14 @@ class DrumJobReader {
     }
     bed.volume_ratio = b.value("volume_ratio", 1.0);
     bed.fill_fraction = b.value("fill_fraction", 0.7);
-    bed.packing_fraction = b.value("packing_fraction", kDefaultPackingFraction);
     bed.material_name = b.value("material", "glass");
     bed.material = read_material(doc_, at_ + "/bed/material", bed.material_name);
+    if (b.contains("packing_fraction")) {
+      bed.packing_fraction = b["packing_fraction"].get<double>();
+      bed.packing_source = "given";
+    } else {
+      read_calibrated_packing(job, b.contains("counts"));
+    }
     if (b.contains("counts")) {
       bed.counts = {b["counts"][0].get<std::size_t>(), b["counts"][1].get<std::size_t>()};
       bed.counts_given = true;
@@ -195,6 +203,40 @@ class DrumJobReader {
            "the bed does not fit in the drum at packing fraction " +
                std::to_string(bed.packing_fraction));
     }
+  }
+
+  // The packing drumix measured for this bed (study/packing_table.h). A bed of given counts needs
+  // it only for the check that it fits, so a missing entry falls back to the densest random
+  // packing there.
+  void read_calibrated_packing(DrumJob& job, bool counts_given) {
+    BedSpec& bed = job.bed;
+    const double large = std::max(bed.diameters[0], bed.diameters[1]);
+    const double small = std::min(bed.diameters[0], bed.diameters[1]);
+    PackingKey key;
+    key.material = bed.material_name;
+    key.size_ratio = small / large;
+    key.volume_ratio = bed.volume_ratio;
+    key.fill = job.protocol.fill == FillMethod::kLattice ? "lattice" : "poured";
+    key.friction_bead_bead = job.contact.friction_bead_bead;
+    key.friction_bead_wall = job.contact.friction_bead_wall;
+    const auto path = find_packing_table(doc_.path);
+    std::optional<double> packing;
+    if (path)
+      packing = calibrated_packing(read_packing_table(*path), key, large / job.drum.diameter);
+    if (packing) {
+      bed.packing_fraction = *packing;
+      bed.packing_source = *path;
+      return;
+    }
+    if (counts_given) {
+      bed.packing_fraction = 0.64;
+      bed.packing_source = "random close packing (no calibration needed for given counts)";
+      return;
+    }
+    fail("/bed/fill_fraction",
+         "no calibrated packing for " + key.describe() +
+             (path ? " in " + *path : std::string(" (no calibration/packing.json found)")) +
+             ": measure it with `drumix calibrate JOB.json`, or give bed.packing_fraction");
   }
 
   void read_contact(ContactSpec& c) {
@@ -228,6 +270,8 @@ class DrumJobReader {
     job.protocol.fill_time = p.value("fill_time", 1.0);
     job.protocol.settle_time = p.value("settle_time", 1.0);
     job.protocol.rest_energy = p.value("rest_energy", 1e-4);
+    job.protocol.fill =
+        p.value("fill", "poured") == "lattice" ? FillMethod::kLattice : FillMethod::kPoured;
     const json r = root_.value("rotation", json::object());
     job.rotation.rpm = r.value("rpm", 8.0);
     job.rotation.duration = r.value("duration", 75.0);
@@ -330,6 +374,7 @@ class DrumJobReader {
          {{"splitter", job.protocol.splitter == Splitter::kAxial  ? "axial"
                        : job.protocol.splitter == Splitter::kNone ? "none"
                                                                   : "side-by-side"},
+          {"fill", job.protocol.fill == FillMethod::kLattice ? "lattice" : "poured"},
           {"fill_time", job.protocol.fill_time},
           {"settle_time", job.protocol.settle_time},
           {"rest_energy", job.protocol.rest_energy}}},
@@ -389,9 +434,10 @@ double free_volume(const DrumSpec& drum) {
 }
 
 std::array<std::size_t, 2> fill_counts(const DrumSpec& drum, const BedSpec& bed) {
-  // Of the whole drum, as the study states its fill: every configuration then gets the same bed,
-  // so that paddles are compared on equal terms.
-  const double solid = bed.fill_fraction * bed.packing_fraction * drum_volume(drum);
+  // Of the free volume (paddles and shaft excluded), at the bulk packing of the bed as drumix
+  // builds it in a drum without internals: the bed that would fill that share of the drum if the
+  // internals left no voids beneath them (docs/fill.md).
+  const double solid = bed.fill_fraction * bed.packing_fraction * free_volume(drum);
   const double share0 = bed.volume_ratio / (1.0 + bed.volume_ratio);
   // Rounded down, as the anchors' LIGGGHTS decks do, so a requested fill is never exceeded.
   return {static_cast<std::size_t>(std::floor(share0 * solid / sphere_volume(bed.diameters[0]))),

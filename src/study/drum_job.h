@@ -41,7 +41,8 @@ struct BedSpec {
   std::array<double, 2> diameters{0.01, 0.01};  // species 0, species 1 [m]
   double volume_ratio = 1.0;                    // solid volume of species 0 / species 1
   double fill_fraction = 0.7;                   // settled bed volume / free drum volume
-  double packing_fraction = 0.0;                // solid fraction of the settled bed
+  double packing_fraction = 0.0;                // bulk solid fraction of the settled bed
+  std::string packing_source;                   // "given", or the calibration table it came from
   std::array<std::size_t, 2> counts{0, 0};      // resolved bead counts
   bool counts_given = false;                    // explicit counts instead of the fill rule
   std::string material_name = "glass";
@@ -62,8 +63,13 @@ struct ContactSpec {
 
 enum class Splitter { kSideBySide, kAxial, kNone };
 
+// How the bed goes in (job/bed_filler.h): poured from inlets at the top (the study's way, a random
+// loose packing) or on a jittered lattice (denser).
+enum class FillMethod { kPoured, kLattice };
+
 struct ProtocolSpec {
   Splitter splitter = Splitter::kSideBySide;
+  FillMethod fill = FillMethod::kPoured;
   double fill_time = 1.0;     // [s] with the splitter in place
   double settle_time = 1.0;   // [s] after its removal
   double rest_energy = 1e-4;  // [J/kg] kinetic energy per unit bed mass counted as at rest
@@ -130,15 +136,12 @@ DrumJob resolve_drum_job(const JsonDocument& document, const nlohmann::json& job
 // Reads a job file (kind "drum").
 DrumJob load_drum_job(const std::string& path);
 
-// The settled bed's bulk solid fraction that the fill rule assumes when none is given: between
-// the LIGGGHTS anchor's assumed 0.6 (which gave a bed filling ~78 % of the cross-section) and the
-// ~0.54 its frictional beads really settled to (DESIGN.md). Not yet calibrated on drumix's own
-// settled beds; give bed.packing_fraction to use another value.
-inline constexpr double kDefaultPackingFraction = 0.58;
-
 // Bead counts for a fill fraction: species volumes in the ratio, total solid volume =
-// fill_fraction x packing_fraction x the drum's volume (the whole cylinder, whatever its
-// internals, so that every configuration holds the same bed), rounded down.
+// fill_fraction x packing_fraction x the drum's free volume (shaft and paddles excluded), rounded
+// down. packing_fraction is the calibrated bulk packing (study/packing_table.h) unless the job
+// gives one: in a drum without internals the settled bed's bulk volume is then fill_fraction of
+// the drum; with internals the bed holds the material that fill would hold without voids, the
+// beads resting on the paddles leaving some beneath them (docs/fill.md).
 std::array<std::size_t, 2> fill_counts(const DrumSpec& drum, const BedSpec& bed);
 
 // The cylinder's volume, and what is left of it besides shaft and paddles [m3].

@@ -9,5 +9,6 @@ const char* job_schema_text();
 const char* drum_schema_text();
 const char* material_schema_text();
 const char* study_schema_text();
+const char* packing_schema_text();
 
 }  // namespace study
