@@ -175,6 +175,25 @@ INSERT INTO about (name, kind, description) VALUES
    'at which the value reached 90 % of the final value.'),
   ('study_index_summary', 'view', 'index_summary with the study and case label of each job.');
 )sql"},
+    {2, R"sql(
+CREATE VIEW job_fill AS
+SELECT sj.study, sj.position, sj.label, sj.job, substr(sj.job, 1, 16) AS short_id,
+       MAX(CASE WHEN s.index_name = 'fill_fraction' THEN s.value END) AS fill_fraction,
+       MAX(CASE WHEN s.index_name = 'fill_solid_fraction' THEN s.value END) AS solid_fraction,
+       MAX(CASE WHEN s.index_name = 'fill_surface_height' THEN s.value END) AS surface_height,
+       MAX(CASE WHEN s.index_name = 'fill_bulk_packing' THEN s.value END) AS bulk_packing
+FROM study_jobs sj
+JOIN samples s ON s.job = sj.job AND s.t = 0 AND s.region = 'all'
+  AND s.index_name IN ('fill_fraction', 'fill_solid_fraction', 'fill_surface_height',
+                       'fill_bulk_packing')
+GROUP BY sj.study, sj.job;
+
+INSERT INTO about (name, kind, description) VALUES
+  ('job_fill', 'view', 'The fill each job''s bed got, measured when rotation starts: ' ||
+   'fill_fraction (bulk volume below the free surface over the drum''s free volume), ' ||
+   'solid_fraction (of the bed''s interior), surface_height [m] (the axis at 0) and ' ||
+   'bulk_packing (solid over bulk volume).');
+)sql"},
 };
 
 constexpr int kLatestVersion = kMigrations[std::size(kMigrations) - 1].version;

@@ -25,7 +25,8 @@ namespace store {
 //   job_events(seq, job, at, event, detail)          log: starts, failures, resumes, ...
 //   about(name, kind, description)
 // Views: job_overview, job_factor_table, jobs_wide (one column per factor of every registered
-// study), index_summary (per job, index and region: mean, final, maximum, time to 90 %).
+// study), index_summary (per job, index and region: mean, final, maximum, time to 90 %),
+// job_fill (version 2: per job, the fill its bed got when rotation started).
 //
 // A job id is a content hash of the job's resolved spec, so the same job can belong to several
 // studies kept in one database: jobs are stored once (their results are the same) and
@@ -36,7 +37,7 @@ namespace store {
 // (WAL mode). Every write is one transaction. Throws drumix::Error whose `where` is the database
 // file.
 
-inline constexpr int kResultsSchemaVersion = 1;
+inline constexpr int kResultsSchemaVersion = 2;
 inline constexpr std::int32_t kResultsApplicationId = 0x44524d58;  // "DRMX"
 
 enum class JobState { kPending, kRunning, kDone, kFailed, kInterrupted };

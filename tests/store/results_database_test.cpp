@@ -159,6 +159,34 @@ TEST_F(ResultsDatabaseTest, OlderSchemaIsMigratedReadWriteAndRefusedReadOnly) {
   EXPECT_EQ(db.schema_version(), kResultsSchemaVersion);
 }
 
+TEST_F(ResultsDatabaseTest, VersionOneDatabaseGainsTheFillViewKeepingItsData) {
+  // A database as drumix wrote it before schema version 2: no job_fill view.
+  {
+    ResultsDatabase db(path_);
+    register_paper(db);
+    db.record_samples("aaaa", {{0.0, "fill_fraction", "all", 0.71},
+                               {0.0, "fill_solid_fraction", "all", 0.595},
+                               {0.0, "nn", "all", 0.03},
+                               {0.5, "nn", "all", 0.2}});
+  }
+  raw_exec(
+      "DROP VIEW job_fill; DELETE FROM about WHERE name = 'job_fill'; PRAGMA user_version = 1");
+  try {
+    ResultsDatabase db(path_, ResultsDatabase::Mode::kReadOnly);
+    FAIL() << "read a version 1 database without upgrading it";
+  } catch (const drumix::Error& e) {
+    EXPECT_THAT(e.message(), HasSubstr("older drumix (schema version 1"));
+  }
+  ResultsDatabase db(path_);
+  EXPECT_EQ(db.schema_version(), 2);
+  EXPECT_EQ(db.samples("aaaa").size(), 4u);
+  EXPECT_EQ(scalar(db, "SELECT fill_fraction = 0.71 FROM job_fill WHERE job = 'aaaa'"), "1");
+  EXPECT_EQ(scalar(db, "SELECT solid_fraction = 0.595 FROM job_fill WHERE job = 'aaaa'"), "1");
+  EXPECT_EQ(scalar(db, "SELECT surface_height IS NULL FROM job_fill WHERE job = 'aaaa'"), "1");
+  EXPECT_EQ(scalar(db, "SELECT COUNT(*) FROM job_fill"), "1");  // bbbb has no fill samples
+  EXPECT_EQ(scalar(db, "SELECT COUNT(*) FROM about WHERE name = 'job_fill'"), "1");
+}
+
 TEST_F(ResultsDatabaseTest, AnotherProgramsFileIsRefusedAndLeftAlone) {
   raw_exec("CREATE TABLE contacts (name TEXT)");
   EXPECT_THROW(ResultsDatabase db(path_), drumix::Error);
