@@ -22,3 +22,8 @@ target_link_libraries(drum_protocol_bench PRIVATE drumix_job drumix_bench_suppor
 add_executable(checkpoint_bench checkpoint_bench.cpp)
 target_link_libraries(checkpoint_bench PRIVATE drumix_job drumix_store drumix_bench_support fmt::fmt
                                                drumix_build_flags)
+
+# The poured fill of the study's full-size bi-disperse bed, in CPU seconds (bench/jobs/full_bi_fill.json).
+add_executable(poured_fill_bench poured_fill_bench.cpp)
+target_link_libraries(poured_fill_bench PRIVATE drumix_job drumix_bench_support fmt::fmt
+                                                drumix_build_flags)

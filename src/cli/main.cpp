@@ -1,6 +1,7 @@
 #include <CLI/CLI.hpp>
 #include <iostream>
 
+#include "cli/calibrate_command.h"
 #include "cli/index_command.h"
 #include "cli/simulate_command.h"
 #include "cli/study_commands.h"
@@ -13,6 +14,7 @@ int main(int argc, char** argv) {
   CLI::App app{"drumix: DEM simulation and mixing analysis of rotating drum mixers", "drumix"};
   app.set_version_flag("--version", drumix::kVersion);
   app.require_subcommand(1);
+  cli::add_calibrate_command(app);
   cli::add_index_command(app);
   cli::add_simulate_command(app);
   cli::add_study_commands(app);

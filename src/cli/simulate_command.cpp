@@ -45,11 +45,15 @@ std::string describe_counts(const study::DrumJob& job) {
   const double v0 = std::numbers::pi / 6.0 * std::pow(job.bed.diameters[0], 3);
   const double v1 = std::numbers::pi / 6.0 * std::pow(job.bed.diameters[1], 3);
   return fmt::format(
-      "{} + {} beads of {:g} mm and {:g} mm (solid volume ratio {:.4f}), fill {:g} of the drum at "
-      "packing {:g}",
-      job.bed.counts[0], job.bed.counts[1], 1e3 * job.bed.diameters[0], 1e3 * job.bed.diameters[1],
-      job.bed.counts[0] * v0 / (job.bed.counts[1] * v1), job.bed.fill_fraction,
-      job.bed.packing_fraction);
+      "{} + {} beads of {:g} mm and {:g} mm (solid volume ratio {:.4f}), {}", job.bed.counts[0],
+      job.bed.counts[1], 1e3 * job.bed.diameters[0], 1e3 * job.bed.diameters[1],
+      job.bed.counts[0] * v0 / (job.bed.counts[1] * v1),
+      job.bed.counts_given
+          ? std::string("counts as given")
+          : fmt::format("fill {:g} of the free volume at bulk packing {:.4f} ({}), {} fill",
+                        job.bed.fill_fraction, job.bed.packing_fraction,
+                        job.bed.packing_source == "given" ? "given" : "calibrated",
+                        job.protocol.fill == study::FillMethod::kLattice ? "lattice" : "poured"));
 }
 
 void run_drum(const SimulateOptions& options) {

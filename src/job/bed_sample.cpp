@@ -5,6 +5,7 @@
 
 #include "core/error.h"
 #include "job/drum_scene.h"
+#include "job/fill_measure.h"
 #include "mixing/bed_surface.h"
 #include "mixing/lacey.h"
 #include "mixing/nearest_neighbour.h"
@@ -30,7 +31,7 @@ mixing::ParticleBed bed_of(const dem::Particles& particles) {
   return bed;
 }
 
-BedSampler::BedSampler(const study::DrumJob& job) : job_(job) {
+BedSampler::BedSampler(const study::DrumJob& job) : job_(job), internals_(drum_internals(job)) {
   const double large = std::max(job.bed.diameters[0], job.bed.diameters[1]);
   const double R = job.drum.radius();
   const double W = job.drum.width;
@@ -101,19 +102,33 @@ std::vector<Sample> BedSampler::sample(double rotation_time, const dem::Engine& 
   const double R = job_.drum.radius();
   const double omega = drum_shape(job_).spin.angular_speed(engine.time());
   const mixing::SurfaceFit fit = mixing::fit_free_surface(bed, selections[0].second, R);
-  if (fit.valid) add("repose_angle", "all", fit.angle_deg);
+  // The conventional measure wherever the bed has a surface at all (not a ring, not a film).
+  if (fit.problem != mixing::SurfaceProblem::kNoFreeSurface &&
+      fit.problem != mixing::SurfaceProblem::kTooThin) {
+    const mixing::ReposeMeasure repose =
+        mixing::conventional_repose_angle(bed, selections[0].second);
+    if (repose.valid) add("repose_angle", "all", repose.angle_deg);
+  }
+  if (fit.valid) add("repose_angle_robust", "all", fit.angle_deg);
   std::optional<double> corotation;
   if (omega != 0.0) {
     const double large = std::max(job_.bed.diameters[0], job_.bed.diameters[1]);
-    corotation = mixing::wall_corotation_fraction(bed, p.velocity, R,
-                                                  job_.sampling.near_wall_diameters * large, omega);
-    add("wall_corotation", "near_wall", *corotation);
+    const double depth = job_.sampling.near_wall_diameters * large;
+    add("corotation", "near_wall", mixing::corotation_fraction(bed, p.velocity, R, depth, omega));
+    corotation = mixing::wall_corotation_fraction(bed, p.velocity, R, depth, omega);
+    add("corotation_angular", "near_wall", *corotation);
   }
   const double froude = mixing::froude_number(omega, R);
   add("froude", "all", froude);
-  // At rotation time 0 the bed has not yet felt the drum's speed: no regime to speak of.
+  // At rotation time 0 the bed has not yet felt the drum's speed: no regime to speak of, but the
+  // fill it got.
   if (rotation_time > 0.0) {
     add("flow_regime", "all", static_cast<double>(mixing::classify_flow(froude, fit, corotation)));
+  } else if (const auto fill = measure_fill(job_, p, internals_)) {
+    add("fill_fraction", "all", fill->fill_fraction);
+    add("fill_solid_fraction", "all", fill->interior_solid_fraction);
+    add("fill_surface_height", "all", fill->surface_height);
+    add("fill_bulk_packing", "all", fill->bulk_packing);
   }
   return out;
 }

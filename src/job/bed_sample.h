@@ -37,17 +37,27 @@ class BedSampler {
   //   lacey_<grid>                per grid and region, volume concentration; a grid or region
   //                               without usable cells gives no sample rather than a made-up one
   //   kinetic_energy              [J] translational + rotational, region all
-  //   repose_angle                [deg] of the free surface in the mid cross-section, when there
-  //                               is one
-  //   wall_corotation             share of the beads within near_wall of the wall turning with it
+  //   repose_angle                [deg] dynamic angle of repose as the field measures it
+  //                               (mixing::conventional_repose_angle: highest centres in bead-wide
+  //                               bins across the central 60 % of the mid slab), when the bed has
+  //                               a surface
+  //   repose_angle_robust         [deg] the outlier-resistant surface fit
+  //                               (mixing::fit_free_surface), when valid
+  //   corotation                  near_wall: share of the beads within near_wall of the shell
+  //                               whose tangential speed is within 20 % of the wall speed
+  //   corotation_angular          near_wall: share whose angular velocity is within 10 % of omega
   //   flow_regime                 code as kFlowRegimeCodes, from the Froude number and the above
+  //                               (not at rotation time 0)
   //   froude                      omega^2 R / g at the drum's current speed
+  //   fill_fraction, fill_solid_fraction, fill_surface_height [m], fill_bulk_packing
+  //                               at rotation time 0 only: the fill the bed got (measure_fill)
   std::vector<Sample> sample(double rotation_time, const dem::Engine& engine) const;
 
   const std::vector<mixing::Region>& regions() const { return regions_; }
 
  private:
   const study::DrumJob& job_;
+  std::vector<dem::Wall> internals_;
   std::vector<mixing::Region> regions_;
 };
 

@@ -124,9 +124,11 @@ DrumJobSummary run_drum_job(const study::DrumJob& job, DrumJobSink& sink,
 
   // Insertion waves after the first, each pinned to a step.
   std::size_t next_wave = 1;
-  const std::size_t wave_count = std::size(kWaveFractions);
+  BedFiller& filler = *setup.filler;
+  const std::vector<double>& wave_fractions = filler.wave_fractions();
+  const std::size_t wave_count = wave_fractions.size();
   const auto wave_step = [&](std::size_t k) {
-    return step_at(kWaveFractions[k] * job.protocol.fill_time);
+    return step_at(wave_fractions[k] * job.protocol.fill_time);
   };
 
   bool checked_rest = false;
@@ -139,7 +141,7 @@ DrumJobSummary run_drum_job(const study::DrumJob& job, DrumJobSink& sink,
     next_sample = resume->next_sample;
     next_snapshot = resume->next_snapshot;
     next_wave = resume->next_wave;
-    setup.filler.restore(resume->placed, resume->filler_waves);
+    filler.restore(resume->placed, resume->filler_waves);
     checked_rest = resume->checked_rest;
     summary.rest_energy_at_rotation = resume->rest_energy_at_rotation;
     summary.step_seconds = resume->step_seconds;
@@ -153,8 +155,8 @@ DrumJobSummary run_drum_job(const study::DrumJob& job, DrumJobSink& sink,
     s.next_sample = next_sample;
     s.next_snapshot = next_snapshot;
     s.next_wave = next_wave;
-    s.placed = setup.filler.placed();
-    s.filler_waves = setup.filler.waves();
+    s.placed = filler.placed();
+    s.filler_waves = filler.waves();
     s.checked_rest = checked_rest;
     s.rest_energy_at_rotation = summary.rest_energy_at_rotation;
     s.max_initial_overlap = summary.max_initial_overlap;
@@ -168,22 +170,24 @@ DrumJobSummary run_drum_job(const study::DrumJob& job, DrumJobSink& sink,
   while (true) {
     const std::uint64_t now = engine->step_count();
     if (next_wave < wave_count && now == wave_step(next_wave)) {
-      if (!setup.filler.complete()) {
+      if (!filler.complete()) {
         try {
-          engine->add_particles(setup.filler.next_wave(&engine->particles()));
+          engine->add_particles(filler.next_wave(&engine->particles()));
         } catch (const drumix::Error& e) {
           throw drumix::Error(job.file, e.message());
         }
       }
       ++next_wave;
     }
-    if (next_wave == wave_count && !setup.filler.complete()) {
+    if (next_wave == wave_count && !filler.complete()) {
       throw drumix::Error(job.file + ": /bed",
                           "the drum could not take the whole bed in " + std::to_string(wave_count) +
-                              " insertion waves (placed " +
-                              std::to_string(setup.filler.placed()[0]) + " + " +
-                              std::to_string(setup.filler.placed()[1]) +
-                              " beads): it is too narrow for its beads; lower the fill");
+                              " insertion waves (placed " + std::to_string(filler.placed()[0]) +
+                              " + " + std::to_string(filler.placed()[1]) + " of " +
+                              std::to_string(job.bed.counts[0]) + " + " +
+                              std::to_string(job.bed.counts[1]) +
+                              " beads) before rotation: lower the fill, or use beads smaller "
+                              "against the drum");
     }
     if (now >= rotation_step && !checked_rest) {
       checked_rest = true;

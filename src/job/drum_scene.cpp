@@ -1,14 +1,8 @@
 #include "job/drum_scene.h"
 
-#include <algorithm>
-#include <cmath>
 #include <numbers>
-#include <unordered_map>
-#include <utility>
 
 #include "core/error.h"
-#include "core/random.h"
-#include "dem/insertion.h"
 #include "geometry/stl.h"
 #include "geometry/triangle_mesh.h"
 
@@ -17,54 +11,6 @@ namespace job {
 namespace {
 
 using drumix::Vec3;
-
-// Thickness of the filling's splitter plate [m]: thin against a bead, thick against a step.
-constexpr double kSplitterThickness = 0.002;
-// Spacing of the fill lattice over touching (1.05: packing 0.64, beads 5 % of a diameter apart)
-// and the clearance to walls, as fractions of the bead's radius.
-constexpr double kLatticeSpacing = 1.05;
-constexpr double kWallClearance = 0.02;
-
-// Beads already placed, hashed on a grid of cells at least as large as two radii plus a gap,
-// so that a clearance test looks at the 27 cells around a point only.
-class Occupancy {
- public:
-  explicit Occupancy(double cell) : cell_(cell) {}
-
-  void add(const Vec3& centre, double radius) {
-    cells_[key(cell_of(centre))].push_back({centre, radius});
-  }
-
-  // True when a sphere of `radius` at `centre` keeps `gap` from every bead added.
-  bool clear(const Vec3& centre, double radius, double gap) const {
-    const auto c = cell_of(centre);
-    for (int dz = -1; dz <= 1; ++dz)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx) {
-          const auto it = cells_.find(key({c[0] + dx, c[1] + dy, c[2] + dz}));
-          if (it == cells_.end()) continue;
-          for (const auto& [x, r] : it->second) {
-            const double reach = r + radius + gap;
-            if ((x - centre).squaredNorm() < reach * reach) return false;
-          }
-        }
-    return true;
-  }
-
- private:
-  std::array<std::int64_t, 3> cell_of(const Vec3& x) const {
-    return {static_cast<std::int64_t>(std::floor(x.x() / cell_)),
-            static_cast<std::int64_t>(std::floor(x.y() / cell_)),
-            static_cast<std::int64_t>(std::floor(x.z() / cell_))};
-  }
-  static std::int64_t key(const std::array<std::int64_t, 3>& c) {
-    // Drums are far smaller than 2^20 cells across.
-    return ((c[0] + (1 << 20)) << 42) | ((c[1] + (1 << 20)) << 21) | (c[2] + (1 << 20));
-  }
-
-  double cell_;
-  std::unordered_map<std::int64_t, std::vector<std::pair<Vec3, double>>> cells_;
-};
 
 dem::Wall stl_wall(const std::string& file, const dem::DrumShape& drum) {
   dem::Wall wall;
@@ -96,78 +42,18 @@ dem::DrumShape drum_shape(const study::DrumJob& job) {
   return drum;
 }
 
-DrumFiller::DrumFiller(const study::DrumJob& job, std::vector<dem::Wall> walls)
-    : job_(&job), walls_(std::move(walls)) {}
-
-bool DrumFiller::complete() const {
-  return placed_[0] == job_->bed.counts[0] && placed_[1] == job_->bed.counts[1];
-}
-
-std::vector<dem::ParticleInit> DrumFiller::next_wave(const dem::Particles* existing) {
-  const double R = job_->drum.radius();
-  const double W = job_->drum.width;
-  const bool vertical = job_->protocol.splitter == study::Splitter::kSideBySide;
-  const bool axial = job_->protocol.splitter == study::Splitter::kAxial;
-  const bool stacked = !vertical && !axial;
-  // Each wave has its own generator, so a wave does not depend on how many draws came before.
-  drumix::Random random(job_->seed * 1000003ULL + static_cast<std::uint64_t>(wave_));
-  ++wave_;
-  std::vector<dem::ParticleInit> wave;
-  for (std::uint8_t s = 0; s < 2; ++s) {
-    const std::size_t wanted = job_->bed.counts[s] - placed_[s];
-    if (wanted == 0) continue;
-    // Without a splitter species 1 goes on top of species 0, once all of it is in.
-    if (stacked && s == 1 && placed_[0] < job_->bed.counts[0]) break;
-    const double side = s == 0 ? -1.0 : 1.0;
-    const auto on_side = [&](const Vec3& x) {
-      if (vertical) return side * x.x() >= 0.0;
-      if (axial) return side * (x.y() - 0.5 * W) >= 0.0;
-      return true;
-    };
-    const double r = 0.5 * job_->bed.diameters[s];
-    const double margin = (1.0 + kWallClearance) * r;
-    // Beads already in (earlier waves, and species 0 of this one) are kept clear of by the same
-    // gap as the lattice keeps between its own sites.
-    Occupancy occupied(2.0 * std::max(job_->bed.diameters[0], job_->bed.diameters[1]));
-    if (existing) {
-      for (std::size_t i = 0; i < existing->size(); ++i) {
-        occupied.add(existing->position[i], existing->radius[i]);
-      }
-    }
-    for (const auto& b : wave) occupied.add(b.position, b.radius);
-    // Without a splitter, species 1 lies on top of species 0: above its highest bead.
-    double floor_z = -R;
-    if (stacked && s == 1) {
-      if (existing) {
-        for (std::size_t i = 0; i < existing->size(); ++i) {
-          floor_z = std::max(floor_z, existing->position[i].z() + existing->radius[i] + margin);
-        }
-      }
-      for (const auto& b : wave) floor_z = std::max(floor_z, b.position.z() + b.radius + margin);
-    }
-    const auto inside = [&](const Vec3& x) {
-      if (std::hypot(x.x(), x.z()) > R - margin) return false;
-      if (x.y() < margin || x.y() > W - margin) return false;
-      if (!on_side(x) || x.z() < floor_z) return false;
-      if (!occupied.clear(x, r, (kLatticeSpacing - 1.0) * r)) return false;
-      return dem::clear_of_walls(walls_, x, r, kWallClearance * r);
-    };
-    // Each wave shifts its lattice by a different fraction of the site spacing, so the gaps the
-    // fallen beads leave (against curved walls and paddles) are tried at new positions.
-    const int index = wave_ - 1;
-    const double pitch = kLatticeSpacing * 2.0 * r;
-    const Vec3 shift =
-        pitch * Vec3(0.25 * (index % 4), 0.5 * ((index / 2) % 2), 0.25 * ((index + 2) % 4));
-    const auto beads = dem::lattice_fill_up_to(wanted, r, s, Vec3(-R, 0.0, -R) - shift,
-                                               Vec3(R, W, R), inside, random, kLatticeSpacing);
-    placed_[s] += beads.size();
-    wave.insert(wave.end(), beads.begin(), beads.end());
+std::vector<dem::Wall> drum_internals(const study::DrumJob& job) {
+  const dem::DrumShape drum = drum_shape(job);
+  std::vector<dem::Wall> walls;
+  for (auto& wall : dem::drum_walls(drum)) {
+    if (wall.name != "drum") walls.push_back(std::move(wall));
   }
-  return wave;
+  for (const auto& file : job.drum.stl_files) walls.push_back(stl_wall(file, drum));
+  return walls;
 }
 
 DrumSetup prepare_drum(const study::DrumJob& job) {
-  DrumSetup setup{{}, DrumFiller(job, {})};
+  DrumSetup setup;
   dem::Scene& scene = setup.scene;
   const bool bi = job.bed.dispersity == study::Dispersity::kBi;
   scene.species = {{bi ? "large" : "first", job.bed.material},
@@ -198,8 +84,8 @@ DrumSetup prepare_drum(const study::DrumJob& job) {
         kSplitterThickness, job.protocol.fill_time));
   }
 
-  setup.filler = DrumFiller(job, scene.walls);
-  scene.particles = setup.filler.next_wave(nullptr);
+  setup.filler = make_bed_filler(job, scene.walls);
+  scene.particles = setup.filler->next_wave(nullptr);
   return setup;
 }
 

@@ -13,6 +13,7 @@
 #include "dem/engine.h"
 #include "job/drum_run.h"
 #include "job/drum_scene.h"
+#include "job/poured_filler.h"
 #include "job_test_support.h"
 
 namespace {
@@ -23,6 +24,14 @@ using jobtest::Vec3;
 
 // The limit for overlaps at insertion, as a fraction of the bead's radius.
 constexpr double kMaxOverlap = 0.01;
+
+// The spec with protocol.fill "lattice": most tests below show the lattice filler, whose first
+// wave holds the whole bed of a wide drum.
+json lattice(json spec) {
+  spec["protocol"]["fill"] = "lattice";
+  return spec;
+}
+study::DrumJob resolve_lattice(const json& spec) { return resolve(lattice(spec)); }
 
 struct Counted {
   std::array<std::size_t, 2> n{0, 0};
@@ -100,9 +109,10 @@ TEST(DrumFill, OverlapCheckOfTheseTestsSeesEveryWall) {
 TEST(DrumFill, SideBySideInConfigurationCPlacesExactCountsApartAndWithoutOverlap) {
   // Configuration C at 0.4 scale (112 x 56 mm, 8 paddles of 24/40 mm, 1.6 mm thick, shaft 4 mm)
   // with 6 mm beads at 30 % fill: every internal the fill must avoid, ~850 beads.
-  const auto job = resolve({{"kind", "drum"},
-                            {"drum", {{"like", "C"}, {"scale", 0.4}}},
-                            {"bed", {{"diameters", {0.006, 0.006}}, {"fill_fraction", 0.3}}}});
+  const auto job =
+      resolve_lattice({{"kind", "drum"},
+                       {"drum", {{"like", "C"}, {"scale", 0.4}}},
+                       {"bed", {{"diameters", {0.006, 0.006}}, {"fill_fraction", 0.3}}}});
   ASSERT_EQ(job.drum.paddles.size(), 8u);
   const dem::Scene scene = job::build_drum_scene(job);
   ASSERT_EQ(jobtest::splitter_boxes(scene).size(), 1u);
@@ -130,7 +140,7 @@ TEST(DrumFill, FullSizeStudyDrumsTakeTheirWholeBedInTheFirstWaveWithoutOverlap) 
        {json{{"kind", "drum"}, {"drum", "ordinary"}, {"bed", {{"dispersity", "bi"}}}},
         json{{"kind", "drum"}, {"drum", "C"}}}) {
     SCOPED_TRACE(spec.dump());
-    const auto job = resolve(spec);
+    const auto job = resolve_lattice(spec);
     const dem::Scene scene = job::build_drum_scene(job);
     EXPECT_EQ(count(scene.particles).n, job.bed.counts);
     for (const auto& b : scene.particles) {
@@ -146,10 +156,11 @@ TEST(DrumFill, FullSizeStudyDrumsTakeTheirWholeBedInTheFirstWaveWithoutOverlap) 
 
 TEST(DrumFill, AxialSplitterKeepsEachSpeciesInItsHalfOfTheWidth) {
   // An ordinary drum 100 x 40 mm, 5 mm beads, 150 + 150: each 20 mm half holds three layers.
-  const auto job = resolve({{"kind", "drum"},
-                            {"drum", {{"diameter", 0.1}, {"width", 0.04}}},
-                            {"bed", {{"diameters", {0.005, 0.005}}, {"counts", {150, 150}}}},
-                            {"protocol", {{"splitter", "axial"}}}});
+  const auto job =
+      resolve_lattice({{"kind", "drum"},
+                       {"drum", {{"diameter", 0.1}, {"width", 0.04}}},
+                       {"bed", {{"diameters", {0.005, 0.005}}, {"counts", {150, 150}}}},
+                       {"protocol", {{"splitter", "axial"}}}});
   const dem::Scene scene = job::build_drum_scene(job);
   EXPECT_EQ(count(scene.particles).n, (std::array<std::size_t, 2>{150, 150}));
   const double half = 0.5 * job.drum.width;
@@ -166,7 +177,7 @@ TEST(DrumFill, AxialSplitterKeepsEachSpeciesInItsHalfOfTheWidth) {
 
 TEST(DrumFill, BiDisperseBedOfTwoSizesIsClearToo) {
   // 100 x 30 mm ordinary drum, 6 and 3 mm beads at 30 % fill (~110 large, ~880 small).
-  const auto job = resolve(
+  const auto job = resolve_lattice(
       {{"kind", "drum"},
        {"drum", {{"diameter", 0.1}, {"width", 0.03}}},
        {"bed", {{"dispersity", "bi"}, {"diameters", {0.006, 0.003}}, {"fill_fraction", 0.3}}}});
@@ -185,10 +196,10 @@ TEST(DrumFill, BiDisperseBedOfTwoSizesIsClearToo) {
 }
 
 TEST(DrumFill, WithoutSplitterTheSecondSpeciesLiesOnTopOfTheFirst) {
-  const auto job = resolve({{"kind", "drum"},
-                            {"drum", {{"diameter", 0.1}, {"width", 0.03}}},
-                            {"bed", {{"diameters", {0.006, 0.006}}, {"counts", {60, 60}}}},
-                            {"protocol", {{"splitter", "none"}}}});
+  const auto job = resolve_lattice({{"kind", "drum"},
+                                    {"drum", {{"diameter", 0.1}, {"width", 0.03}}},
+                                    {"bed", {{"diameters", {0.006, 0.006}}, {"counts", {60, 60}}}},
+                                    {"protocol", {{"splitter", "none"}}}});
   const dem::Scene scene = job::build_drum_scene(job);
   EXPECT_TRUE(jobtest::splitter_boxes(scene).empty());
   EXPECT_EQ(count(scene.particles).n, (std::array<std::size_t, 2>{60, 60}));
@@ -207,7 +218,7 @@ TEST(DrumFill, WavesAreReproducibleAndDependOnTheSeed) {
   const json spec = {{"kind", "drum"},
                      {"drum", {{"diameter", 0.1}, {"width", 0.03}}},
                      {"bed", {{"diameters", {0.006, 0.006}}, {"counts", {80, 80}}}}};
-  const auto job = resolve(spec);
+  const auto job = resolve_lattice(spec);
   const auto a = job::prepare_drum(job);
   const auto b = job::prepare_drum(job);
   ASSERT_EQ(a.scene.particles.size(), b.scene.particles.size());
@@ -218,7 +229,7 @@ TEST(DrumFill, WavesAreReproducibleAndDependOnTheSeed) {
   EXPECT_TRUE(all_same);
   json reseeded = spec;
   reseeded["seed"] = 7;
-  const auto other = resolve(reseeded);
+  const auto other = resolve_lattice(reseeded);
   const auto c = job::prepare_drum(other);
   ASSERT_EQ(c.scene.particles.size(), a.scene.particles.size());
   // The lattice is jittered from the seed: some position must differ (by more than rounding).
@@ -246,22 +257,22 @@ json narrow_job() {
 }
 
 TEST(DrumFill, NarrowDrumNeedsSeveralWavesThatDoNotOverlapTheBedAlreadyIn) {
-  const auto job = resolve(narrow_job());
+  const auto job = resolve_lattice(narrow_job());
   auto setup = job::prepare_drum(job);
   const auto first = count(setup.scene.particles);
   // The first wave is short of the bed: the multi-wave path is really exercised below.
   EXPECT_LT(first.n[0] + first.n[1], job.bed.counts[0] + job.bed.counts[1]);
   EXPECT_GT(first.n[0], 0u);
   EXPECT_GT(first.n[1], 0u);
-  EXPECT_FALSE(setup.filler.complete());
-  EXPECT_EQ(setup.filler.placed(), first.n);
+  EXPECT_FALSE(setup.filler->complete());
+  EXPECT_EQ(setup.filler->placed(), first.n);
   // The next wave, offered the first as it stands, keeps clear of it (there may be no room).
   const auto engine = dem::make_engine(setup.scene);
-  const auto second = setup.filler.next_wave(&engine->particles());
+  const auto second = setup.filler->next_wave(&engine->particles());
   std::vector<dem::ParticleInit> both = setup.scene.particles;
   both.insert(both.end(), second.begin(), second.end());
   expect_no_overlaps(job, setup.scene, both);
-  const auto placed = setup.filler.placed();
+  const auto placed = setup.filler->placed();
   EXPECT_EQ(placed[0], first.n[0] + count(second).n[0]);
   EXPECT_EQ(placed[1], first.n[1] + count(second).n[1]);
   EXPECT_LE(placed[0], job.bed.counts[0]);
@@ -269,7 +280,7 @@ TEST(DrumFill, NarrowDrumNeedsSeveralWavesThatDoNotOverlapTheBedAlreadyIn) {
 }
 
 TEST(DrumFill, NarrowDrumGetsEveryBeadInOverTheWaves) {
-  const auto job = resolve(narrow_job());
+  const auto job = resolve_lattice(narrow_job());
   jobtest::MemorySink sink;
   const job::DrumJobSummary summary = job::run_drum_job(job, sink);
   EXPECT_EQ(summary.counts, job.bed.counts);
@@ -308,6 +319,156 @@ TEST(DrumFill, DrumTooNarrowForItsBedIsAClearError) {
     EXPECT_EQ(e.where(), jobtest::inline_path() + ": /bed") << e.what();
     EXPECT_THAT(e.what(), ::testing::HasSubstr("insertion waves")) << e.what();
   }
+}
+
+// --- the poured fill (the default) ------------------------------------------------------------
+
+// Configuration C at half size (140 x 70 mm, 8 paddles) with 8 mm beads at 70 %, and a stated
+// packing so that these tests do not depend on the calibration table: ~1 600 beads.
+json poured_c() {
+  return {{"kind", "drum"},
+          {"drum", {{"like", "C"}, {"scale", 0.5}}},
+          {"bed", {{"diameter_scale", 0.8}, {"fill_fraction", 0.7}, {"packing_fraction", 0.58}}}};
+}
+
+TEST(PouredFill, IsTheDefaultAndItsFirstBatchRainsFromTheInletsOnEachSide) {
+  const auto job = resolve(poured_c());
+  EXPECT_EQ(job.protocol.fill, study::FillMethod::kPoured);
+  EXPECT_EQ(job.resolved["protocol"]["fill"], "poured");
+  const auto setup = job::prepare_drum(job);
+  const auto& beads = setup.scene.particles;
+  // A steady rate: the first of 35 batches holds 1/35 of each species (rounded up).
+  const auto n = count(beads).n;
+  for (int s = 0; s < 2; ++s) {
+    EXPECT_EQ(n[s], (job.bed.counts[s] + 34) / 35) << "species " << s;
+  }
+  const double R = job.drum.radius();
+  const double r = 0.004;
+  // The inlets: above two large diameters over the flat surface of a 70 % bed.
+  const double floor = job::flat_surface_height(R, 0.7) + 2.0 * 0.008;
+  for (const auto& b : beads) {
+    EXPECT_GE(b.position.z(), floor - 1e-12);
+    // On its side of the 2 mm splitter, clear of it.
+    if (b.species == 0) {
+      EXPECT_LE(b.position.x(), -(0.001 + r));
+    } else {
+      EXPECT_GE(b.position.x(), 0.001 + r);
+    }
+    // Falling at 0.3 m/s, give or take 0.05 m/s in each direction.
+    EXPECT_NEAR(b.velocity.z(), -0.3, 0.05 + 1e-12);
+    EXPECT_LE(std::abs(b.velocity.x()), 0.05);
+    EXPECT_LE(std::abs(b.velocity.y()), 0.05);
+  }
+  expect_no_overlaps(job, setup.scene, beads);
+}
+
+TEST(PouredFill, FlatSurfaceHeightCutsOffTheRequestedShareOfTheDisk) {
+  EXPECT_NEAR(job::flat_surface_height(1.0, 0.5), 0.0, 1e-12);
+  // A chord at height h leaves (theta - sin theta) / (2 pi) below it, cos(theta / 2) = -h.
+  for (const double f : {0.1, 0.3, 0.7, 0.9}) {
+    const double h = job::flat_surface_height(0.14, f) / 0.14;
+    const double theta = 2.0 * std::acos(-h);
+    EXPECT_NEAR((theta - std::sin(theta)) / (2.0 * jobtest::kPi), f, 1e-12) << f;
+  }
+}
+
+TEST(PouredFill, AxialSplitterSeparatesTheInletsAlongTheAxis) {
+  json spec = poured_c();
+  spec["protocol"]["splitter"] = "axial";
+  const auto job = resolve(spec);
+  const auto setup = job::prepare_drum(job);
+  const double half = 0.5 * job.drum.width;
+  for (const auto& b : setup.scene.particles) {
+    if (b.species == 0) {
+      EXPECT_LE(b.position.y(), half - 0.001 - b.radius);
+    } else {
+      EXPECT_GE(b.position.y(), half + 0.001 + b.radius);
+    }
+  }
+  expect_no_overlaps(job, setup.scene, setup.scene.particles);
+}
+
+TEST(PouredFill, WithoutSplitterTheFirstSpeciesPoursFirst) {
+  json spec = poured_c();
+  spec["protocol"]["splitter"] = "none";
+  const auto job = resolve(spec);
+  auto setup = job::prepare_drum(job);
+  EXPECT_EQ(count(setup.scene.particles).n[1], 0u);
+  EXPECT_GT(count(setup.scene.particles).n[0], 0u);
+}
+
+TEST(PouredFill, BatchesAreReproducibleFromTheSeedAndDependOnIt) {
+  const auto job = resolve(poured_c());
+  auto a = job::prepare_drum(job);
+  auto b = job::prepare_drum(job);
+  ASSERT_EQ(a.scene.particles.size(), b.scene.particles.size());
+  // A later batch, offered the same beads, is the same too.
+  const auto engine = dem::make_engine(a.scene);
+  const auto second_a = a.filler->next_wave(&engine->particles());
+  const auto second_b = b.filler->next_wave(&engine->particles());
+  ASSERT_EQ(second_a.size(), second_b.size());
+  for (std::size_t i = 0; i < second_a.size(); ++i) {
+    EXPECT_EQ(second_a[i].position, second_b[i].position);
+    EXPECT_EQ(second_a[i].velocity, second_b[i].velocity);
+  }
+  json reseeded = poured_c();
+  reseeded["seed"] = 7;
+  const auto c = job::prepare_drum(resolve(reseeded));
+  ASSERT_EQ(c.scene.particles.size(), a.scene.particles.size());
+  double largest_shift = 0.0;
+  for (std::size_t i = 0; i < a.scene.particles.size(); ++i) {
+    largest_shift = std::max(
+        largest_shift, (a.scene.particles[i].position - c.scene.particles[i].position).norm());
+  }
+  EXPECT_GT(largest_shift, 1e-3);
+}
+
+TEST(PouredFill, SmallDrumGetsEveryBeadInAndSettles) {
+  // 100 x 30 mm, 6 mm beads at 50 %: ~250 beads poured over 0.3 s, settled 0.3 s (~1 s).
+  const json spec = {
+      {"kind", "drum"},
+      {"drum", {{"diameter", 0.1}, {"width", 0.03}}},
+      {"bed", {{"diameters", {0.006, 0.006}}, {"fill_fraction", 0.5}, {"packing_fraction", 0.58}}},
+      {"protocol", {{"fill_time", 0.3}, {"settle_time", 0.3}}},
+      {"rotation", {{"rpm", 8}, {"duration", 0.05}}},
+      {"sampling", {{"every", 0.05}}},
+      {"snapshots", {{"every", 0.05}, {"pictures", false}}}};
+  const auto job = resolve(spec);
+  jobtest::MemorySink sink;
+  const auto summary = job::run_drum_job(job, sink);
+  EXPECT_EQ(summary.counts, job.bed.counts);
+  EXPECT_LE(summary.max_initial_overlap, kMaxOverlap);
+  EXPECT_LE(summary.rest_energy_at_rotation, job.protocol.rest_energy);
+  ASSERT_FALSE(sink.frames.empty());
+  std::array<std::size_t, 2> n{0, 0};
+  for (auto s : sink.frames[0].species) ++n.at(s);
+  EXPECT_EQ(n, job.bed.counts);
+  // The bed is still segregated side by side when rotation starts.
+  const auto nn = sink.series("nn");
+  ASSERT_FALSE(nn.empty());
+  EXPECT_LT(nn.front().second, 0.1);
+}
+
+TEST(PouredFill, BedThatCannotBePouredIsAClearErrorBeforeRotation) {
+  // 60 x 12 mm, 6 mm beads at 90 %: the bed rises into its inlets long before it is all in.
+  const json spec = {
+      {"kind", "drum"},
+      {"drum", {{"diameter", 0.06}, {"width", 0.012}}},
+      {"bed", {{"diameters", {0.006, 0.006}}, {"fill_fraction", 0.9}, {"packing_fraction", 0.6}}},
+      {"protocol", {{"fill_time", 0.3}, {"settle_time", 0.3}}},
+      {"rotation", {{"rpm", 8}, {"duration", 0.05}}},
+      {"sampling", {{"every", 0.05}}},
+      {"snapshots", {{"every", 0}}}};
+  jobtest::MemorySink sink;
+  try {
+    job::run_drum_job(resolve(spec), sink);
+    ADD_FAILURE() << "an overfull drum was poured";
+  } catch (const drumix::Error& e) {
+    EXPECT_EQ(e.where(), jobtest::inline_path() + ": /bed") << e.what();
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("before rotation")) << e.what();
+  }
+  // Nothing was measured: the error came before the first sample.
+  EXPECT_TRUE(sink.all.empty());
 }
 
 }  // namespace

@@ -17,6 +17,7 @@
 #include "core/error.h"
 #include "job_test_support.h"
 #include "study/drum_job.h"
+#include "study/packing_table.h"
 
 namespace {
 
@@ -27,11 +28,12 @@ using jobtest::resolve;
 using jobtest::sphere_volume;
 using ::testing::HasSubstr;
 
-// The fill rule written out from the issue: per species floor(fill x packing x V_drum x share /
-// v_bead), V_drum the whole cylinder (internals not subtracted).
+// The fill rule written out: per species floor(fill x packing x V_free x share / v_bead), V_free
+// the drum's volume less shaft and paddles (v_free; the whole cylinder of D x W by default).
 std::array<std::size_t, 2> expected_counts(double D, double W, double fill, double packing,
-                                           std::array<double, 2> d, double ratio = 1.0) {
-  const double v_drum = kPi * 0.25 * D * D * W;
+                                           std::array<double, 2> d, double ratio = 1.0,
+                                           double v_free = 0.0) {
+  const double v_drum = v_free > 0.0 ? v_free : kPi * 0.25 * D * D * W;
   const double share0 = ratio / (1.0 + ratio);
   const double n0 = fill * packing * v_drum * share0 / sphere_volume(d[0]);
   const double n1 = fill * packing * v_drum * (1.0 - share0) / sphere_volume(d[1]);
@@ -39,6 +41,20 @@ std::array<std::size_t, 2> expected_counts(double D, double W, double fill, doub
   EXPECT_GT(n0 - std::floor(n0), 1e-6);
   EXPECT_GT(n1 - std::floor(n1), 1e-6);
   return {static_cast<std::size_t>(std::floor(n0)), static_cast<std::size_t>(std::floor(n1))};
+}
+
+// The packing the shipped calibration table gives the bed of `job`, looked up here by hand.
+double table_packing(const study::DrumJob& job) {
+  const auto path = study::find_packing_table(jobtest::inline_path());
+  EXPECT_TRUE(path);
+  study::PackingKey key;
+  key.material = "glass";
+  const double large = std::max(job.bed.diameters[0], job.bed.diameters[1]);
+  key.size_ratio = std::min(job.bed.diameters[0], job.bed.diameters[1]) / large;
+  const auto packing =
+      study::calibrated_packing(study::read_packing_table(*path), key, large / job.drum.diameter);
+  EXPECT_TRUE(packing) << key.describe();
+  return packing.value_or(0.0);
 }
 
 // Runs a shell command; its stdout, and its exit status in `status`.
@@ -78,19 +94,26 @@ std::array<std::size_t, 2> dry_run_counts(const json& job, const std::string& na
 // --- counts of the full-size study drum ------------------------------------------------------
 
 TEST(DrumJobCounts, FullSizeMonoAndBiMatchTheFillRuleThroughDryRun) {
-  // The study's drum (280 x 140 mm, 70 % fill, default packing 0.58): mono 10 + 10 mm, bi 10 +
-  // 5 mm. The dry run builds the engine with the first wave, so this is the real drum (~1 s).
+  // The study's drum (280 x 140 mm, 70 % fill, the calibrated packing of each bed): mono 10 + 10
+  // mm, bi 10 + 5 mm. The dry run builds the engine with the first batch, so this is the real
+  // drum (~1 s).
   const json mono = {{"kind", "drum"}, {"drum", "ordinary"}};
   const json bi = {{"kind", "drum"}, {"drum", "ordinary"}, {"bed", {{"dispersity", "bi"}}}};
-  const auto want_mono = expected_counts(0.28, 0.14, 0.7, 0.58, {0.01, 0.01});
-  const auto want_bi = expected_counts(0.28, 0.14, 0.7, 0.58, {0.01, 0.005});
+  const auto mono_job = resolve(mono);
+  const auto bi_job = resolve(bi);
+  const double mono_packing = table_packing(mono_job);
+  const double bi_packing = table_packing(bi_job);
+  EXPECT_DOUBLE_EQ(mono_job.bed.packing_fraction, mono_packing);
+  EXPECT_DOUBLE_EQ(bi_job.bed.packing_fraction, bi_packing);
+  const auto want_mono = expected_counts(0.28, 0.14, 0.7, mono_packing, {0.01, 0.01});
+  const auto want_bi = expected_counts(0.28, 0.14, 0.7, bi_packing, {0.01, 0.005});
   EXPECT_EQ(dry_run_counts(mono, "mono"), want_mono);
   EXPECT_EQ(dry_run_counts(bi, "bi"), want_bi);
-  EXPECT_EQ(resolve(mono).bed.counts, want_mono);
-  EXPECT_EQ(resolve(bi).bed.counts, want_bi);
-  // The rule's size by hand: 0.7 x 0.58 x 8.62e-3 m3 / 2 / 5.236e-7 m3 = 3342.19 beads.
-  EXPECT_EQ(want_mono[0], 3342u);
-  EXPECT_EQ(want_bi[1], 26737u);
+  EXPECT_EQ(mono_job.bed.counts, want_mono);
+  EXPECT_EQ(bi_job.bed.counts, want_bi);
+  // The rule's size by hand: 0.7 x packing x 8.62e-3 m3 / 2 / 5.236e-7 m3 = 5762 x packing.
+  EXPECT_NEAR(static_cast<double>(want_mono[0]), 5762.3 * mono_packing, 1.0);
+  EXPECT_NEAR(static_cast<double>(want_bi[1]), 8.0 * 5762.3 * bi_packing, 1.0);
 }
 
 TEST(DrumJobCounts, SpeciesSolidVolumesAreOneToOneWithinOneBead) {
@@ -104,15 +127,15 @@ TEST(DrumJobCounts, SpeciesSolidVolumesAreOneToOneWithinOneBead) {
     // Each species is rounded down separately, so they differ by less than one (larger) bead.
     EXPECT_LT(std::abs(solid0 - solid1), std::max(v0, v1)) << dispersity;
     // And neither exceeds its share of the requested solid volume (rounded down, never up).
-    const double share = 0.5 * 0.7 * 0.58 * kPi * 0.14 * 0.14 * 0.14;
+    const double share = 0.5 * 0.7 * table_packing(job) * kPi * 0.14 * 0.14 * 0.14;
     EXPECT_LE(solid0, share * (1.0 + 1e-12)) << dispersity;
     EXPECT_LE(solid1, share * (1.0 + 1e-12)) << dispersity;
   }
 }
 
-TEST(DrumJobCounts, ConfigurationCGetsTheSameBedAsTheOrdinaryDrum) {
-  // The rule takes the whole cylinder's volume, so the 8 paddles and the shaft of C change
-  // nothing; the dry run agrees for mono.
+TEST(DrumJobCounts, ConfigurationCGetsThePackingOfItsFreeVolume) {
+  // The rule takes the free volume: the 8 paddles and the shaft of C take their volume out of
+  // the bed, at the calibrated packing of the same beads in the ordinary drum.
   for (const char* dispersity : {"mono", "bi"}) {
     const json ordinary = {
         {"kind", "drum"}, {"drum", "ordinary"}, {"bed", {{"dispersity", dispersity}}}};
@@ -121,14 +144,17 @@ TEST(DrumJobCounts, ConfigurationCGetsTheSameBedAsTheOrdinaryDrum) {
     const auto jo = resolve(ordinary);
     const auto jc = resolve(c);
     EXPECT_EQ(jc.drum.paddles.size(), 8u);
-    EXPECT_EQ(jo.bed.counts, jc.bed.counts) << dispersity;
-    EXPECT_EQ(study::fill_counts(jc.drum, jc.bed), jo.bed.counts) << dispersity;
-    // The free volume is smaller with internals, the drum volume is not.
-    EXPECT_LT(study::free_volume(jc.drum), study::drum_volume(jc.drum));
+    EXPECT_DOUBLE_EQ(jc.bed.packing_fraction, jo.bed.packing_fraction);
+    EXPECT_LT(jc.bed.counts[0], jo.bed.counts[0]) << dispersity;
+    EXPECT_EQ(jc.bed.counts, expected_counts(0.28, 0.14, 0.7, jo.bed.packing_fraction,
+                                             jo.bed.diameters, 1.0, study::free_volume(jc.drum)))
+        << dispersity;
+    // The free volume is smaller with internals, the drum volume is not: 8 plates 4 mm thick,
+    // 4 of 100 mm and 4 of 60 mm, and a shaft of 10 mm radius, all 140 mm wide.
+    EXPECT_NEAR(study::drum_volume(jc.drum) - study::free_volume(jc.drum),
+                0.14 * (0.004 * (4 * 0.1 + 4 * 0.06) + kPi * 0.01 * 0.01), 1e-9);
     EXPECT_DOUBLE_EQ(study::drum_volume(jc.drum), study::drum_volume(jo.drum));
   }
-  EXPECT_EQ(dry_run_counts({{"kind", "drum"}, {"drum", "C"}}, "c-mono"),
-            expected_counts(0.28, 0.14, 0.7, 0.58, {0.01, 0.01}));
 }
 
 TEST(DrumJobCounts, FillCountsUseThePackingFractionAndVolumeRatioOfTheSpec) {
@@ -146,9 +172,10 @@ TEST(DrumJobCounts, FillCountsUseThePackingFractionAndVolumeRatioOfTheSpec) {
   const double solid0 = job.bed.counts[0] * sphere_volume(0.01);
   const double solid1 = job.bed.counts[1] * sphere_volume(0.005);
   EXPECT_LT(std::abs(solid0 - 2.0 * solid1), 2.0 * sphere_volume(0.01));
-  // Without packing_fraction the documented default applies.
-  EXPECT_DOUBLE_EQ(resolve({{"kind", "drum"}, {"drum", "ordinary"}}).bed.packing_fraction,
-                   study::kDefaultPackingFraction);
+  EXPECT_EQ(job.bed.packing_source, "given");
+  // Without packing_fraction the calibrated one applies.
+  const auto calibrated = resolve({{"kind", "drum"}, {"drum", "ordinary"}});
+  EXPECT_DOUBLE_EQ(calibrated.bed.packing_fraction, table_packing(calibrated));
 }
 
 TEST(DrumJobCounts, ExplicitCountsAreKept) {
@@ -187,7 +214,6 @@ TEST(DrumJobResolution, DefaultsSpelledOutResolveTheSame) {
         {"diameters", {0.01, 0.01}},
         {"volume_ratio", 1.0},
         {"fill_fraction", 0.7},
-        {"packing_fraction", 0.58},
         {"material", "glass"}}},
       {"contact",
        {{"normal", "hooke"},
@@ -198,6 +224,7 @@ TEST(DrumJobResolution, DefaultsSpelledOutResolveTheSame) {
         {"characteristic_velocity", 2.0}}},
       {"protocol",
        {{"splitter", "side-by-side"},
+        {"fill", "poured"},
         {"fill_time", 1.0},
         {"settle_time", 1.0},
         {"rest_energy", 1e-4}}},
@@ -214,8 +241,17 @@ TEST(DrumJobResolution, DefaultsSpelledOutResolveTheSame) {
       {"snapshots", {{"every", 5.0}, {"pictures", true}}},
       {"seed", 1}};
   const auto a = resolve(bare);
-  const auto b = resolve(spelled);
-  EXPECT_EQ(a.resolved, b.resolved) << a.resolved.dump(1) << "\n" << b.resolved.dump(1);
+  json stated = spelled;
+  // The calibrated packing given by hand is the same bed.
+  stated["bed"]["packing_fraction"] = a.bed.packing_fraction;
+  for (const json& spec : {spelled, stated}) {
+    const auto b = resolve(spec);
+    EXPECT_EQ(a.resolved, b.resolved) << a.resolved.dump(1) << "\n" << b.resolved.dump(1);
+  }
+  // The fill method is part of the job.
+  json lattice = bare;
+  lattice["protocol"] = {{"fill", "lattice"}};
+  EXPECT_NE(resolve(lattice).resolved, a.resolved);
   // And a changed value changes it (the comparison above is not vacuous).
   json faster = bare;
   faster["rotation"] = {{"rpm", 9.0}};
