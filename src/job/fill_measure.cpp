@@ -134,15 +134,16 @@ std::optional<FillMeasurement> measure_fill(const study::DrumJob& job,
     return inside_internal[static_cast<std::size_t>(i) * n + k] != 0;
   };
   // 4. Voids inside the bed (beneath beads resting on a paddle): the union of the empty balls of
-  // half a large diameter whose centres lie a large diameter or more below the surface, holes
-  // that could take a bead and that a packing of beads never leaves. Measured over the width
+  // the small beads' radius whose centres lie a large diameter or more below the surface: holes
+  // that could take a bead, which a packing never leaves (its pores hold balls of at most ~0.4
+  // of its beads' radius). Measured over the width
   // two diameters from the end walls and scaled to the whole width.
   const auto void_volume = [&](const std::vector<double>& surface_of) {
     const int ny = static_cast<int>(ys.size());
     const auto at = [&](int i, int j, int k) {
       return (static_cast<std::size_t>(i) * ny + j) * n + k;
     };
-    const double ball = 0.5 * large;
+    const double ball = 0.5 * small;
     const int reach = static_cast<int>(std::floor(ball / h));
     std::vector<std::array<int, 3>> offsets;
     for (int a = -reach; a <= reach; ++a)

@@ -19,7 +19,7 @@ namespace job {
 //   column holds above a base four large diameters below its top bead;
 // - surface_height [m]: that surface's mean height over the central 60 % of the surface chord;
 // - bulk_volume [m3]: the drum's free volume below that surface (shaft and paddles excluded),
-//   less the voids inside the bed: the union of the empty balls of half a large diameter whose
+//   less the voids inside the bed: the union of the empty balls of the small beads' radius whose
 //   centres lie at least a large diameter below the surface (holes that could take a bead, which
 //   a packing never leaves: the space beneath beads resting on a paddle);
 // - fill_fraction: bulk_volume over the drum's free volume, and bulk_packing: the beads' solid
