@@ -350,8 +350,11 @@ FlowRegime classify_flow(double froude, const SurfaceFit& fit,
   // it lines the whole wall, which the surface fit detects.
   // The threshold allows for the beads of a ring nearest the axis, which lead the wall by up to
   // ~10 % (measured on centrifuged drum beds: fractions of 0.85-0.89 within 10 % of omega).
+  // Well below the critical speed gravity pulls any bead at the top of the wall off it, so no
+  // ring can hold there: a full-looking wall at Fr < kMinRingFroude is a high fill, or beads
+  // thrown against the upper wall, not a ring.
   if (wall_corotation_fraction && *wall_corotation_fraction >= 0.8 &&
-      fit.problem == SurfaceProblem::kNoFreeSurface) {
+      fit.problem == SurfaceProblem::kNoFreeSurface && froude >= kMinRingFroude) {
     return FlowRegime::kCentrifuging;
   }
   if (predicted == FlowRegime::kCentrifuging && fit.valid) return FlowRegime::kCataracting;

@@ -123,12 +123,17 @@ FlowRegime regime_from_froude(double froude);
 // fitted line is at most this many bead diameters; a cascading surface bends (kidney shape).
 inline constexpr double kFlatSurfaceDiameters = 0.5;
 
+// Below this Froude number no bed centrifuges, whatever the fill: gravity at the top of the wall
+// exceeds the centripetal pull more than threefold (rings form near Fr = 1, from about 0.5 in
+// highly filled, frictional beds).
+inline constexpr double kMinRingFroude = 0.3;
+
 // The regime from the Froude number, refined by what was measured:
 // - rolling or cascading, where Fr predicts either (3.16e-4 <= Fr < 0.1, where Mellmann's ranges
 //   overlap), by the shape of the valid surface fit: flat (residual rms at most
 //   kFlatSurfaceDiameters of the fit's bead diameter) is rolling, bent is cascading;
 // - centrifuging when the wall corotation fraction is >= 0.8 and the fit found beads lining the
-//   whole wall (kNoFreeSurface), whatever Fr says;
+//   whole wall (kNoFreeSurface), at Fr >= kMinRingFroude;
 // - cataracting instead of centrifuging when Fr >= 1 but the fit found a free surface, or fewer
 //   than half the wall beads turn with the wall: the bed has not formed a ring (it slips on the
 //   wall, or fill and friction shift the critical speed);

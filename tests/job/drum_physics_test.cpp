@@ -285,7 +285,7 @@ TEST_P(PaddleSetUp, RunsAShortJobWithEveryBeadOutsideThePaddles) {
   const json spec = {{"kind", "drum"},
                      {"drum", {{"like", GetParam()}, {"scale", 0.5}}},
                      {"bed", {{"diameters", {kBead, kBead}}, {"fill_fraction", 0.4}}},
-                     {"protocol", {{"fill_time", 0.4}, {"settle_time", 0.5}}},
+                     {"protocol", {{"fill_time", 0.4}, {"settle_time", 0.8}}},
                      {"rotation", {{"rpm", 16.0}, {"duration", 1.0}}},
                      {"sampling", {{"every", 0.5}}},
                      {"snapshots", {{"every", 0.5}, {"pictures", false}}}};

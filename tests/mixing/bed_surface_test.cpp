@@ -269,12 +269,18 @@ TEST(FlowRegime, WithoutMeasurementsTheFroudeNumberDecides) {
   EXPECT_EQ(classify_flow(2.0, not_fitted, std::nullopt), FlowRegime::kCentrifuging);
 }
 
-TEST(FlowRegime, ACorotatingRingCentrifugesWhateverTheFroudeNumber) {
+TEST(FlowRegime, ACorotatingRingCentrifugesFromAThirdOfTheCriticalFroudeNumber) {
   SurfaceFit ring;
   ring.problem = SurfaceProblem::kNoFreeSurface;
-  for (double froude : {1e-5, 1e-3, 0.01, 0.5, 2.0}) {
+  for (double froude : {0.3, 0.5, 2.0}) {
     SCOPED_TRACE(froude);
     EXPECT_EQ(classify_flow(froude, ring, 0.95), FlowRegime::kCentrifuging);
+  }
+  // Far below the critical speed a wall lined with corotating beads is a highly filled bed
+  // turning as a solid body (the half-size drum at 70 % and 16 rpm, Fr = 0.02), not a ring.
+  for (double froude : {1e-5, 1e-3, 0.01, 0.2}) {
+    SCOPED_TRACE(froude);
+    EXPECT_NE(classify_flow(froude, ring, 0.95), FlowRegime::kCentrifuging);
   }
   // A bed lining the wall that does not turn with it (a full drum) keeps the predicted regime.
   EXPECT_EQ(classify_flow(0.01, ring, 0.3), FlowRegime::kCascading);
