@@ -96,30 +96,6 @@ std::optional<FillMeasurement> measure_fill(const study::DrumJob& job,
   std::vector<double> ys;
   for (double y = y_lo + 0.5 * h; y < y_hi; y += h) ys.push_back(y);
 
-  // 2. The interior: two large diameters from mantle, end walls, internals and the top.
-  std::size_t valid = 0;
-  std::size_t occupied = 0;
-  for (int i = 0; i < n; ++i) {
-    for (int k = 0; k < n; ++k) {
-      const double x = coordinate(i);
-      const double z = coordinate(k);
-      if (z > top_estimate - edge || std::hypot(x, z) > R - edge || excluded(i, k)) continue;
-      for (const double y : ys) {
-        ++valid;
-        if (solid_at(Vec3(x, y, z))) ++occupied;
-      }
-    }
-  }
-  if (valid == 0) return std::nullopt;
-  FillMeasurement fill;
-  fill.interior_solid_fraction = static_cast<double>(occupied) / static_cast<double>(valid);
-  if (fill.interior_solid_fraction <= 0.0) return std::nullopt;
-
-  // 3. The surface profile: in each column of the grid across the drum, a Gibbs dividing surface
-  // from a base four large diameters below the column's top bead (or the mantle, if that is
-  // higher): base + the column's solid length / the interior fraction. Internals in a column take
-  // their length in full, so that a paddle below the surface raises it as beads would, and the
-  // volume below counts only free space (a paddle standing out of the bed adds nothing).
   std::vector<char> inside_internal(static_cast<std::size_t>(n) * n, 0);
   if (!internals.empty()) {
     for (int i = 0; i < n; ++i) {
@@ -133,16 +109,20 @@ std::optional<FillMeasurement> measure_fill(const study::DrumJob& job,
   const auto in_internal = [&](int i, int k) {
     return inside_internal[static_cast<std::size_t>(i) * n + k] != 0;
   };
-  // 4. Voids inside the bed (beneath beads resting on a paddle): the union of the empty balls of
-  // the small beads' radius whose centres lie a large diameter or more below the surface: holes
-  // that could take a bead, which a packing never leaves (its pores hold balls of at most ~0.4
-  // of its beads' radius). Measured over the width
-  // two diameters from the end walls and scaled to the whole width.
-  const auto void_volume = [&](const std::vector<double>& surface_of) {
-    const int ny = static_cast<int>(ys.size());
-    const auto at = [&](int i, int j, int k) {
-      return (static_cast<std::size_t>(i) * ny + j) * n + k;
-    };
+  // 2. Voids inside the bed (beneath beads resting on a paddle): the union of the empty balls of
+  // the small beads' radius whose centres lie a large diameter or more below the top bead of
+  // their column: holes that could take a small bead, which a packing of small beads never
+  // leaves (its pores hold balls of at most ~0.3 of a diameter). Between large beads of a
+  // bi-disperse bed a few pores are that large (~1 % of the interior of the large beads' side).
+  // They are not bed: the interior leaves them out, the surface columns count them as taken (as
+  // internals), and the bulk volume excludes them.
+  const int ny = static_cast<int>(ys.size());
+  const auto at = [&](int i, int j, int k) {
+    return (static_cast<std::size_t>(i) * ny + j) * n + k;
+  };
+  std::vector<char> hole(static_cast<std::size_t>(n) * ny * n, 0);
+  std::size_t hole_count = 0;
+  {
     const double ball = 0.5 * small;
     const int reach = static_cast<int>(std::floor(ball / h));
     std::vector<std::array<int, 3>> offsets;
@@ -150,16 +130,16 @@ std::optional<FillMeasurement> measure_fill(const study::DrumJob& job,
       for (int b = -reach; b <= reach; ++b)
         for (int c = -reach; c <= reach; ++c)
           if ((a * a + b * b + c * c) * h * h <= ball * ball) offsets.push_back({a, b, c});
-    std::vector<char> hole(static_cast<std::size_t>(n) * ny * n, 0);
-    std::size_t count = 0;
     for (int i = 0; i < n; ++i) {
       const double x = coordinate(i);
-      const double top = surface_of[static_cast<std::size_t>(i)] - large;
+      const int column = std::clamp(static_cast<int>((x + R) / large), 0, columns - 1);
+      const double top = tops[static_cast<std::size_t>(column)] - large;
       for (int k = 0; k < n; ++k) {
         const double z = coordinate(k);
         if (z >= top || std::hypot(x, z) > R - ball || in_internal(i, k)) continue;
         for (int j = 0; j < ny; ++j) {
-          if (!beads.clear(Vec3(x, ys[static_cast<std::size_t>(j)], z), ball, 0.0)) continue;
+          const Vec3 p(x, ys[static_cast<std::size_t>(j)], z);
+          if (!beads.clear(p, ball, 0.0)) continue;
           for (const auto& [a, b, c] : offsets) {
             const int ii = i + a;
             const int jj = j + b;
@@ -167,15 +147,40 @@ std::optional<FillMeasurement> measure_fill(const study::DrumJob& job,
             if (ii < 0 || ii >= n || jj < 0 || jj >= ny || kk < 0 || kk >= n) continue;
             if (in_internal(ii, kk) || hole[at(ii, jj, kk)]) continue;
             hole[at(ii, jj, kk)] = 1;
-            ++count;
+            ++hole_count;
           }
         }
       }
     }
-    return static_cast<double>(count) * h * h * h * W / (y_hi - y_lo);
-  };
+  }
+  const double void_volume = static_cast<double>(hole_count) * h * h * h * W / (y_hi - y_lo);
+
+  // 3. The interior: two large diameters from mantle, end walls, internals and the top.
+  std::size_t valid = 0;
+  std::size_t occupied = 0;
+  for (int i = 0; i < n; ++i) {
+    for (int k = 0; k < n; ++k) {
+      const double x = coordinate(i);
+      const double z = coordinate(k);
+      if (z > top_estimate - edge || std::hypot(x, z) > R - edge || excluded(i, k)) continue;
+      for (int j = 0; j < ny; ++j) {
+        if (hole[at(i, j, k)]) continue;
+        ++valid;
+        if (solid_at(Vec3(x, ys[static_cast<std::size_t>(j)], z))) ++occupied;
+      }
+    }
+  }
+  if (valid == 0) return std::nullopt;
+  FillMeasurement fill;
+  fill.interior_solid_fraction = static_cast<double>(occupied) / static_cast<double>(valid);
+  if (fill.interior_solid_fraction <= 0.0) return std::nullopt;
+
+  // 4. The surface profile: in each column of the grid across the drum, a Gibbs dividing surface
+  // from a base four large diameters below the column's top bead (or the mantle, if that is
+  // higher): base + the column's solid length / the interior fraction. Internals in a column take
+  // their length in full, so that a paddle below the surface raises it as beads would, and the
+  // volume below counts only free space (a paddle standing out of the bed adds nothing).
   double bulk_area = 0.0;  // of the cross-section below the surface, internals excluded
-  std::vector<double> surfaces(static_cast<std::size_t>(n), -R);  // per column; -R: no bed
   double window_height = 0.0;
   std::size_t window_columns = 0;
   const double half_chord = std::sqrt(std::max(0.0, R * R - top_estimate * top_estimate));
@@ -199,9 +204,16 @@ std::optional<FillMeasurement> measure_fill(const study::DrumJob& job,
         internal_length += h;
         continue;
       }
-      std::size_t count = 0;
-      for (const double y : ys) count += solid_at(Vec3(x, y, z)) ? 1 : 0;
-      solid_length += h * static_cast<double>(count) / static_cast<double>(ys.size());
+      // A hole is taken space here, like an internal: the bulk volume leaves it out below.
+      double taken = 0.0;
+      for (int j = 0; j < ny; ++j) {
+        if (hole[at(i, j, k)]) {
+          internal_length += h / static_cast<double>(ny);
+        } else if (solid_at(Vec3(x, ys[static_cast<std::size_t>(j)], z))) {
+          taken += 1.0;
+        }
+      }
+      solid_length += h * taken / static_cast<double>(ny);
     }
     if (first < 0) continue;
     const double lower_face = -R + first * h;
@@ -212,7 +224,6 @@ std::optional<FillMeasurement> measure_fill(const study::DrumJob& job,
       if (coordinate(k) < surface && in_internal(i, k)) below -= h;
     }
     bulk_area += std::max(0.0, below) * h;
-    surfaces[static_cast<std::size_t>(i)] = surface;
     if (std::abs(x) <= kSurfaceWindow * half_chord) {
       window_height += surface;
       ++window_columns;
@@ -220,7 +231,7 @@ std::optional<FillMeasurement> measure_fill(const study::DrumJob& job,
   }
   if (window_columns == 0) return std::nullopt;
   fill.surface_height = window_height / static_cast<double>(window_columns);
-  fill.bulk_volume = W * bulk_area - void_volume(surfaces);
+  fill.bulk_volume = W * bulk_area - void_volume;
   fill.fill_fraction = fill.bulk_volume / study::free_volume(job.drum);
   fill.bulk_packing = fill.bulk_volume > 0.0 ? solid / fill.bulk_volume : 0.0;
   return fill;

@@ -20,8 +20,8 @@ namespace job {
 // - surface_height [m]: that surface's mean height over the central 60 % of the surface chord;
 // - bulk_volume [m3]: the drum's free volume below that surface (shaft and paddles excluded),
 //   less the voids inside the bed: the union of the empty balls of the small beads' radius whose
-//   centres lie at least a large diameter below the surface (holes that could take a bead, which
-//   a packing never leaves: the space beneath beads resting on a paddle);
+//   centres lie at least a large diameter below their column's top bead (holes that could take a
+//   small bead: the space beneath beads resting on a paddle), which the interior leaves out too;
 // - fill_fraction: bulk_volume over the drum's free volume, and bulk_packing: the beads' solid
 //   volume over bulk_volume.
 struct FillMeasurement {
