@@ -30,15 +30,6 @@
 
 namespace {
 
-// User + system CPU seconds of this process so far: on a shared, overloaded machine a steadier
-// measure of the work than the wall time.
-double cpu_seconds() {
-  rusage usage{};
-  getrusage(RUSAGE_SELF, &usage);
-  const auto s = [](const timeval& t) { return static_cast<double>(t.tv_sec) + 1e-6 * t.tv_usec; };
-  return s(usage.ru_utime) + s(usage.ru_stime);
-}
-
 using Clock = std::chrono::steady_clock;
 
 class TimedOutput : public job::DrumJobOutput {
@@ -58,8 +49,9 @@ class TimedOutput : public job::DrumJobOutput {
   void progress(const job::JobProgress& p) override {
     reports_.push_back({p.steps, now_s()});
     if (++calls_ % 10 == 1) {
-      std::cerr << fmt::format("drum_protocol_bench: {} t = {:.2f} / {:.2f} s, {:.3g} particle-steps/s\n",
-                               p.phase, p.time, p.end_time, p.particle_steps_per_second);
+      std::cerr << fmt::format(
+          "drum_protocol_bench: {} t = {:.2f} / {:.2f} s, {:.3g} particle-steps/s\n", p.phase,
+          p.time, p.end_time, p.particle_steps_per_second);
     }
   }
 
@@ -70,8 +62,8 @@ class TimedOutput : public job::DrumJobOutput {
     for (const auto& r : reports_) {
       if (r.steps >= step) {
         if (r.steps == before.steps) return r.wall;
-        const double f = static_cast<double>(step - before.steps) /
-                         static_cast<double>(r.steps - before.steps);
+        const double f =
+            static_cast<double>(step - before.steps) / static_cast<double>(r.steps - before.steps);
         return before.wall + f * (r.wall - before.wall);
       }
       before = r;
@@ -122,7 +114,8 @@ int main(int argc, char** argv) {
     const job::DrumJobSummary summary = job::run_drum_job(job, output);
     output.commit();
     const double total = output.now_s();
-    for (const auto& w : summary.warnings) std::cerr << "drum_protocol_bench: warning: " << w << "\n";
+    for (const auto& w : summary.warnings)
+      std::cerr << "drum_protocol_bench: warning: " << w << "\n";
     const double dt = summary.time_step;
     const auto fill_step = static_cast<std::uint64_t>(std::llround(job.protocol.fill_time / dt));
     const double rot0 = output.rotation_start_s_ >= 0.0 ? output.rotation_start_s_ : total;
@@ -130,11 +123,13 @@ int main(int argc, char** argv) {
     const std::size_t n = summary.counts[0] + summary.counts[1];
     std::cout << fmt::format(
         "drumix {} particles={} steps={} dt={:.6g} fill_s={:.3f} settle_s={:.3f} rotate_s={:.3f} "
-        "total_s={:.3f} cpu_s={:.3f} step_s={:.3f} indices_s={:.3f} snapshots_s={:.3f} samples={} frames={} "
+        "total_s={:.3f} cpu_s={:.3f} step_s={:.3f} indices_s={:.3f} snapshots_s={:.3f} samples={} "
+        "frames={} "
         "neighbour_builds={} peak_rss_MiB={:.1f} particle_steps_per_s={:.4e}\n",
-        label, n, summary.steps, dt, fill_end, rot0 - fill_end, total - rot0, total, cpu_seconds(),
-        summary.step_seconds, summary.sample_seconds, summary.snapshot_seconds, output.samples_,
-        output.frames_, summary.neighbour_builds, bench::peak_resident_mib(),
+        label, n, summary.steps, dt, fill_end, rot0 - fill_end, total - rot0, total,
+        bench::cpu_seconds(), summary.step_seconds, summary.sample_seconds,
+        summary.snapshot_seconds, output.samples_, output.frames_, summary.neighbour_builds,
+        bench::peak_resident_mib(),
         static_cast<double>(n) * static_cast<double>(summary.steps) / total);
   } catch (const std::exception& e) {
     std::cerr << "drum_protocol_bench: error: " << e.what() << "\n";

@@ -13,7 +13,6 @@
 // time), so the fill/settle split is good to about a second; total_cpu_s is exact. Exits 1 when
 // the fill takes more than --limit CPU seconds (default 60).
 #include <fmt/format.h>
-#include <sys/resource.h>
 
 #include <cstdint>
 #include <iostream>
@@ -27,25 +26,20 @@
 
 namespace {
 
-double cpu_seconds() {
-  rusage usage{};
-  getrusage(RUSAGE_SELF, &usage);
-  const auto s = [](const timeval& t) { return static_cast<double>(t.tv_sec) + 1e-6 * t.tv_usec; };
-  return s(usage.ru_utime) + s(usage.ru_stime);
-}
-
 class FillTimer : public job::DrumJobSink {
  public:
   void samples(double rotation_time, const std::vector<job::Sample>& samples) override {
     if (rotation_time != 0.0) return;
-    settled_cpu = cpu_seconds();
+    settled_cpu = bench::cpu_seconds();
     for (const auto& s : samples) {
       if (s.region == "all") values[s.index] = s.value;
     }
     done = true;
   }
   void snapshot(double, const dem::Engine&) override {}
-  void progress(const job::JobProgress& p) override { reports.push_back({p.steps, cpu_seconds()}); }
+  void progress(const job::JobProgress& p) override {
+    reports.push_back({p.steps, bench::cpu_seconds()});
+  }
   bool stop_requested() override { return done; }
 
   // CPU seconds when the engine reached `step`, interpolated between progress reports.
@@ -94,7 +88,7 @@ int main(int argc, char** argv) {
     const study::DrumJob job = study::load_drum_job(file);
     if (label.empty()) label = job.name;
     FillTimer timer;
-    const double start = cpu_seconds();
+    const double start = bench::cpu_seconds();
     job::DrumJobSummary summary;
     try {
       summary = job::run_drum_job(job, timer);

@@ -461,8 +461,14 @@ ReposeMeasure conventional_repose_angle(const ParticleBed& bed, const Selection&
   return measure;
 }
 
-double corotation_fraction(const ParticleBed& bed, const std::vector<drumix::Vec3>& velocities,
-                           double drum_radius, double depth, double omega, double tolerance) {
+namespace {
+
+// The share of the beads whose centre lies within `depth` of the wall for which
+// `with_wall(tangential speed, distance from the axis)` holds, after the checks both corotation
+// measures make. A bead on the axis has no tangential direction; only a depth >= R reaches it.
+template <class WithWall>
+double near_wall_share(const ParticleBed& bed, const std::vector<drumix::Vec3>& velocities,
+                       double drum_radius, double depth, double omega, WithWall with_wall) {
   if (velocities.size() != bed.size()) {
     throw drumix::Error(kWhere, "the bed has " + std::to_string(bed.size()) + " beads but " +
                                     std::to_string(velocities.size()) + " velocities");
@@ -473,57 +479,46 @@ double corotation_fraction(const ParticleBed& bed, const std::vector<drumix::Vec
   if (!(depth > 0.0) || !std::isfinite(depth)) {
     throw drumix::Error(kWhere, "the wall depth must be positive and finite");
   }
-  if (!(tolerance > 0.0) || !std::isfinite(tolerance)) {
-    throw drumix::Error(kWhere, "the tolerance must be positive and finite");
-  }
+  // Moving with a still wall would mean exactly at rest: the question has no useful answer.
   if (omega == 0.0 || !std::isfinite(omega)) {
     throw drumix::Error(kWhere, "omega must be non-zero and finite");
   }
-  const double wall_speed = omega * drum_radius;
   std::size_t near_wall = 0;
-  std::size_t corotating = 0;
+  std::size_t moving_with_it = 0;
   for (std::size_t i = 0; i < bed.size(); ++i) {
     const auto& p = bed.positions[i];
     const double rho = std::hypot(p.x(), p.z());
     if (drum_radius - rho > depth || rho == 0.0) continue;
     ++near_wall;
+    // (r x v) . y / |r| for r = (x, 0, z): positive the way a positive omega turns.
     const auto& v = velocities[i];
-    const double tangential = (p.z() * v.x() - p.x() * v.z()) / rho;
-    if (std::abs(tangential - wall_speed) <= tolerance * std::abs(wall_speed)) ++corotating;
+    if (with_wall((p.z() * v.x() - p.x() * v.z()) / rho, rho)) ++moving_with_it;
   }
-  return near_wall == 0 ? 0.0 : static_cast<double>(corotating) / static_cast<double>(near_wall);
+  return near_wall == 0 ? 0.0
+                        : static_cast<double>(moving_with_it) / static_cast<double>(near_wall);
+}
+
+}  // namespace
+
+double corotation_fraction(const ParticleBed& bed, const std::vector<drumix::Vec3>& velocities,
+                           double drum_radius, double depth, double omega, double tolerance) {
+  if (!(tolerance > 0.0) || !std::isfinite(tolerance)) {
+    throw drumix::Error(kWhere, "the tolerance must be positive and finite");
+  }
+  const double wall_speed = omega * drum_radius;
+  return near_wall_share(
+      bed, velocities, drum_radius, depth, omega, [&](double tangential, double) {
+        return std::abs(tangential - wall_speed) <= tolerance * std::abs(wall_speed);
+      });
 }
 
 double wall_corotation_fraction(const ParticleBed& bed, const std::vector<drumix::Vec3>& velocities,
                                 double drum_radius, double depth, double omega) {
-  if (velocities.size() != bed.size()) {
-    throw drumix::Error(kWhere, "the bed has " + std::to_string(bed.size()) + " beads but " +
-                                    std::to_string(velocities.size()) + " velocities");
-  }
-  if (!(drum_radius > 0.0) || !std::isfinite(drum_radius)) {
-    throw drumix::Error(kWhere, "the drum radius must be positive and finite");
-  }
-  if (!(depth > 0.0) || !std::isfinite(depth)) {
-    throw drumix::Error(kWhere, "the wall depth must be positive and finite");
-  }
-  // Within 10 % of a still wall would mean exactly at rest: the question has no useful answer.
-  if (omega == 0.0 || !std::isfinite(omega)) {
-    throw drumix::Error(kWhere, "omega must be non-zero and finite");
-  }
-  std::size_t near_wall = 0;
-  std::size_t corotating = 0;
-  for (std::size_t i = 0; i < bed.size(); ++i) {
-    const auto& p = bed.positions[i];
-    const double rho_sq = p.x() * p.x() + p.z() * p.z();
-    // A bead on the axis has no angular velocity about it; only a depth >= R reaches it.
-    if (drum_radius - std::sqrt(rho_sq) > depth || rho_sq == 0.0) continue;
-    ++near_wall;
-    // (r x v) . y for r = (x, 0, z): a bead turning with v = omega y x r gives exactly omega.
-    const auto& v = velocities[i];
-    const double spin = (p.z() * v.x() - p.x() * v.z()) / rho_sq;
-    if (std::abs(spin - omega) <= 0.1 * std::abs(omega)) ++corotating;
-  }
-  return near_wall == 0 ? 0.0 : static_cast<double>(corotating) / static_cast<double>(near_wall);
+  // A bead turning with v = omega y x r has the angular velocity omega exactly.
+  return near_wall_share(bed, velocities, drum_radius, depth, omega,
+                         [&](double tangential, double rho) {
+                           return std::abs(tangential / rho - omega) <= 0.1 * std::abs(omega);
+                         });
 }
 
 }  // namespace mixing
