@@ -346,8 +346,19 @@ TEST(PouredFill, IsTheDefaultAndItsFirstBatchRainsFromTheInletsOnEachSide) {
   const double r = 0.004;
   // The inlets: above two large diameters over the flat surface of a 70 % bed.
   const double floor = job::flat_surface_height(R, 0.7) + 2.0 * 0.008;
+  std::size_t shadowed = 0;
   for (const auto& b : beads) {
-    EXPECT_GE(b.position.z(), floor - 1e-12);
+    // Below the inlets' floor only where a paddle shadows the bead from them: the way straight
+    // up passes within 1 mm of a wall.
+    if (b.position.z() < floor - 1e-12) {
+      ++shadowed;
+      bool blocked = false;
+      for (double z = b.position.z(); z < floor && !blocked; z += 0.001) {
+        const Vec3 up(b.position.x(), b.position.y(), z);
+        blocked = jobtest::wall_overlap(job, up, 0.001) > 0.0;
+      }
+      EXPECT_TRUE(blocked) << "bead below the inlets in the open at " << b.position.transpose();
+    }
     // On its side of the 2 mm splitter, clear of it.
     if (b.species == 0) {
       EXPECT_LE(b.position.x(), -(0.001 + r));
@@ -359,7 +370,15 @@ TEST(PouredFill, IsTheDefaultAndItsFirstBatchRainsFromTheInletsOnEachSide) {
     EXPECT_LE(std::abs(b.velocity.x()), 0.05);
     EXPECT_LE(std::abs(b.velocity.y()), 0.05);
   }
+  // Configuration C shadows a good part of each side: some beads start beneath its paddles.
+  EXPECT_GT(shadowed, 0u);
   expect_no_overlaps(job, setup.scene, beads);
+  // Without internals every bead starts in the inlets.
+  json plain = poured_c();
+  plain["drum"]["like"] = "ordinary";
+  for (const auto& b : job::prepare_drum(resolve(plain)).scene.particles) {
+    EXPECT_GE(b.position.z(), floor - 1e-12);
+  }
 }
 
 TEST(PouredFill, FlatSurfaceHeightCutsOffTheRequestedShareOfTheDisk) {
