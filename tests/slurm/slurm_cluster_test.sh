@@ -76,7 +76,11 @@ grep -q "drumix.sbatch: requeued $job" "$work/slurm/slurm.log" || fail "no reque
 interrupted=$(sqlite3 "$db" "SELECT COUNT(*) FROM jobs WHERE state = 'interrupted'")
 [[ $interrupted == 1 ]] || fail "expected 1 interrupted job after the SIGTERM, found $interrupted"
 
-# Slurm holds a requeued job for ~2 minutes; an operator's `StartTime=now` skips the wait.
+# Slurm holds a requeued job for ~2 minutes; an operator's `StartTime=now` skips the wait. Not at
+# once, though: slurmd revokes the killed run's credential and refuses any credential of the same
+# job made within that second (it compares whole seconds), so a restart inside it fails with "Job
+# credential revoked". Two seconds put the new credential past the revocation.
+sleep 2
 scontrol update JobId="$job" StartTime=now
 wait_for 180 "end of the requeued run" in_state COMPLETED
 [[ $(job_field ExitCode) == 0:0 ]] || fail "the requeued run exited $(job_field ExitCode)"
