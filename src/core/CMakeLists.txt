@@ -1,1 +1,1 @@
-drumix_module(core SOURCES error.cpp DEPENDS Eigen3::Eigen)
+drumix_module(core SOURCES error.cpp printable.cpp DEPENDS Eigen3::Eigen)

@@ -13,6 +13,7 @@
 #include <string_view>
 
 #include "core/error.h"
+#include "core/printable.h"
 
 namespace mixing {
 
@@ -112,7 +113,7 @@ double parse_number(const LineReader& reader, std::string_view field, const std:
   if (!field.empty() && *begin == '+') ++begin;
   const auto [ptr, ec] = std::from_chars(begin, end, value);
   if (field.empty() || ec != std::errc() || ptr != end) {
-    reader.fail("column '" + column + "': '" + std::string(field) + "' is not a number");
+    reader.fail("column '" + column + "': '" + drumix::printable(field) + "' is not a number");
   }
   return value;
 }
@@ -122,7 +123,7 @@ long long parse_integer(const LineReader& reader, std::string_view field,
   long long value = 0;
   const auto [ptr, ec] = std::from_chars(field.data(), field.data() + field.size(), value);
   if (field.empty() || ec != std::errc() || ptr != field.data() + field.size()) {
-    reader.fail("column '" + column + "': '" + std::string(field) + "' is not an integer");
+    reader.fail("column '" + column + "': '" + drumix::printable(field) + "' is not an integer");
   }
   return value;
 }
@@ -163,7 +164,8 @@ std::size_t find_column(const LineReader& reader, const std::vector<std::string>
   }
   std::string header;
   for (const auto& n : names) header += (header.empty() ? "" : ", ") + n;
-  reader.fail("missing column '" + wanted + "' (the header has: " + header + ")");
+  reader.fail("missing column '" + drumix::printable(wanted) +
+              "' (the header has: " + drumix::printable(header) + ")");
 }
 
 std::vector<RawFrame> read_csv(LineReader& reader) {

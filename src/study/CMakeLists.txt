@@ -11,8 +11,8 @@ foreach(schema scene job drum material study packing)
 endforeach()
 
 drumix_module(study
-  SOURCES json_document.cpp scene_spec.cpp design_expansion.cpp job_id.cpp drum_job.cpp packing_table.cpp study_spec.cpp ${schema_sources}
-  DEPENDS drumix_core drumix_dem drumix_geometry nlohmann_json::nlohmann_json valijson
+  SOURCES json_document.cpp scene_spec.cpp design_expansion.cpp job_id.cpp drum_job.cpp packing_table.cpp safe_name.cpp study_spec.cpp ${schema_sources}
+  DEPENDS drumix_core drumix_dem drumix_geometry nlohmann_json::nlohmann_json valijson fmt::fmt
           OpenSSL::Crypto)
 
 # GCC 12 reports a false -Wrestrict inside libstdc++'s string copy as instantiated by valijson

@@ -1,5 +1,7 @@
 #include "study/drum_job.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -8,7 +10,9 @@
 #include "contact/rayleigh_time.h"
 #include "core/error.h"
 #include "study/embedded_schemas.h"
+#include "study/job_limits.h"
 #include "study/packing_table.h"
+#include "study/safe_name.h"
 
 namespace study {
 
@@ -58,6 +62,13 @@ class DrumJobReader {
     DrumJob job;
     job.file = doc_.path;
     job.name = root_.value("name", fs::path(doc_.path).stem().string());
+    if (const std::string problem = name_problem(job.name); !problem.empty()) {
+      fail_at(doc_, at_ + "/name",
+              root_.contains("name") ? problem
+                                     : problem +
+                                           " (the job has no \"name\", so its file's name "
+                                           "stands in: give one)");
+    }
     read_drum(job.drum);
     read_contact(job.contact);
     read_protocol(job);
@@ -66,6 +77,7 @@ class DrumJobReader {
     job.seed = root_.value("seed", 1ull);
     job.skin = root_.contains("neighbour") ? root_["neighbour"].value("skin", job.skin) : job.skin;
     read_time_step(job);
+    check_limits(job);
     job.resolved = resolved_spec(job);
     return job;
   }
@@ -326,6 +338,48 @@ class DrumJobReader {
                std::to_string(rayleigh) + " s of the smallest bead: unstable");
     }
     if (job.sampling.every < job.time_step) fail("/sampling/every", "shorter than the time step");
+    if (job.time_step < JobLimits::kMinRayleighFraction * rayleigh) {
+      fail(t.contains("value") ? "/time_step/value" : "/time_step/rayleigh_fraction",
+           fmt::format("time step {:g} s is below {:g} of the smallest bead's Rayleigh time "
+                       "({:g} s): a contact would last tens of thousands of steps (limit, see "
+                       "docs/limits.md)",
+                       job.time_step, JobLimits::kMinRayleighFraction, rayleigh));
+    }
+  }
+
+  // The bounds of study/job_limits.h, each reported at the value that breaks it.
+  void check_limits(const DrumJob& job) const {
+    using L = JobLimits;
+    // "a rotation of 1e+12 s is beyond drumix's limit of 3600 s (see docs/limits.md)"
+    const auto beyond = [](const char* what, auto value, auto limit, const char* unit) {
+      return fmt::format("{} of {:g}{} is beyond drumix's limit of {:g}{} (see docs/limits.md)",
+                         what, static_cast<double>(value), unit, static_cast<double>(limit), unit);
+    };
+    if (job.rotation.duration > L::kMaxRotationSeconds) {
+      fail("/rotation/duration",
+           beyond("a rotation", job.rotation.duration, L::kMaxRotationSeconds, " s"));
+    }
+    if (job.protocol.fill_time > L::kMaxProtocolSeconds) {
+      fail("/protocol/fill_time",
+           beyond("a fill time", job.protocol.fill_time, L::kMaxProtocolSeconds, " s"));
+    }
+    if (job.protocol.settle_time > L::kMaxProtocolSeconds) {
+      fail("/protocol/settle_time",
+           beyond("a settling time", job.protocol.settle_time, L::kMaxProtocolSeconds, " s"));
+    }
+    const std::uint64_t beads = job.bed.counts[0] + job.bed.counts[1];
+    if (beads > L::kMaxBeads) {
+      fail(job.bed.counts_given ? "/bed/counts" : "/bed/fill_fraction",
+           beyond("a bed", beads, L::kMaxBeads, " beads"));
+    }
+    if (job.end_time() / job.time_step > static_cast<double>(L::kMaxSteps)) {
+      fail("/time_step",
+           beyond("a run", job.end_time() / job.time_step, L::kMaxSteps, " time steps"));
+    }
+    if (job.rotation.duration / job.sampling.every > static_cast<double>(L::kMaxSampleTimes)) {
+      fail("/sampling/every", beyond("a series", job.rotation.duration / job.sampling.every,
+                                     L::kMaxSampleTimes, " sample times"));
+    }
   }
 
   static json material_json(const contact::Material& m) {
@@ -410,6 +464,10 @@ std::uint64_t DrumJob::total_steps() const {
   // As run_drum_job pins the end: the rotation's start and its duration, each to the nearest step.
   return static_cast<std::uint64_t>(std::llround(rotation_start() / time_step)) +
          static_cast<std::uint64_t>(std::llround(rotation.duration / time_step));
+}
+
+std::uint64_t DrumJob::sample_times() const {
+  return static_cast<std::uint64_t>(std::floor(rotation.duration / sampling.every + 1e-9)) + 1;
 }
 
 std::vector<std::string> library_folders(const std::string& file) {

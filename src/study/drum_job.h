@@ -121,6 +121,8 @@ struct DrumJob {
   double rotation_start() const { return protocol.fill_time + protocol.settle_time; }
   double end_time() const { return rotation_start() + rotation.duration; }
   std::uint64_t total_steps() const;
+  // Index sample times of the run: rotation time 0, every, 2 every, ... up to the duration.
+  std::uint64_t sample_times() const;
 };
 
 // Where named drums and materials are looked up: `drums/` and `materials/` beside the file, then

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string_view>
@@ -13,6 +14,7 @@
 #include <valijson/validator.hpp>
 
 #include "core/error.h"
+#include "core/printable.h"
 
 namespace study {
 
@@ -66,6 +68,10 @@ void fail_at(const JsonDocument& document, const std::string& pointer, const std
 }
 
 JsonDocument read_json_file(const std::string& path) {
+  std::error_code error;
+  if (std::filesystem::is_directory(path, error)) {
+    throw drumix::Error(path, "is a folder, not a JSON file: name the file inside it");
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     throw drumix::Error(path, std::string("cannot open the file (") + std::strerror(errno) + ")");
@@ -85,6 +91,8 @@ JsonDocument read_json_file(const std::string& path) {
     std::string what = e.what();
     const auto colon = what.find("syntax error");
     if (colon != std::string::npos) what = what.substr(colon);
+    // nlohmann quotes everything it read of the bad token ("last read: '...'"): cut it short.
+    what = drumix::printable(what, 300);
     throw drumix::Error(path + ":" + std::to_string(line) + ":" + std::to_string(column),
                         "invalid JSON: " + what);
   } catch (const nlohmann::json::exception& e) {

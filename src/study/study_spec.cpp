@@ -8,6 +8,7 @@
 #include "core/version.h"
 #include "study/embedded_schemas.h"
 #include "study/json_document.h"
+#include "study/safe_name.h"
 
 namespace study {
 
@@ -63,6 +64,9 @@ Study load_study(const std::string& path) {
   Study study;
   study.file = path;
   study.name = root["name"].get<std::string>();
+  if (const std::string problem = name_problem(study.name); !problem.empty()) {
+    fail_at(document, "/name", problem);
+  }
   study.description = root.value("description", "");
   {
     std::ifstream in(path);

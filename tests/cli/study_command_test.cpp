@@ -1,6 +1,14 @@
 #include <gtest/gtest.h>
 
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <thread>
+
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "run_drumix.h"
@@ -82,6 +90,23 @@ TEST(StudyCommands, MalformedStudiesAreRefusedWithTheirPathAndLeaveNoDatabase) {
        [](json& s) {
          s["base_job"]["sampling"] = {{"every", 5}};
        }},
+      {"name '.' (results/ itself)", "/name", [](json& s) { s["name"] = "."; }},
+      {"name '..' (beside results/)", "/name", [](json& s) { s["name"] = ".."; }},
+      {"a rotation of 1e12 s", "/base_job/rotation/duration",
+       [](json& s) { s["base_job"]["rotation"]["duration"] = 1e12; }},
+      {"a time step of 1e-12 s", "/base_job/time_step/value",
+       [](json& s) {
+         s["base_job"]["time_step"] = {{"value", 1e-12}};
+       }},
+      {"a fill of an hour", "/base_job/protocol/fill_time",
+       [](json& s) {
+         s["base_job"]["protocol"] = {{"fill_time", 3600}};
+       }},
+      {"ten million sample times", "/base_job/sampling/every",
+       [](json& s) {
+         s["base_job"]["rotation"]["duration"] = 1000;
+         s["base_job"]["sampling"] = {{"every", 1e-4}};
+       }},
   };
   ASSERT_GE(cases.size(), 20u);
   const auto dir = scratch_dir() / "malformed";
@@ -102,6 +127,76 @@ TEST(StudyCommands, MalformedStudiesAreRefusedWithTheirPathAndLeaveNoDatabase) {
   const auto good = (dir / "good.json").string();
   std::ofstream(good) << valid_study().dump(2);
   EXPECT_EQ(run_drumix("validate " + good).exit_code, 0);
+}
+
+// Hostile input: a directory as the study, a 2 MB line with escape sequences. Located, short,
+// printable messages with exit 2.
+TEST(StudyCommands, AFolderOrAHugeLineGetsAShortClearMessage) {
+  const auto dir = scratch_dir() / "hostile";
+  std::filesystem::create_directories(dir / "study.json");
+  auto r = run_drumix("validate " + (dir / "study.json").string());
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("is a folder, not a JSON file"), std::string::npos) << r.err;
+
+  const auto huge = (dir / "huge.json").string();
+  std::ofstream(huge) << "{\"kind\": \"study\", \"name\": \"x\", \"design\": \x1b[31m"
+                      << std::string(2'000'000, 'y') << "\n";
+  r = run_drumix("validate " + huge);
+  EXPECT_EQ(r.exit_code, 2) << r.err.substr(0, 500);
+  EXPECT_NE(r.err.find(huge + ":1:"), std::string::npos) << r.err.substr(0, 500);
+  EXPECT_LT(r.err.size(), 1000u);
+  EXPECT_EQ(r.err.find('\x1b'), std::string::npos) << "an escape sequence reached the terminal";
+}
+
+// Whether process `pid` catches SIGTERM yet (its handler installed): /proc/PID/status, SigCgt.
+bool catches_sigterm(pid_t pid) {
+  std::ifstream status("/proc/" + std::to_string(pid) + "/status");
+  std::string line;
+  while (std::getline(status, line)) {
+    if (line.rfind("SigCgt:", 0) == 0) {
+      const unsigned long long mask = std::stoull(line.substr(7), nullptr, 16);
+      return (mask >> (SIGTERM - 1)) & 1u;
+    }
+  }
+  return false;
+}
+
+// SIGTERM in the first moments of `drumix run` (while the study loads and the database opens):
+// the documented clean stop, exit 0. The first signal goes the instant the process catches it,
+// the others a little later; before that instant the process is still being loaded by the
+// dynamic linker and none of drumix's code has run.
+TEST(StudyCommands, SigtermInTheFirstMomentsExitsZero) {
+  const auto dir = scratch_dir() / "early-term";
+  std::filesystem::create_directories(dir);
+  json study = valid_study();
+  study["name"] = "early-term";
+  const auto file = (dir / "study.json").string();
+  std::ofstream(file) << study.dump(2);
+  for (const int delay_ms : {0, 20, 60}) {
+    const pid_t pid = ::fork();
+    if (pid == 0) {
+      std::filesystem::current_path(dir);
+      ::freopen("/dev/null", "w", stderr);
+      ::execl(DRUMIX_BINARY, DRUMIX_BINARY, "run", file.c_str(), "--jobs", "1",
+              static_cast<char*>(nullptr));
+      _exit(127);
+    }
+    const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+    while (!catches_sigterm(pid) && std::chrono::steady_clock::now() < give_up) {
+      std::this_thread::sleep_for(std::chrono::microseconds(200));
+    }
+    if (delay_ms == 0) {
+      // Caught before anything is read or written: the first run has no database yet.
+      EXPECT_FALSE(std::filesystem::exists(dir / "results/early-term/study.sqlite"));
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
+    ::kill(pid, SIGTERM);
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+    EXPECT_TRUE(WIFEXITED(status))
+        << "killed by signal " << WTERMSIG(status) << " at " << delay_ms << " ms";
+    EXPECT_EQ(WEXITSTATUS(status), 0) << "SIGTERM " << delay_ms << " ms after the handler";
+  }
 }
 
 TEST(StudyCommands, QueryCannotModifyTheDatabase) {
