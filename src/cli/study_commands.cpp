@@ -12,6 +12,7 @@
 #include "report/study_report.h"
 #include "sched/local_executor.h"
 #include "sched/mpi_executor.h"
+#include "sched/stop_signal.h"
 #include "sched/study_database.h"
 #include "store/results_database.h"
 #include "study/study_spec.h"
@@ -103,6 +104,7 @@ void run_plan(const StudyOptions& o) {
 }
 
 void run_run(const StudyOptions& o) {
+  sched::install_stop_handlers();  // first: a SIGTERM while the study loads still stops cleanly
   const study::Study s = study::load_study(o.target);
   sched::RunOptions options;
   options.database = o.db;
@@ -122,10 +124,20 @@ void run_status(const StudyOptions& o) {
     std::string summary;
     for (const auto& [state, n] : counts)
       summary += fmt::format("{}{} {}", summary.empty() ? "" : ", ", n, state);
+    int incomplete = 0;
+    for (const auto& j : jobs) incomplete += j.incomplete_series();
+    if (incomplete > 0) {
+      summary +=
+          fmt::format(" ({} done with an incomplete series: `drumix run` reruns them)", incomplete);
+    }
     std::cout << fmt::format("study {}: {} jobs: {}\n", st.name, jobs.size(), summary);
     for (const auto& j : jobs) {
-      std::cout << fmt::format("  {:<16} {:<24} {:<11} attempts {}  {:5.1f} %{}\n", j.id, j.label,
-                               store::to_string(j.state), j.attempts, 100.0 * j.progress,
+      const std::string flag = j.incomplete_series()
+                                   ? fmt::format("  INCOMPLETE: {} of {} sample times",
+                                                 j.recorded_times, *j.sample_times)
+                                   : std::string();
+      std::cout << fmt::format("  {:<16} {:<24} {:<11} attempts {}  {:5.1f} %{}{}\n", j.id, j.label,
+                               store::to_string(j.state), j.attempts, 100.0 * j.progress, flag,
                                j.error.empty() ? "" : "  error: " + j.error);
     }
   }

@@ -14,7 +14,9 @@
 #include <thread>
 
 #include "core/error.h"
+#include "sched/stop_signal.h"
 #include "sched/study_book.h"
+#include "sched/study_database.h"
 #include "sched/worker.h"
 
 namespace sched {
@@ -22,9 +24,6 @@ namespace sched {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-volatile std::sig_atomic_t g_signal = 0;
-void on_signal(int signal) { g_signal = signal; }
 
 struct Worker {
   const study::StudyJob* job = nullptr;
@@ -40,15 +39,12 @@ class LocalExecutor {
   int run() {
     const auto queue = book_.open(workers());
     queue_.assign(queue.begin(), queue.end());
-    struct sigaction action {};
-    action.sa_handler = on_signal;
-    sigaction(SIGINT, &action, nullptr);
-    sigaction(SIGTERM, &action, nullptr);
+    install_stop_handlers();
 
     const bool tty = ::isatty(STDERR_FILENO) != 0;
     Clock::time_point last_status = Clock::now();
     while (!queue_.empty() || !running_.empty()) {
-      if (g_signal != 0) return stop();
+      if (stop_signal() != 0) return stop();
       while (!queue_.empty() && running_.size() < workers()) {
         start(queue_.front());
         queue_.pop_front();
@@ -70,7 +66,7 @@ class LocalExecutor {
   }
 
   void start(const study::StudyJob* job) {
-    const std::string folder = study_.results_folder() + "/jobs/" + job->id();
+    const std::string folder = job_folder(study_, *job);
     std::filesystem::create_directories(folder);
     book_.started(*job, fmt::format("local:{}", ::getpid()));
     int fds[2];
@@ -82,6 +78,7 @@ class LocalExecutor {
     if (pid == 0) {
       ::close(fds[0]);
       for (const auto& w : running_) ::close(w.fd);
+      for (const int fd : book_.lock_fds()) ::close(fd);  // the study's lock stays the parent's
       // The worker dies with its coordinator: a killed study leaves no orphan writing files.
       ::prctl(PR_SET_PDEATHSIG, SIGKILL);
       if (::getppid() == 1) _exit(6);  // the coordinator died before prctl took effect
@@ -122,7 +119,7 @@ class LocalExecutor {
   }
 
   int stop() {
-    const int signal = g_signal;
+    const int signal = stop_signal();
     book_.log(
         fmt::format("{}: stopping {} running job(s) at a checkpoint; run the same command "
                     "to resume",

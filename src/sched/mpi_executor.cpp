@@ -9,10 +9,14 @@
 #include <cstdlib>
 #include <deque>
 #include <filesystem>
+#include <iostream>
 #include <map>
 #include <thread>
 
+#include "core/error.h"
+#include "sched/stop_signal.h"
 #include "sched/study_book.h"
+#include "sched/study_database.h"
 #include "sched/worker.h"
 
 namespace sched {
@@ -27,9 +31,6 @@ constexpr int kLines = 2;     // worker -> 0: protocol text of its current job
 constexpr int kFinished = 3;  // worker -> 0: int exit status of its current job
 constexpr int kJob = 4;       // 0 -> worker: int index of the job in the study
 constexpr int kStop = 5;      // 0 -> worker: no more jobs, finish
-
-volatile std::sig_atomic_t g_signal = 0;
-void on_signal(int signal) { g_signal = signal; }
 
 int rank_count() {
   int size = 1;
@@ -49,12 +50,12 @@ int run_worker_rank(const study::Study& study, const RunOptions& options, int ra
     MPI_Recv(&index, 1, MPI_INT, 0, MPI_ANY_TAG, MPI_COMM_WORLD, &status);
     if (status.MPI_TAG == kStop) return 0;
     const study::StudyJob& job = study.jobs.at(static_cast<std::size_t>(index));
-    const std::string folder = study.results_folder() + "/jobs/" + job.id();
+    const std::string folder = job_folder(study, job);
     std::filesystem::create_directories(folder);
     const std::function<void(const std::string&)> write = [](const std::string& text) {
       send_text(text, kLines);
     };
-    const std::function<bool()> stop = [] { return g_signal != 0; };
+    const std::function<bool()> stop = [] { return stop_signal() != 0; };
     int code = run_job_streaming(job, folder, options.checkpoint_every, write, stop);
     MPI_Send(&code, 1, MPI_INT, 0, kFinished, MPI_COMM_WORLD);
     (void)rank;
@@ -84,12 +85,12 @@ int run_coordinator(const study::Study& study, const RunOptions& options) {
     ++stopped_ranks;
   };
   while (stopped_ranks < ranks - 1) {
-    if (g_signal != 0 && !stopping) {
+    if (stop_signal() != 0 && !stopping) {
       stopping = true;
       book.log(
           fmt::format("{}: every rank checkpoints its job and stops; run the same command "
                       "to resume",
-                      g_signal == SIGINT ? "interrupted" : "terminated"));
+                      stop_signal() == SIGINT ? "interrupted" : "terminated"));
     }
     int flag = 0;
     MPI_Status status;
@@ -127,7 +128,7 @@ int run_coordinator(const study::Study& study, const RunOptions& options) {
       const study::StudyJob* job = busy.at(source);
       busy.erase(source);
       if (code == 4) {
-        book.interrupted(*job, g_signal == SIGINT ? "SIGINT" : "SIGTERM");
+        book.interrupted(*job, stop_signal() == SIGINT ? "SIGINT" : "SIGTERM");
         stop_rank(source);
       } else if (book.finished(*job, code)) {
         queue.push_back(job);
@@ -138,7 +139,7 @@ int run_coordinator(const study::Study& study, const RunOptions& options) {
     }
   }
   book.summary();
-  return stopping ? (g_signal == SIGINT ? 130 : 0) : book.exit_code();
+  return stopping ? (stop_signal() == SIGINT ? 130 : 0) : book.exit_code();
 }
 
 }  // namespace
@@ -152,17 +153,21 @@ bool launched_with_several_ranks() {
 
 int run_study_mpi(const study::Study& study, const RunOptions& options) {
   MPI_Init(nullptr, nullptr);
-  struct sigaction action {};
-  action.sa_handler = on_signal;
-  sigaction(SIGINT, &action, nullptr);
-  sigaction(SIGTERM, &action, nullptr);
+  install_stop_handlers();  // again: MPI_Init may have set its own
   int rank = 0;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   int code = 0;
   if (rank_count() < 2) {
     code = run_study(study, options);
   } else if (rank == 0) {
-    code = run_coordinator(study, options);
+    try {
+      code = run_coordinator(study, options);
+    } catch (const drumix::Error& e) {
+      // The other ranks wait for jobs that will never come (a study locked by another run, a
+      // damaged database): end them all, with the exit code a one-process run would give.
+      std::cerr << "drumix: " << e.what() << std::endl;
+      MPI_Abort(MPI_COMM_WORLD, e.kind() == drumix::Error::Kind::kInput ? 2 : 1);
+    }
   } else {
     code = run_worker_rank(study, options, rank);
   }
