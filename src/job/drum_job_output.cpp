@@ -95,6 +95,9 @@ void DrumJobOutput::samples(double, const std::vector<Sample>& samples) {
     csv_ << fmt::format("{:.6g},{},{},{:.17g}\n", s.t, s.index, s.region, s.value);
     all_.push_back(s);
   }
+  // Into the kernel at once: a run killed later (kill -9 included) keeps every row up to here,
+  // so the resumed run's samples.csv holds the whole series, as the database does.
+  csv_.flush();
 }
 
 void DrumJobOutput::snapshot(double rotation_time, const dem::Engine& engine) {

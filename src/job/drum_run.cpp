@@ -107,8 +107,7 @@ DrumJobSummary run_drum_job(const study::DrumJob& job, DrumJobSink& sink,
   // The end pinned like every sample (rotation start + whole steps of rotation), so the last sample
   // at t = duration always falls inside the run.
   const std::uint64_t end_step = rotation_step + step_at(job.rotation.duration);
-  const auto sample_count =
-      static_cast<std::uint64_t>(std::floor(job.rotation.duration / job.sampling.every + 1e-9));
+  const std::uint64_t sample_count = job.sample_times() - 1;  // the index of the last one
   const auto snapshot_count = job.snapshots.every > 0.0
                                   ? static_cast<std::uint64_t>(std::floor(
                                         job.rotation.duration / job.snapshots.every + 1e-9))

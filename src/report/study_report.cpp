@@ -28,6 +28,10 @@ struct CaseRow {
   double max = 0.0;
   std::optional<double> t90;
   bool measured = false;
+  // Done, but the database holds fewer sample times than the job's spec asks for (samples lost
+  // after the run): shown, flagged, and left out of the factor effects until `drumix run` reruns
+  // it.
+  std::string incomplete;
 };
 
 struct LevelRow {
@@ -173,13 +177,23 @@ class StudyReport {
     std::map<std::string, std::map<std::string, std::string>> by_job;
     for (const auto& row : factors.rows) by_job[row[0].text][row[1].text] = row[2].text;
     for (auto& c : cases_) c.factors = by_job[c.job];
+    std::map<std::string, std::string> incomplete;
+    for (const auto& record : db_.jobs(study_.name)) {
+      if (record.incomplete_series()) {
+        incomplete[record.id] = fmt::format("INCOMPLETE: {} of {} sample times",
+                                            record.recorded_times, *record.sample_times);
+      }
+    }
+    for (auto& c : cases_) {
+      if (incomplete.count(c.job)) c.incomplete = incomplete[c.job];
+    }
   }
 
   Table case_table() const {
     Table t;
     t.columns = {"case", "job"};
     for (const auto& f : factors_) t.columns.push_back(f);
-    for (const char* c : {"mean", "final", "max", "t90 [s]"}) t.columns.push_back(c);
+    for (const char* c : {"mean", "final", "max", "t90 [s]", "series"}) t.columns.push_back(c);
     for (const auto& c : cases_) {
       std::vector<std::string> row{c.label, c.job};
       for (const auto& f : factors_) row.push_back(c.factors.count(f) ? c.factors.at(f) : "");
@@ -188,8 +202,9 @@ class StudyReport {
         row.push_back(fixed(c.final_value));
         row.push_back(fixed(c.max));
         row.push_back(c.t90 ? fmt::format("{:.2f}", *c.t90) : "");
+        row.push_back(c.incomplete.empty() ? "whole" : c.incomplete + " (rerun: drumix run)");
       } else {
-        row.insert(row.end(), {"not run", "", "", ""});
+        row.insert(row.end(), {"not run", "", "", "", ""});
       }
       t.rows.push_back(row);
     }
@@ -220,7 +235,7 @@ class StudyReport {
       std::map<std::string, std::vector<double>> values;
       std::map<std::string, std::map<std::string, double>> groups;  // others -> level -> mean
       for (const auto& c : cases_) {
-        if (!c.measured || !c.factors.count(factor)) continue;
+        if (!c.measured || !c.incomplete.empty() || !c.factors.count(factor)) continue;
         const std::string level = c.factors.at(factor);
         if (std::find(levels.begin(), levels.end(), level) == levels.end()) levels.push_back(level);
         values[level].push_back(c.mean);

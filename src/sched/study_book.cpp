@@ -3,17 +3,65 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
+#include <filesystem>
 #include <iostream>
+#include <limits>
 #include <sstream>
 
+#include "sched/job_checkpoint.h"
 #include "sched/study_database.h"
 
 namespace sched {
 
 using Clock = std::chrono::steady_clock;
 
+namespace {
+
+std::vector<std::unique_ptr<StudyLock>> lock_study(const study::Study& study,
+                                                   const std::string& database) {
+  namespace fs = std::filesystem;
+  std::vector<std::unique_ptr<StudyLock>> locks;
+  const std::string folder = study.results_folder();
+  fs::create_directories(folder);
+  locks.push_back(
+      std::make_unique<StudyLock>(folder + "/.drumix-run.lock",
+                                  fmt::format("study {}'s results folder {}", study.name, folder)));
+  if (!database.empty()) {
+    std::error_code error;
+    const fs::path in_folder = fs::weakly_canonical(fs::path(folder) / "study.sqlite", error);
+    const fs::path given = fs::weakly_canonical(database, error);
+    if (given != in_folder) {
+      locks.push_back(
+          std::make_unique<StudyLock>(database + ".drumix-run.lock", "database " + database));
+    }
+  }
+  return locks;
+}
+
+// Removes a job's checkpoints, so that its next run starts from t = 0.
+void discard_checkpoints(const std::filesystem::path& folder) {
+  for (const char* name : {"checkpoint.h5", "checkpoint.prev.h5", "checkpoint.h5.partial"}) {
+    std::error_code ignored;
+    std::filesystem::remove(folder / name, ignored);
+  }
+}
+
+}  // namespace
+
 StudyBook::StudyBook(const study::Study& study, const std::string& database, int retries)
-    : study_(study), database_(database_path(study, database)), retries_(retries) {}
+    : study_(study),
+      locks_(lock_study(study, database)),
+      database_(database_path(study, database)),
+      retries_(retries) {}
+
+std::vector<int> StudyBook::lock_fds() const {
+  std::vector<int> fds;
+  for (const auto& lock : locks_) {
+    if (lock->held()) fds.push_back(lock->fd());
+  }
+  return fds;
+}
 
 void StudyBook::log(const std::string& line) const { std::cerr << "drumix: " << line << std::endl; }
 
@@ -34,7 +82,18 @@ std::vector<const study::StudyJob*> StudyBook::open(std::size_t workers) {
   std::vector<const study::StudyJob*> queue;
   for (const auto& record : database_.jobs(study_.name)) {
     if (!by_id.count(record.id)) continue;  // a job of another version of the study
-    if (record.state == store::JobState::kDone) {
+    if (record.incomplete_series()) {
+      // Samples went missing after the job ran (a database restored from a backup, a row
+      // deleted by hand): run it again rather than report a short series.
+      const std::string reason =
+          fmt::format("done, but the database holds {} of its {} sample times: run again",
+                      record.recorded_times, *record.sample_times);
+      store::ResultsDatabase::Transaction transaction(database_);
+      database_.reopen(record.id, reason);
+      transaction.commit();
+      log(fmt::format("{} ({}): {}", by_id[record.id]->expanded.label, record.id, reason));
+      queue.push_back(by_id[record.id]);
+    } else if (record.state == store::JobState::kDone) {
       ++done_;
     } else {
       queue.push_back(by_id[record.id]);
@@ -49,7 +108,35 @@ std::vector<const study::StudyJob*> StudyBook::open(std::size_t workers) {
   return queue;
 }
 
+void StudyBook::check_checkpoint(const study::StudyJob& job) {
+  const std::filesystem::path folder = job_folder(study_, job);
+  if (!std::filesystem::exists(folder)) return;
+  const ResumePoint resume = find_resume_point(job, folder);
+  if (!resume.state) return;  // the worker starts afresh and reports why
+  // Resuming at sample number n keeps the database's samples before its time and rewrites the
+  // rest: the database must hold exactly those n sample times, 0, every, ..., (n - 1) every.
+  const std::uint64_t next = resume.state->next_sample;
+  const double t = resume.state->resume_sample_time(job.job);
+  const auto held = database_.sample_times_before(job.id(), t);
+  const double last = static_cast<double>(next) * job.job.sampling.every - job.job.sampling.every;
+  const bool agree =
+      held.count == static_cast<std::int64_t>(next) &&
+      (next == 0 || std::abs(held.last - last) <= 1e-9 * std::max(1.0, std::abs(last)));
+  if (agree) return;
+  const std::string detail = fmt::format(
+      "its checkpoint resumes at t = {} s after {} sample times, but the database holds {} "
+      "before that{}: the checkpoint is discarded and the job restarts from t = 0",
+      t, next, held.count,
+      held.count > 0 ? fmt::format(" (the last at t = {} s)", held.last) : std::string());
+  discard_checkpoints(folder);
+  store::ResultsDatabase::Transaction transaction(database_);
+  database_.log_event(job.id(), "checkpoint_discarded", detail);
+  transaction.commit();
+  log(fmt::format("{} ({}): {}", job.expanded.label, job.id(), detail));
+}
+
 void StudyBook::started(const study::StudyJob& job, const std::string& worker) {
+  check_checkpoint(job);
   store::ResultsDatabase::Transaction transaction(database_);
   database_.mark_running(job.id(), worker);
   transaction.commit();
@@ -143,8 +230,21 @@ bool StudyBook::finished(const study::StudyJob& job, int status, const std::stri
   Live& live = live_[job.id()];
   const std::string id = job.id();
   if (live.done && status == 0) {
-    store::ResultsDatabase::Transaction transaction(database_);
     flush(job, live);
+    // Done means a whole series: anything short (the database changed under the run) is a
+    // failure, rerun from t = 0.
+    const auto held = database_.sample_times_before(id, std::numeric_limits<double>::infinity());
+    const auto expected = static_cast<std::int64_t>(job.job.sample_times());
+    if (held.count != expected) {
+      live.done = false;
+      live.error = fmt::format(
+          "the run ended with {} of its {} sample times in the database: rerunning it from t = 0",
+          held.count, expected);
+      discard_checkpoints(job_folder(study_, job));
+    }
+  }
+  if (live.done && status == 0) {
+    store::ResultsDatabase::Transaction transaction(database_);
     database_.mark_done(id, live.summary);
     transaction.commit();
     ++done_;

@@ -2,9 +2,11 @@
 
 #include <chrono>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "sched/study_lock.h"
 #include "store/results_database.h"
 #include "study/study_spec.h"
 
@@ -16,7 +18,13 @@ namespace sched {
 // interruptions, decides retries, and reports progress on stderr.
 class StudyBook {
  public:
+  // Locks the study's results folder (and the database, when it lies elsewhere) for this
+  // coordinator first: a second `drumix run` on the same study fails here, before it touches
+  // anything (sched/study_lock.h).
   StudyBook(const study::Study& study, const std::string& database, int retries);
+
+  // The locks' descriptors, which a forked worker closes.
+  std::vector<int> lock_fds() const;
 
   // Registers the study and its jobs, marks jobs a dead coordinator left running as interrupted,
   // and returns the jobs to run (not done), largest estimated cost first so that the long jobs
@@ -51,10 +59,15 @@ class StudyBook {
     double checkpoint_seconds = 0.0;
     std::chrono::steady_clock::time_point started;
   };
+  // Before a job starts: a checkpoint that does not agree with the samples the database holds
+  // (a database deleted, emptied or swapped while checkpoints survived) is discarded, with the
+  // reason in job_events, so the job restarts from t = 0 instead of leaving a gap.
+  void check_checkpoint(const study::StudyJob& job);
   void handle(const study::StudyJob& job, Live& live, const std::string& line);
   void flush(const study::StudyJob& job, Live& live);
 
   const study::Study& study_;
+  std::vector<std::unique_ptr<StudyLock>> locks_;  // before the database: taken before it opens
   store::ResultsDatabase database_;
   int retries_;
   std::map<std::string, Live> live_;

@@ -10,6 +10,10 @@ std::string database_path(const study::Study& study, const std::string& db) {
   return study.results_folder() + "/study.sqlite";
 }
 
+std::string job_folder(const study::Study& study, const study::StudyJob& job) {
+  return study.results_folder() + "/jobs/" + job.id();
+}
+
 store::JobFactor job_factor(const std::string& path, const nlohmann::json& value) {
   store::JobFactor factor;
   factor.factor = path;
@@ -34,6 +38,7 @@ std::vector<std::string> register_study(store::ResultsDatabase& database,
     record.steps = static_cast<std::int64_t>(job.job.total_steps());
     record.time_step = job.job.time_step;
     record.estimated_core_hours = job.estimated_core_hours;
+    record.sample_times = static_cast<std::int64_t>(job.job.sample_times());
     for (const auto& [path, value] : job.expanded.factors) {
       record.factors.push_back(job_factor(path, value));
     }

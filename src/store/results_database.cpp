@@ -7,11 +7,13 @@
 #include <charconv>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <set>
 #include <utility>
 
 #include "core/error.h"
+#include "core/printable.h"
 
 namespace store {
 
@@ -194,6 +196,27 @@ INSERT INTO about (name, kind, description) VALUES
    'solid_fraction (of the bed''s interior), surface_height [m] (the axis at 0) and ' ||
    'bulk_packing (solid over bulk volume).');
 )sql"},
+    {3, R"sql(
+ALTER TABLE jobs ADD COLUMN sample_times INTEGER CHECK (sample_times IS NULL OR sample_times > 0);
+
+CREATE VIEW job_series AS
+SELECT sj.study, sj.position, sj.label, sj.job, substr(sj.job, 1, 16) AS short_id, j.state,
+       j.sample_times AS expected_times,
+       (SELECT COUNT(DISTINCT s.t) FROM samples s WHERE s.job = j.id) AS recorded_times,
+       (SELECT MAX(s.t) FROM samples s WHERE s.job = j.id) AS last_t,
+       CASE WHEN j.sample_times IS NULL THEN NULL
+            WHEN (SELECT COUNT(DISTINCT s.t) FROM samples s WHERE s.job = j.id) = j.sample_times
+            THEN 1 ELSE 0 END AS complete
+FROM study_jobs sj JOIN jobs j ON j.id = sj.job;
+
+INSERT INTO about (name, kind, description) VALUES
+  ('job_series', 'view', 'Whether each job''s index series is whole: expected_times (sample ' ||
+   'times its spec asks for; NULL for jobs registered by a drumix before schema 3), ' ||
+   'recorded_times (distinct t in samples), last_t [s] and complete (1, 0, or NULL when not ' ||
+   'known). A done job with complete = 0 lost samples: drumix run reruns it.');
+UPDATE about SET description = description || ' sample_times: the number of sample times ' ||
+   'its spec asks for.' WHERE name = 'jobs';
+)sql"},
 };
 
 constexpr int kLatestVersion = kMigrations[std::size(kMigrations) - 1].version;
@@ -217,6 +240,23 @@ int read_only_authorizer(void*, int action, const char* first, const char* secon
       "table_info",       "table_xinfo",       "index_list",      "index_info", "index_xinfo",
       "foreign_key_list", "foreign_key_check", "integrity_check", "quick_check"};
   return kDescriptive.count(std::string_view(first)) != 0 ? SQLITE_OK : SQLITE_DENY;
+}
+
+// "file:PATH?immutable=1", PATH percent-encoded where a URI needs it.
+std::string immutable_uri(const std::string& path) {
+  std::string uri = "file:";
+  for (const char c : path) {
+    const auto u = static_cast<unsigned char>(c);
+    if (c == '%' || c == '?' || c == '#' || u < 0x21 || u >= 0x7f) {
+      static const char* hex = "0123456789ABCDEF";
+      uri += '%';
+      uri += hex[u >> 4];
+      uri += hex[u & 15];
+    } else {
+      uri += c;
+    }
+  }
+  return uri + "?immutable=1";
 }
 
 std::string format_real(double value) {
@@ -432,6 +472,7 @@ struct ResultsDatabase::Impl {
   }
 
   void check_identity(std::int64_t version);
+  void check_integrity();
   void migrate(std::int64_t from);
   void rebuild_jobs_wide();
   JobState state_of(const std::string& id);
@@ -466,6 +507,29 @@ void ResultsDatabase::Impl::check_identity(std::int64_t version) {
                                   std::to_string(version) +
                                   "); open it read-write once (drumix status) to upgrade it");
   }
+}
+
+void ResultsDatabase::Impl::check_integrity() {
+  // quick_check reads every page and checks the b-trees' structure (not the indexes against
+  // their tables): O(size), a fraction of a second for a study's database.
+  std::vector<std::string> problems;
+  try {
+    Statement check = prepare("PRAGMA quick_check(3)");
+    while (check.step()) {
+      const std::string line = check.text(0);
+      if (line != "ok") problems.push_back(line);
+    }
+  } catch (const drumix::Error& e) {
+    problems.push_back(e.message());  // damage that stops the check itself (SQLITE_CORRUPT)
+  }
+  if (problems.empty()) return;
+  std::string detail;
+  for (const auto& p : problems) detail += (detail.empty() ? "" : "; ") + p;
+  throw drumix::Error(
+      path, "the database is damaged (SQLite's quick_check: " + drumix::printable(detail) +
+                "). Nothing was written to it. Restore it from a backup, or move "
+                "it away and run the study again: jobs whose checkpoints the new "
+                "database cannot back restart from t = 0");
 }
 
 void ResultsDatabase::Impl::migrate(std::int64_t from) {
@@ -587,10 +651,25 @@ ResultsDatabase::ResultsDatabase(const std::string& path, Mode mode)
   if (mode == Mode::kReadOnly && !std::filesystem::exists(path, error)) {
     throw drumix::Error(path, "no such results database");
   }
-  const int flags =
-      mode == Mode::kReadOnly ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE;
-  if (sqlite3_open_v2(path.c_str(), &impl_->db, flags, nullptr) != SQLITE_OK) {
+  // A reader must leave no file behind. A WAL database that nobody has open has no -wal file,
+  // and nothing of it lives outside the main file: it is read as immutable (no -shm, no -wal,
+  // no locks), which also works on read-only media and in folders the reader cannot write.
+  // While a -wal file exists (a study being written, or a writer killed before it could fold
+  // the log in) its transactions are part of the database: the reader opens it the ordinary way.
+  const bool immutable = mode == Mode::kReadOnly && !std::filesystem::exists(path + "-wal", error);
+  const int flags = mode == Mode::kReadOnly
+                        ? SQLITE_OPEN_READONLY | (immutable ? SQLITE_OPEN_URI : 0)
+                        : SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE;
+  const std::string name = immutable ? immutable_uri(path) : path;
+  if (sqlite3_open_v2(name.c_str(), &impl_->db, flags, nullptr) != SQLITE_OK) {
     impl_->fail("cannot open the database", drumix::Error::Kind::kInput);
+  }
+  if (mode == Mode::kReadWrite && sqlite3_db_readonly(impl_->db, "main") == 1) {
+    // SQLite quietly falls back to reading a file it may not write: say so now, not at the first
+    // sample the study wants to record.
+    throw drumix::Error(path,
+                        "cannot write the database (a read-only file or filesystem); `status`, "
+                        "`query` and `report` can read it where it is");
   }
   sqlite3_busy_timeout(impl_->db, kBusyTimeoutMs);
   // Defensive mode: no writable_schema and no other ways of corrupting the file from SQL.
@@ -604,6 +683,7 @@ ResultsDatabase::ResultsDatabase(const std::string& path, Mode mode)
       impl_->fail("not an SQLite database", drumix::Error::Kind::kInput);
     }
     impl_->check_identity(version);
+    impl_->check_integrity();  // before anything is written into a damaged file
     if (mode == Mode::kReadOnly) {
       impl_->exec("PRAGMA query_only = 1");
       sqlite3_set_authorizer(impl_->db, read_only_authorizer, nullptr);
@@ -772,20 +852,22 @@ void ResultsDatabase::upsert_job(const std::string& study, const JobRecord& job)
   }
   impl_
       ->prepare(std::string("INSERT INTO jobs (id, spec_json, particles, steps, time_step, "
-                            "estimated_core_hours, created_at, updated_at) VALUES (?1, ?2, ?3, "
-                            "?4, ?5, ?6, ") +
+                            "estimated_core_hours, sample_times, created_at, updated_at) VALUES "
+                            "(?1, ?2, ?3, ?4, ?5, ?6, ?7, ") +
                 kNow + ", " + kNow +
                 ") ON CONFLICT (id) DO UPDATE SET spec_json = excluded.spec_json, particles = "
                 "COALESCE(excluded.particles, particles), steps = COALESCE(excluded.steps, "
                 "steps), time_step = COALESCE(excluded.time_step, time_step), "
                 "estimated_core_hours = COALESCE(excluded.estimated_core_hours, "
-                "estimated_core_hours), updated_at = excluded.updated_at")
+                "estimated_core_hours), sample_times = COALESCE(excluded.sample_times, "
+                "sample_times), updated_at = excluded.updated_at")
       .bind(1, job.id)
       .bind(2, job.spec_json)
       .bind(3, job.particles)
       .bind(4, job.steps)
       .bind(5, job.time_step)
       .bind(6, job.estimated_core_hours)
+      .bind(7, job.sample_times)
       .run();
   impl_
       ->prepare(
@@ -882,6 +964,24 @@ void ResultsDatabase::mark_interrupted(const std::string& id, const std::string&
   transaction.commit();
 }
 
+void ResultsDatabase::reopen(const std::string& id, const std::string& reason) {
+  Transaction transaction(*this);
+  const JobState current = impl_->state_of(id);
+  if (current != JobState::kDone) {
+    throw drumix::Error(impl_->path,
+                        "job " + id + " is " + std::string(to_string(current)) +
+                            ", not done, and cannot be reopened",
+                        drumix::Error::Kind::kInternal);
+  }
+  impl_
+      ->prepare(std::string("UPDATE jobs SET state = 'pending', progress = 0, updated_at = ") +
+                kNow + " WHERE id = ?1")
+      .bind(1, id)
+      .run();
+  impl_->log(id, "reopened", reason);
+  transaction.commit();
+}
+
 int ResultsDatabase::interrupt_running_jobs(const std::string& reason) {
   Transaction transaction(*this);
   std::vector<std::string> ids;
@@ -909,7 +1009,8 @@ namespace {
 constexpr const char* kJobColumns =
     "j.id, sj.study, sj.label, j.spec_json, j.state, j.attempts, j.worker, j.started_at, "
     "j.finished_at, j.error, j.particles, j.steps, j.time_step, j.wall_seconds, j.progress, "
-    "j.estimated_core_hours";
+    "j.estimated_core_hours, j.sample_times, (SELECT COUNT(DISTINCT s.t) FROM samples s WHERE "
+    "s.job = j.id)";
 
 JobRecord read_job(const Statement& s) {
   JobRecord job;
@@ -929,6 +1030,8 @@ JobRecord read_job(const Statement& s) {
   job.wall_seconds = s.optional_real(13);
   job.progress = s.real(14);
   job.estimated_core_hours = s.optional_real(15);
+  job.sample_times = s.optional_integer(16);
+  job.recorded_times = s.integer(17);
   return job;
 }
 
@@ -1018,6 +1121,19 @@ void ResultsDatabase::replace_samples_from(const std::string& id, double t0,
              "from t = " + format_real(t0) + " s: " + std::to_string(removed) + " removed, " +
                  std::to_string(samples.size()) + " written");
   transaction.commit();
+}
+
+ResultsDatabase::SampleTimes ResultsDatabase::sample_times_before(const std::string& id,
+                                                                  double t_end) const {
+  Statement statement =
+      impl_->prepare("SELECT COUNT(DISTINCT t), MAX(t) FROM samples WHERE job = ?1 AND t < ?2");
+  statement.bind(1, id).bind(2, t_end);
+  SampleTimes times;
+  if (statement.step()) {
+    times.count = statement.integer(0);
+    times.last = statement.optional_real(1).value_or(std::numeric_limits<double>::quiet_NaN());
+  }
+  return times;
 }
 
 std::vector<Sample> ResultsDatabase::samples(const std::string& id) const {

@@ -18,7 +18,8 @@ namespace store {
 //   studies(name PK, file, spec_json, created_at, updated_at)
 //   study_factors(study, factor, position)           the factor names of each study's design
 //   jobs(id PK, spec_json, state, attempts, worker, started_at, finished_at, error, particles,
-//        steps, time_step, wall_seconds, progress, estimated_core_hours, created_at, updated_at)
+//        steps, time_step, wall_seconds, progress, estimated_core_hours, created_at, updated_at,
+//        sample_times (version 3))
 //   study_jobs(study, job, label, position)          which jobs make up a study, and their labels
 //   job_factors(job, factor, value_text, value_num)  long form: one row per job and factor
 //   samples(job, t, index_name, region, value)       long form: one row per index sample
@@ -26,7 +27,8 @@ namespace store {
 //   about(name, kind, description)
 // Views: job_overview, job_factor_table, jobs_wide (one column per factor of every registered
 // study), index_summary (per job, index and region: mean, final, maximum, time to 90 %),
-// job_fill (version 2: per job, the fill its bed got when rotation started).
+// job_fill (version 2: per job, the fill its bed got when rotation started), job_series
+// (version 3: per job, the sample times expected and recorded, and whether the series is whole).
 //
 // A job id is a content hash of the job's resolved spec, so the same job can belong to several
 // studies kept in one database: jobs are stored once (their results are the same) and
@@ -37,7 +39,7 @@ namespace store {
 // (WAL mode). Every write is one transaction. Throws drumix::Error whose `where` is the database
 // file.
 
-inline constexpr int kResultsSchemaVersion = 2;
+inline constexpr int kResultsSchemaVersion = 3;
 inline constexpr std::int32_t kResultsApplicationId = 0x44524d58;  // "DRMX"
 
 enum class JobState { kPending, kRunning, kDone, kFailed, kInterrupted };
@@ -81,6 +83,14 @@ struct JobRecord {
   std::optional<double> wall_seconds;          // [s] of the last run
   double progress = 0.0;                       // share of the job done, 0 to 1
   std::optional<double> estimated_core_hours;  // from `drumix plan`
+  // Sample times the job's spec asks for (rotation time 0, every, ...); unknown for a job
+  // registered before schema 3. Read back with the distinct times the samples table holds.
+  std::optional<std::int64_t> sample_times;
+  std::int64_t recorded_times = 0;  // read only
+  // A done job whose series is short (samples lost after it ran), as far as is known.
+  bool incomplete_series() const {
+    return state == JobState::kDone && sample_times && recorded_times != *sample_times;
+  }
   std::vector<JobFactor> factors;
 };
 
@@ -194,6 +204,8 @@ class ResultsDatabase {
   void mark_done(const std::string& id, const JobSummary& summary);
   void mark_failed(const std::string& id, const std::string& error);
   void mark_interrupted(const std::string& id, const std::string& reason = {});
+  // A done job back to pending (its series turned out incomplete): the next run reruns it.
+  void reopen(const std::string& id, const std::string& reason);
   // Marks every job still `running` as interrupted: after a coordinator died, nobody runs them.
   // Returns how many.
   int interrupt_running_jobs(const std::string& reason);
@@ -209,6 +221,12 @@ class ResultsDatabase {
   // t >= t0), in one transaction, so a rerun from t0 leaves no duplicate and no gap.
   void replace_samples_from(const std::string& id, double t0, const std::vector<Sample>& samples);
   std::vector<Sample> samples(const std::string& id) const;  // by t, index, region
+  // The distinct sample times of a job before `t_end` [s]: how many, and the last (NaN if none).
+  struct SampleTimes {
+    std::int64_t count = 0;
+    double last = 0.0;
+  };
+  SampleTimes sample_times_before(const std::string& id, double t_end) const;
 
   // Runs one SQL statement (for `drumix query`; a read-only database refuses any write with
   // SQLite's error). An error is kInput, naming the database file.

@@ -3,7 +3,10 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -91,6 +94,40 @@ void expect_same_final_states(const Folder& a, const Folder& b) {
   }
 }
 
+std::string format_number(const char* format, double v) {
+  char text[64];
+  std::snprintf(text, sizeof text, format, v);
+  return text;
+}
+
+// Each job folder's samples.csv holds the same samples as the database: times as the CSV writes
+// them (6 digits), values to the last bit (17 digits).
+void expect_csv_matches_database(const Folder& f) {
+  store::ResultsDatabase db(f.db().string(), store::ResultsDatabase::Mode::kReadOnly);
+  for (const auto& job : db.jobs("resume")) {
+    std::ifstream csv(f.dir / "results/resume/jobs" / job.id / "samples.csv");
+    ASSERT_TRUE(csv) << job.id;
+    std::string line;
+    std::getline(csv, line);
+    EXPECT_EQ(line, "t,index,region,value");
+    std::vector<std::string> from_csv;
+    while (std::getline(csv, line)) {
+      const auto last = line.rfind(',');
+      from_csv.push_back(line.substr(0, last) + "," +
+                         format_number("%.17g", std::stod(line.substr(last + 1))));
+    }
+    std::vector<std::string> from_db;
+    for (const auto& s : db.samples(job.id)) {
+      from_db.push_back(format_number("%.6g", s.t) + "," + s.index_name + "," + s.region + "," +
+                        format_number("%.17g", s.value));
+    }
+    std::sort(from_csv.begin(), from_csv.end());
+    std::sort(from_db.begin(), from_db.end());
+    EXPECT_EQ(from_csv.size(), from_db.size()) << job.label;
+    EXPECT_EQ(from_csv, from_db) << job.label;
+  }
+}
+
 class Resume : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
@@ -125,6 +162,7 @@ TEST_F(Resume, ThreeKillsGiveTheUninterruptedResult) {
   expect_all_done(f);
   EXPECT_EQ(samples(f), samples(*straight_));
   expect_same_final_states(*straight_, f);
+  expect_csv_matches_database(f);
 }
 
 // SIGTERM: the workers checkpoint and stop, the coordinator exits 0 with the jobs interrupted; the
@@ -170,6 +208,106 @@ TEST_F(Resume, TruncatedCheckpointFallsBackWithItsReasonRecorded) {
   ASSERT_EQ(events.rows.size(), static_cast<std::size_t>(truncated));
   EXPECT_NE(events.rows[0][0].text.find("truncated"), std::string::npos) << events.rows[0][0].text;
   EXPECT_NE(events.rows[0][0].text.find("checkpoint.prev.h5"), std::string::npos);
+  expect_all_done(f);
+  EXPECT_EQ(samples(f), samples(*straight_));
+}
+
+std::string read_text(const fs::path& file) {
+  std::ifstream in(file);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+std::string host_name() {
+  char host[256] = {};
+  ::gethostname(host, sizeof host - 1);
+  return host;
+}
+
+// A second `drumix run` while one runs exits 2 at once, naming the first one's pid and host, and
+// touches nothing: the first run completes with the uninterrupted result.
+TEST_F(Resume, ASecondRunnerIsRefusedWhileOneRuns) {
+  Folder f("second-runner");
+  const pid_t first = spawn(f, kRun);
+  std::this_thread::sleep_for(std::chrono::duration<double>(0.3 * run_seconds_));
+  const auto asked = Clock::now();
+  EXPECT_EQ(wait_exit(spawn(f, kRun)), 2);
+  EXPECT_LT(std::chrono::duration<double>(Clock::now() - asked).count(), 5.0);
+  const std::string log = read_text(f.dir / "run.log");
+  EXPECT_NE(
+      log.find("in use by drumix run, pid " + std::to_string(first) + " on host " + host_name()),
+      std::string::npos)
+      << log;
+  ASSERT_EQ(wait_exit(first), 0) << log;
+  expect_all_done(f);
+  EXPECT_EQ(samples(f), samples(*straight_));
+  // The lock died with its holder: the next run starts (and finds nothing to do).
+  EXPECT_EQ(wait_exit(spawn(f, kRun)), 0);
+}
+
+// Two runners started at the same instant: exactly one runs the study, the other exits 2.
+TEST_F(Resume, TwoRunnersStartedTogetherRunTheStudyOnce) {
+  Folder f("two-runners");
+  const pid_t a = spawn(f, kRun);
+  const pid_t b = spawn(f, kRun);
+  const int ea = wait_exit(a);
+  const int eb = wait_exit(b);
+  EXPECT_EQ(std::min(ea, eb), 0) << read_text(f.dir / "run.log");
+  EXPECT_EQ(std::max(ea, eb), 2) << read_text(f.dir / "run.log");
+  expect_all_done(f);
+  EXPECT_EQ(samples(f), samples(*straight_));
+}
+
+// The database deleted while the jobs' checkpoints survive: no job resumes into a database that
+// lacks its earlier samples. Each restarts from t = 0, says why in job_events, and the series are
+// whole again.
+TEST_F(Resume, ADeletedDatabaseRestartsJobsWhoseCheckpointsItCannotBack) {
+  Folder f("deleted-db");
+  const pid_t pid = spawn(f, kRun);
+  std::this_thread::sleep_for(std::chrono::duration<double>(0.5 * run_seconds_));
+  ::kill(pid, SIGKILL);
+  wait_exit(pid);
+  int checkpointed = 0;
+  for (const auto& entry : fs::directory_iterator(f.dir / "results/resume/jobs")) {
+    checkpointed += fs::exists(entry.path() / "checkpoint.h5");
+  }
+  ASSERT_GT(checkpointed, 0) << "no job had a checkpoint yet";
+  for (const char* suffix : {"", "-wal", "-shm"}) fs::remove(f.db().string() + suffix);
+  ASSERT_EQ(wait_exit(spawn(f, kRun)), 0);
+  store::ResultsDatabase db(f.db().string(), store::ResultsDatabase::Mode::kReadOnly);
+  const auto events =
+      db.query("SELECT detail FROM job_events WHERE event = 'checkpoint_discarded'");
+  EXPECT_EQ(events.rows.size(), static_cast<std::size_t>(checkpointed));
+  if (!events.rows.empty()) {
+    EXPECT_NE(events.rows[0][0].text.find("restarts from t = 0"), std::string::npos)
+        << events.rows[0][0].text;
+  }
+  expect_all_done(f);
+  EXPECT_EQ(samples(f), samples(*straight_));
+  const auto whole = db.query("SELECT COUNT(*) FROM job_series WHERE complete = 1");
+  EXPECT_EQ(whole.rows[0][0].text, "2");
+}
+
+// Samples of a done job lost afterwards (rows deleted by hand): status flags the job, and the
+// next run reruns it to a whole series.
+TEST_F(Resume, ADoneJobThatLostSamplesIsFlaggedAndRerun) {
+  Folder f("lost-samples");
+  fs::copy(straight_->dir / "results", f.dir / "results", fs::copy_options::recursive);
+  std::string id;
+  {
+    store::ResultsDatabase db(f.db().string());
+    id = db.jobs("resume").at(0).id;
+    db.replace_samples_from(id, 1.0, {});
+  }
+  const std::string status =
+      "cd " + f.dir.string() + " && " + DRUMIX_BINARY + " status study.json > status.txt";
+  ASSERT_EQ(std::system(status.c_str()), 0);
+  const std::string shown = read_text(f.dir / "status.txt");
+  EXPECT_NE(shown.find("INCOMPLETE: 4 of 9 sample times"), std::string::npos) << shown;
+  ASSERT_EQ(wait_exit(spawn(f, kRun)), 0);
+  store::ResultsDatabase db(f.db().string(), store::ResultsDatabase::Mode::kReadOnly);
+  const auto events = db.query("SELECT job FROM job_events WHERE event = 'reopened'");
+  ASSERT_EQ(events.rows.size(), 1u);
+  EXPECT_EQ(events.rows[0][0].text, id);
   expect_all_done(f);
   EXPECT_EQ(samples(f), samples(*straight_));
 }

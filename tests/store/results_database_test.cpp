@@ -170,7 +170,9 @@ TEST_F(ResultsDatabaseTest, VersionOneDatabaseGainsTheFillViewKeepingItsData) {
                                {0.5, "nn", "all", 0.2}});
   }
   raw_exec(
-      "DROP VIEW job_fill; DELETE FROM about WHERE name = 'job_fill'; PRAGMA user_version = 1");
+      "DROP VIEW job_series; DELETE FROM about WHERE name = 'job_series'; ALTER TABLE jobs DROP "
+      "COLUMN sample_times; DROP VIEW job_fill; DELETE FROM about WHERE name = 'job_fill'; "
+      "PRAGMA user_version = 1");
   try {
     ResultsDatabase db(path_, ResultsDatabase::Mode::kReadOnly);
     FAIL() << "read a version 1 database without upgrading it";
@@ -178,13 +180,161 @@ TEST_F(ResultsDatabaseTest, VersionOneDatabaseGainsTheFillViewKeepingItsData) {
     EXPECT_THAT(e.message(), HasSubstr("older drumix (schema version 1"));
   }
   ResultsDatabase db(path_);
-  EXPECT_EQ(db.schema_version(), 2);
+  EXPECT_EQ(db.schema_version(), kResultsSchemaVersion);
   EXPECT_EQ(db.samples("aaaa").size(), 4u);
   EXPECT_EQ(scalar(db, "SELECT fill_fraction = 0.71 FROM job_fill WHERE job = 'aaaa'"), "1");
   EXPECT_EQ(scalar(db, "SELECT solid_fraction = 0.595 FROM job_fill WHERE job = 'aaaa'"), "1");
   EXPECT_EQ(scalar(db, "SELECT surface_height IS NULL FROM job_fill WHERE job = 'aaaa'"), "1");
   EXPECT_EQ(scalar(db, "SELECT COUNT(*) FROM job_fill"), "1");  // bbbb has no fill samples
   EXPECT_EQ(scalar(db, "SELECT COUNT(*) FROM about WHERE name = 'job_fill'"), "1");
+}
+
+TEST_F(ResultsDatabaseTest, VersionTwoDatabaseGainsTheSeriesViewKeepingItsData) {
+  // A database as drumix wrote it before schema version 3: no sample_times, no job_series.
+  {
+    ResultsDatabase db(path_);
+    register_paper(db);
+    db.record_samples("aaaa", {{0.0, "nn", "all", 0.03}, {0.5, "nn", "all", 0.2}});
+  }
+  raw_exec(
+      "DROP VIEW job_series; DELETE FROM about WHERE name = 'job_series'; ALTER TABLE jobs DROP "
+      "COLUMN sample_times; PRAGMA user_version = 2");
+  EXPECT_THROW(ResultsDatabase(path_, ResultsDatabase::Mode::kReadOnly), drumix::Error);
+  ResultsDatabase db(path_);
+  EXPECT_EQ(db.schema_version(), kResultsSchemaVersion);
+  EXPECT_EQ(db.samples("aaaa").size(), 2u);
+  // Jobs registered before version 3 never knew their count: not known, never "incomplete".
+  EXPECT_EQ(scalar(db, "SELECT recorded_times FROM job_series WHERE job = 'aaaa'"), "2");
+  EXPECT_EQ(scalar(db, "SELECT complete IS NULL FROM job_series WHERE job = 'aaaa'"), "1");
+  EXPECT_FALSE(db.job("aaaa")->sample_times.has_value());
+  EXPECT_EQ(scalar(db, "SELECT COUNT(*) FROM about WHERE name = 'job_series'"), "1");
+  // Registered again by this drumix, the count is filled in.
+  JobRecord again = make_job("aaaa", "case 1", "ordinary", 8);
+  again.sample_times = 3;
+  db.upsert_job("paper", again);
+  EXPECT_EQ(scalar(db, "SELECT expected_times FROM job_series WHERE job = 'aaaa'"), "3");
+  EXPECT_EQ(scalar(db, "SELECT complete FROM job_series WHERE job = 'aaaa'"), "0");
+}
+
+// A done job that holds fewer sample times than its spec asks for is flagged, and can be
+// reopened (back to pending, with the reason among its events); a whole one is not flagged.
+TEST_F(ResultsDatabaseTest, DoneJobWithAShortSeriesIsFlaggedAndReopened) {
+  ResultsDatabase db(path_);
+  db.register_study("paper", "jobs/paper.json", "{}", {"drum", "rotation.rpm"});
+  JobRecord job = make_job("aaaa", "case 1", "ordinary", 8);
+  job.sample_times = 3;
+  db.upsert_job("paper", job);
+  db.mark_running("aaaa", "w");
+  db.record_samples("aaaa", {{0.0, "nn", "all", 0.1},
+                             {0.0, "lacey", "all", 0.1},
+                             {0.5, "nn", "all", 0.2},
+                             {0.5, "lacey", "all", 0.2},
+                             {1.0, "nn", "all", 0.3}});
+  db.mark_done("aaaa", {});
+  EXPECT_EQ(db.job("aaaa")->recorded_times, 3);
+  EXPECT_FALSE(db.job("aaaa")->incomplete_series());
+  EXPECT_EQ(db.sample_times_before("aaaa", 1.0).count, 2);
+  EXPECT_EQ(db.sample_times_before("aaaa", 1.0).last, 0.5);
+  EXPECT_TRUE(std::isnan(db.sample_times_before("aaaa", 0.0).last));
+
+  db.replace_samples_from("aaaa", 0.5, {});
+  const auto short_job = db.job("aaaa");
+  EXPECT_EQ(short_job->recorded_times, 1);
+  EXPECT_TRUE(short_job->incomplete_series());
+  db.reopen("aaaa", "lost samples");
+  EXPECT_EQ(db.job("aaaa")->state, JobState::kPending);
+  EXPECT_EQ(scalar(db, "SELECT detail FROM job_events WHERE event = 'reopened'"), "lost samples");
+  EXPECT_THROW(db.reopen("aaaa", "twice"), drumix::Error);  // only a done job is reopened
+}
+
+// A page overwritten on disk (a bad sector, a copy cut short and patched): the open refuses the
+// file with an input error, before writing anything into it, read-write and read-only alike.
+TEST_F(ResultsDatabaseTest, DamagedDatabaseIsRefusedBeforeAnythingIsWritten) {
+  {
+    ResultsDatabase db(path_);
+    register_paper(db);
+    std::vector<Sample> samples;
+    for (int k = 0; k < 4000; ++k) samples.push_back({0.01 * k, "nn", "all", 0.001 * k});
+    db.record_samples("aaaa", samples);
+  }
+  ASSERT_FALSE(fs::exists(path_ + "-wal"));
+  const auto size = fs::file_size(path_);
+  ASSERT_GT(size, 8u * 4096u);
+  {
+    std::fstream file(path_, std::ios::in | std::ios::out | std::ios::binary);
+    file.seekp(static_cast<std::streamoff>(size / 2 / 4096 * 4096));  // a page in the middle
+    const std::string garbage(600, '\xa5');
+    file.write(garbage.data(), static_cast<std::streamsize>(garbage.size()));
+  }
+  const auto read_all = [&] {
+    std::ifstream in(path_, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  const std::string damaged = read_all();
+  for (const auto mode : {ResultsDatabase::Mode::kReadWrite, ResultsDatabase::Mode::kReadOnly}) {
+    try {
+      ResultsDatabase db(path_, mode);
+      ADD_FAILURE() << "opened a damaged database";
+    } catch (const drumix::Error& e) {
+      EXPECT_EQ(e.kind(), drumix::Error::Kind::kInput);
+      EXPECT_EQ(e.where(), path_);
+      EXPECT_THAT(e.message(), HasSubstr("the database is damaged"));
+    }
+    EXPECT_EQ(read_all(), damaged) << "the open wrote into the damaged file";
+  }
+}
+
+// A reader leaves nothing beside a database nobody writes: no -wal, no -shm.
+TEST_F(ResultsDatabaseTest, ReadOnlyOpenCreatesNoFileBesideTheDatabase) {
+  {
+    ResultsDatabase db(path_);
+    register_paper(db);
+  }
+  ASSERT_FALSE(fs::exists(path_ + "-wal"));
+  {
+    ResultsDatabase reader(path_, ResultsDatabase::Mode::kReadOnly);
+    EXPECT_EQ(reader.jobs("paper").size(), 2u);
+    EXPECT_EQ(scalar(reader, "SELECT COUNT(*) FROM jobs"), "2");
+  }
+  std::vector<std::string> names;
+  for (const auto& entry : fs::directory_iterator(folder_)) {
+    names.push_back(entry.path().filename().string());
+  }
+  EXPECT_EQ(names, std::vector<std::string>{"study.sqlite"});
+}
+
+// On read-only media (a read-only bind mount here; needs root and mount rights, else skipped).
+TEST_F(ResultsDatabaseTest, ReadOnlyMediaCanBeQueried) {
+  {
+    ResultsDatabase db(path_);
+    register_paper(db);
+  }
+  const fs::path mount = folder_ / "ro";
+  fs::create_directories(mount);
+  const std::string bind = "mount --bind " + folder_.string() + " " + mount.string() +
+                           " 2>/dev/null && mount -o remount,ro,bind " + mount.string() +
+                           " 2>/dev/null";
+  if (std::system(bind.c_str()) != 0) {
+    std::system(("umount " + mount.string() + " 2>/dev/null").c_str());
+    GTEST_SKIP() << "cannot make a read-only bind mount here (needs root and mount rights)";
+  }
+  const std::string ro_path = (mount / "study.sqlite").string();
+  std::string failure;
+  try {
+    ResultsDatabase reader(ro_path, ResultsDatabase::Mode::kReadOnly);
+    if (reader.jobs("paper").size() != 2u) failure = "wrong job count";
+  } catch (const drumix::Error& e) {
+    failure = e.what();
+  }
+  bool refused_write = false;
+  try {
+    ResultsDatabase writer(ro_path);
+  } catch (const drumix::Error&) {
+    refused_write = true;
+  }
+  std::system(("umount " + mount.string()).c_str());
+  EXPECT_EQ(failure, "");
+  EXPECT_TRUE(refused_write);
 }
 
 TEST_F(ResultsDatabaseTest, AnotherProgramsFileIsRefusedAndLeftAlone) {
@@ -502,7 +652,7 @@ TEST_F(ResultsDatabaseTest, ReadOnlyQueryCannotModifyAnything) {
   const std::string other = (folder_ / "other.sqlite").string();
   ResultsDatabase db(path_, ResultsDatabase::Mode::kReadOnly);
   EXPECT_EQ(scalar(db, "SELECT COUNT(*) FROM jobs"), "2");
-  EXPECT_EQ(scalar(db, "SELECT COUNT(*) FROM pragma_table_info('jobs')"), "16");
+  EXPECT_EQ(scalar(db, "SELECT COUNT(*) FROM pragma_table_info('jobs')"), "17");
   const std::vector<std::string> writes = {
       "INSERT INTO jobs (id, spec_json, created_at, updated_at) VALUES ('x', '{}', '', '')",
       "UPDATE jobs SET state = 'done'",
