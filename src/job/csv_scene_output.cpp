@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "core/error.h"
+#include "core/safe_file.h"
 
 namespace job {
 
@@ -68,7 +69,7 @@ std::vector<std::filesystem::path> CsvSceneOutput::commit() {
   }
   for (const auto& name : written_) {
     const auto target = folder_ / name;
-    std::filesystem::rename(folder_ / (name + ".tmp"), target);
+    drumix::commit_file(folder_ / (name + ".tmp"), target);
     paths.push_back(target);
   }
   return paths;

@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "core/error.h"
+#include "core/safe_file.h"
 #include "job/drum_scene.h"
 #include "plot/section_picture.h"
 
@@ -123,7 +124,7 @@ void DrumJobOutput::snapshot(double rotation_time, const dem::Engine& engine) {
 std::vector<fs::path> DrumJobOutput::commit() {
   csv_.close();
   if (!csv_) throw drumix::Error((folder_ / "samples.csv").string(), "writing failed");
-  fs::rename(folder_ / "samples.csv.partial", folder_ / "samples.csv");
+  drumix::commit_file(folder_ / "samples.csv.partial", folder_ / "samples.csv");
   std::vector<fs::path> files{folder_ / "samples.csv"};
   if (series_) {
     series_->close();

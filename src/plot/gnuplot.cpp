@@ -17,6 +17,7 @@
 #include <utility>
 
 #include "core/error.h"
+#include "core/safe_file.h"
 
 extern char** environ;
 
@@ -182,8 +183,7 @@ void render(const std::string& commands, const fs::path& output, Format format, 
     throw drumix::Error(
         where, fmt::format("gnuplot wrote no picture: {}", trimmed(read_text(log.path()))));
   }
-  fs::rename(picture.path(), output, ec);
-  if (ec) throw drumix::Error(where, "cannot rename the picture into place: " + ec.message());
+  drumix::commit_file(picture.path(), output);
 }
 
 void write_plot(const Figure& figure, const fs::path& output, Format format, Size size) {

@@ -10,6 +10,7 @@
 #include <set>
 
 #include "core/error.h"
+#include "core/safe_file.h"
 #include "plot/gnuplot.h"
 
 namespace report {
@@ -93,13 +94,7 @@ struct Table {
 std::string fixed(double v) { return fmt::format("{:.4f}", v); }
 
 void write_file(const fs::path& path, const std::string& text, std::vector<std::string>& files) {
-  const fs::path partial = path.string() + ".partial";
-  {
-    std::ofstream out(partial, std::ios::trunc);
-    out << text;
-    if (!out) throw drumix::Error(path.string(), "cannot write the report file");
-  }
-  fs::rename(partial, path);
+  drumix::replace_file(path, text);
   files.push_back(path.string());
 }
 

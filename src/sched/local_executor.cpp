@@ -44,7 +44,7 @@ class LocalExecutor {
     const bool tty = ::isatty(STDERR_FILENO) != 0;
     Clock::time_point last_status = Clock::now();
     while (!queue_.empty() || !running_.empty()) {
-      if (stop_signal() != 0) return stop();
+      if (stop_signal() != 0 || !book_.disk_full().empty()) return stop();
       while (!queue_.empty() && running_.size() < workers()) {
         start(queue_.front());
         queue_.pop_front();
@@ -82,7 +82,7 @@ class LocalExecutor {
       // The worker dies with its coordinator: a killed study leaves no orphan writing files.
       ::prctl(PR_SET_PDEATHSIG, SIGKILL);
       if (::getppid() == 1) _exit(6);  // the coordinator died before prctl took effect
-      run_worker(*job, folder, fds[1], options_.checkpoint_every);
+      run_worker(*job, folder, fds[1], options_.checkpoint_every, options_.job_runner);
     }
     ::close(fds[1]);
     running_.push_back({job, pid, fds[0]});
@@ -97,7 +97,9 @@ class LocalExecutor {
       char chunk[65536];
       const ssize_t n = ::read(running_[k].fd, chunk, sizeof chunk);
       if (n > 0) {
-        book_.output(*running_[k].job, std::string(chunk, static_cast<std::size_t>(n)));
+        if (!book_.output(*running_[k].job, std::string(chunk, static_cast<std::size_t>(n)))) {
+          ::kill(running_[k].pid, SIGKILL);  // it spoke garbage: its job has failed
+        }
       } else if (n == 0) {
         finish(k);
         return;  // indices shifted
@@ -118,12 +120,18 @@ class LocalExecutor {
     if (book_.finished(*w.job, code, failure)) queue_.push_back(w.job);
   }
 
+  // Stops every running job at a checkpoint, for a signal or for a full disk.
   int stop() {
     const int signal = stop_signal();
-    book_.log(
-        fmt::format("{}: stopping {} running job(s) at a checkpoint; run the same command "
-                    "to resume",
-                    signal == SIGINT ? "interrupted" : "terminated", running_.size()));
+    const std::string reason = signal == SIGINT    ? "SIGINT"
+                               : signal == SIGTERM ? "SIGTERM"
+                                                   : book_.disk_full();
+    book_.log(fmt::format(
+        "{}: stopping {} running job(s) at a checkpoint; {}run the same command to resume",
+        signal == SIGINT    ? "interrupted"
+        : signal == SIGTERM ? "terminated"
+                            : reason,
+        running_.size(), signal == 0 ? "free space, then " : ""));
     for (const auto& w : running_) ::kill(w.pid, SIGTERM);
     for (const auto& w : running_) {
       // Drain what the worker still says (its last samples) until it closes the pipe.
@@ -137,10 +145,10 @@ class LocalExecutor {
       int status = 0;
       ::waitpid(w.pid, &status, 0);
       ::close(w.fd);
-      book_.interrupted(*w.job, signal == SIGINT ? "SIGINT" : "SIGTERM");
+      book_.interrupted(*w.job, reason);
     }
     running_.clear();
-    return signal == SIGINT ? 130 : 0;
+    return signal == SIGINT ? 130 : signal == SIGTERM ? 0 : 1;
   }
 
   const study::Study& study_;

@@ -1,16 +1,25 @@
 #pragma once
 
+#include <functional>
 #include <string>
 
 #include "study/study_spec.h"
 
 namespace sched {
 
+// Runs one job in a worker and returns its exit status (0 done, 3 failed, 4 stopped): speaks the
+// protocol of sched/protocol.h through `write` and polls `stop` between chunks of work. The real
+// one is run_job_streaming (sched/worker.h); tests give a fake to drive the executors.
+using JobRunner = std::function<int(
+    const study::StudyJob& job, const std::string& folder, double checkpoint_every,
+    const std::function<void(const std::string&)>& write, const std::function<bool()>& stop)>;
+
 struct RunOptions {
   std::string database;           // empty: results/<study>/study.sqlite
   int jobs = 0;                   // concurrent workers; 0: the machine's cores
   int retries = 1;                // extra attempts of a failed job
   double checkpoint_every = 5.0;  // simulated seconds between a job's checkpoints; 0: none
+  JobRunner job_runner;           // empty: the drum job itself (run_job_streaming)
 };
 
 // Runs every job of the study that is not done, `jobs` at a time, each in its own child process

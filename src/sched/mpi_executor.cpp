@@ -56,7 +56,9 @@ int run_worker_rank(const study::Study& study, const RunOptions& options, int ra
       send_text(text, kLines);
     };
     const std::function<bool()> stop = [] { return stop_signal() != 0; };
-    int code = run_job_streaming(job, folder, options.checkpoint_every, write, stop);
+    const JobRunner& runner =
+        options.job_runner ? options.job_runner : JobRunner(run_job_streaming);
+    int code = runner(job, folder, options.checkpoint_every, write, stop);
     MPI_Send(&code, 1, MPI_INT, 0, kFinished, MPI_COMM_WORLD);
     (void)rank;
     if (code == 4) {
@@ -85,6 +87,13 @@ int run_coordinator(const study::Study& study, const RunOptions& options) {
     ++stopped_ranks;
   };
   while (stopped_ranks < ranks - 1) {
+    if (!book.disk_full().empty() && !stopping) {
+      // No new job; the ranks that run one finish it (or stop at their own full disk).
+      stopping = true;
+      book.log(book.disk_full() +
+               ": no new job is started; free space, then run the same "
+               "command to resume");
+    }
     if (stop_signal() != 0 && !stopping) {
       stopping = true;
       book.log(
@@ -139,6 +148,7 @@ int run_coordinator(const study::Study& study, const RunOptions& options) {
     }
   }
   book.summary();
+  if (!book.disk_full().empty()) return 1;
   return stopping ? (stop_signal() == SIGINT ? 130 : 0) : book.exit_code();
 }
 

@@ -8,7 +8,10 @@
 #include <iostream>
 #include <limits>
 #include <sstream>
+#include <string_view>
 
+#include "core/error.h"
+#include "core/safe_file.h"
 #include "sched/job_checkpoint.h"
 #include "sched/study_database.h"
 
@@ -156,73 +159,80 @@ void StudyBook::flush(const study::StudyJob& job, Live& live) {
   live.pending.clear();
 }
 
-void StudyBook::output(const study::StudyJob& job, const std::string& text) {
+bool StudyBook::output(const study::StudyJob& job, const std::string& text) {
   Live& live = live_[job.id()];
+  if (live.broken) return false;
   live.buffer += text;
   std::size_t start = 0;
   for (std::size_t end; (end = live.buffer.find('\n', start)) != std::string::npos;
        start = end + 1) {
-    handle(job, live, live.buffer.substr(start, end - start));
+    const std::string_view line(live.buffer.data() + start, end - start);
+    try {
+      handle(job, live, protocol::parse(line));
+    } catch (const drumix::Error& e) {
+      if (e.kind() != drumix::Error::Kind::kInternal) throw;  // the database's, not the worker's
+      // A worker that says something malformed cannot be trusted with the rest of its series:
+      // the job fails (and is retried from a checkpoint that agrees with the database).
+      live.broken = true;
+      live.done = false;
+      live.pending.clear();
+      live.error = e.what();
+      live.buffer.clear();
+      log(fmt::format("{} ({}): {}", job.expanded.label, job.id(), e.what()));
+      return false;
+    }
   }
   live.buffer.erase(0, start);
+  // A line longer than any the protocol writes is a worker gone wrong, not a line still coming.
+  if (live.buffer.size() > kMaxLineLength) {
+    live.broken = true;
+    live.done = false;
+    live.error = fmt::format("worker protocol: a line of more than {} characters", kMaxLineLength);
+    live.buffer.clear();
+    return false;
+  }
+  return true;
 }
 
-void StudyBook::handle(const study::StudyJob& job, Live& live, const std::string& line) {
-  std::istringstream in(line.substr(std::min<std::size_t>(2, line.size())));
-  switch (line.empty() ? ' ' : line[0]) {
-    case 'S': {
-      store::Sample s;
-      in >> s.t >> s.index_name >> s.region >> s.value;
-      live.pending.push_back(s);
-      break;
+void StudyBook::handle(const study::StudyJob& job, Live& live, const protocol::Message& message) {
+  namespace p = protocol;
+  if (const auto* s = std::get_if<p::Sample>(&message)) {
+    live.pending.push_back({s->t, s->index, s->region, s->value});
+  } else if (std::holds_alternative<p::SampleTimeDone>(message)) {
+    // The sample time is complete: written in one transaction, so the database never holds part
+    // of one.
+    flush(job, live);
+  } else if (const auto* progress = std::get_if<p::Progress>(&message)) {
+    live.time = progress->time;
+    live.end_time = progress->end_time;
+    live.rate = progress->particle_steps_per_second;
+  } else if (const auto* done = std::get_if<p::Done>(&message)) {
+    live.summary.particles = static_cast<std::int64_t>(done->particles);
+    live.summary.steps = static_cast<std::int64_t>(done->steps);
+    live.summary.time_step = done->time_step;
+    live.summary.wall_seconds = done->wall_seconds;
+    live.done = true;
+  } else if (const auto* failed = std::get_if<p::Failed>(&message)) {
+    live.error = failed->message;
+  } else if (const auto* resumed = std::get_if<p::Resumed>(&message)) {
+    // The worker's samples start here (0, or where its checkpoint left off): what the database
+    // holds from there on is replaced.
+    const double t = resumed->t;
+    store::ResultsDatabase::Transaction transaction(database_);
+    database_.replace_samples_from(job.id(), t, {});
+    if (t > 0.0) {
+      database_.log_event(job.id(), "resumed", fmt::format("from its checkpoint, t = {} s", t));
     }
-    case 'T':
-      // The sample time is complete: written in one transaction, so the database never holds
-      // part of one.
-      flush(job, live);
-      break;
-    case 'P':
-      in >> live.time >> live.end_time >> live.rate;
-      break;
-    case 'D':
-      in >> live.summary.particles >> live.summary.steps >> live.summary.time_step >>
-          live.summary.wall_seconds;
-      live.done = true;
-      break;
-    case 'E':
-      live.error = line.substr(2);
-      break;
-    case 'R': {
-      // The worker's samples start here (0, or where its checkpoint left off): what the
-      // database holds from there on is replaced.
-      double t = 0.0;
-      in >> t;
-      store::ResultsDatabase::Transaction transaction(database_);
-      database_.replace_samples_from(job.id(), t, {});
-      if (t > 0.0) {
-        database_.log_event(job.id(), "resumed", fmt::format("from its checkpoint, t = {} s", t));
-      }
-      transaction.commit();
-      if (t > 0.0) {
-        log(fmt::format("resumed {} from its checkpoint at t = {} s", job.expanded.label, t));
-      }
-      break;
-    }
-    case 'W': {
-      store::ResultsDatabase::Transaction transaction(database_);
-      database_.log_event(job.id(), "checkpoint_refused", line.substr(2));
-      transaction.commit();
-      log(fmt::format("{}: {}", job.expanded.label, line.substr(2)));
-      break;
-    }
-    case 'C': {
-      double seconds = 0.0;
-      in >> seconds;
-      live.checkpoint_seconds += seconds;
-      break;
-    }
-    default:
-      break;
+    transaction.commit();
+    if (t > 0.0)
+      log(fmt::format("resumed {} from its checkpoint at t = {} s", job.expanded.label, t));
+  } else if (const auto* remark = std::get_if<p::Remark>(&message)) {
+    store::ResultsDatabase::Transaction transaction(database_);
+    database_.log_event(job.id(), "checkpoint_refused", remark->text);
+    transaction.commit();
+    log(fmt::format("{}: {}", job.expanded.label, remark->text));
+  } else if (const auto* checkpointed = std::get_if<p::Checkpointed>(&message)) {
+    live.checkpoint_seconds += checkpointed->seconds;
   }
 }
 
@@ -263,6 +273,17 @@ bool StudyBook::finished(const study::StudyJob& job, int status, const std::stri
   }
   std::string error = live.error.empty() ? failure : live.error;
   if (error.empty()) error = fmt::format("the worker ended with status {}", status);
+  if (drumix::is_disk_full(error)) {
+    // Not the job's fault and no attempt spent: the study stops, and once there is room again
+    // the same command resumes the job from its last checkpoint.
+    store::ResultsDatabase::Transaction transaction(database_);
+    database_.mark_interrupted(id, error);
+    transaction.commit();
+    live_.erase(id);
+    if (disk_full_.empty()) disk_full_ = error;
+    log(fmt::format("stopped {} ({}): {}", job.expanded.label, id, error));
+    return false;
+  }
   {
     // Samples of an unfinished sample time are dropped: the retry writes them again.
     store::ResultsDatabase::Transaction transaction(database_);

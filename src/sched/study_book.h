@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "sched/protocol.h"
 #include "sched/study_lock.h"
 #include "store/results_database.h"
 #include "study/study_spec.h"
@@ -32,11 +33,17 @@ class StudyBook {
   std::vector<const study::StudyJob*> open(std::size_t workers);
 
   void started(const study::StudyJob& job, const std::string& worker);
-  // Protocol text (whole lines or parts of them) from the job's worker.
-  void output(const study::StudyJob& job, const std::string& text);
+  // Protocol text (whole lines or parts of them, sched/protocol.h) from the job's worker.
+  // Returns false once the worker said something malformed: the job has failed, and whatever
+  // the worker says from then on is ignored (a local executor kills it).
+  bool output(const study::StudyJob& job, const std::string& text);
   // The worker ended with `status` (0 done, 3 failed, 4 stopped; a signal as 128 + signal) or
   // `failure` (its description when the worker died). Returns true when the job is to be retried.
   bool finished(const study::StudyJob& job, int status, const std::string& failure = {});
+  // A job ran out of disk space (its message, else empty): the executors start no other job,
+  // stop the running ones at a checkpoint and exit 1; the same command resumes after space is
+  // freed. Such a job is marked interrupted, not failed, and spends no retry.
+  const std::string& disk_full() const { return disk_full_; }
   // The job was stopped by a signal; it resumes from its checkpoint next time.
   void interrupted(const study::StudyJob& job, const std::string& reason);
 
@@ -44,7 +51,7 @@ class StudyBook {
   void summary() const;
   void log(const std::string& line) const;
   // 0 when every job is done, 1 when some failed for good.
-  int exit_code() const { return failed_ > 0 ? 1 : 0; }
+  int exit_code() const { return failed_ > 0 || !disk_full_.empty() ? 1 : 0; }
 
  private:
   struct Live {
@@ -57,16 +64,19 @@ class StudyBook {
     double end_time = 0.0;
     double rate = 0.0;
     double checkpoint_seconds = 0.0;
+    bool broken = false;  // a malformed line came: the job failed
     std::chrono::steady_clock::time_point started;
   };
+  static constexpr std::size_t kMaxLineLength = 1 << 20;
   // Before a job starts: a checkpoint that does not agree with the samples the database holds
   // (a database deleted, emptied or swapped while checkpoints survived) is discarded, with the
   // reason in job_events, so the job restarts from t = 0 instead of leaving a gap.
   void check_checkpoint(const study::StudyJob& job);
-  void handle(const study::StudyJob& job, Live& live, const std::string& line);
+  void handle(const study::StudyJob& job, Live& live, const protocol::Message& message);
   void flush(const study::StudyJob& job, Live& live);
 
   const study::Study& study_;
+  std::string disk_full_;
   std::vector<std::unique_ptr<StudyLock>> locks_;  // before the database: taken before it opens
   store::ResultsDatabase database_;
   int retries_;

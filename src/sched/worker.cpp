@@ -13,6 +13,7 @@
 #include "core/error.h"
 #include "job/drum_job_output.h"
 #include "sched/job_checkpoint.h"
+#include "sched/protocol.h"
 
 namespace sched {
 
@@ -53,23 +54,21 @@ class StreamingOutput final : public job::DrumJobOutput {
     DrumJobOutput::samples(rotation_time, samples);
     std::string text;
     for (const auto& s : samples) {
-      text += fmt::format("S {:.17g} {} {} {:.17g}\n", s.t, s.index, s.region, s.value);
+      text += protocol::format(protocol::Sample{s.t, s.index, s.region, s.value});
     }
     // The end of this sample time's batch: the coordinator writes it in one transaction.
-    text += fmt::format("T {:.17g}\n", rotation_time);
+    text += protocol::format(protocol::SampleTimeDone{rotation_time});
     write_(text);
   }
   void progress(const job::JobProgress& p) override {
-    write_(
-        fmt::format("P {:.6g} {:.6g} {:.6g}\n", p.time, p.end_time, p.particle_steps_per_second));
+    write_(protocol::format(protocol::Progress{p.time, p.end_time, p.particle_steps_per_second}));
   }
   bool stop_requested() override { return stop_(); }
   void checkpoint(const job::JobResumeState& state) override {
     const auto start = std::chrono::steady_clock::now();
     store::write_checkpoint(folder_, to_checkpoint(study_job_, state));
-    write_(fmt::format(
-        "C {:.6g}\n",
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()));
+    write_(protocol::format(protocol::Checkpointed{
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()}));
   }
 
  private:
@@ -86,39 +85,29 @@ int run_job_streaming(const study::StudyJob& job, const std::string& folder,
                       const std::function<bool()>& stop) {
   try {
     const ResumePoint resume = find_resume_point(job, folder);
-    for (const auto& problem : resume.problems) {
-      std::string text = problem;
-      for (char& c : text) {
-        if (c == '\n') c = ' ';
-      }
-      write("W " + text + "\n");
-    }
+    for (const auto& problem : resume.problems) write(protocol::format(protocol::Remark{problem}));
     job::RunControl control;
     control.checkpoint_every = checkpoint_every;
     if (resume.state) control.resume = &*resume.state;
     // Always first: where the samples of this run start (0 for a fresh start).
-    write(
-        fmt::format("R {:.17g}\n", resume.state ? resume.state->resume_sample_time(job.job) : 0.0));
+    write(protocol::format(
+        protocol::Resumed{resume.state ? resume.state->resume_sample_time(job.job) : 0.0}));
     StreamingOutput output(job, folder, control.resume, write, stop);
     const auto summary = job::run_drum_job(job.job, output, control);
     output.commit();
-    write(fmt::format("D {} {} {:.17g} {:.17g}\n", summary.counts[0] + summary.counts[1],
-                      summary.steps, summary.time_step, summary.step_seconds));
+    write(protocol::format(protocol::Done{summary.counts[0] + summary.counts[1], summary.steps,
+                                          summary.time_step, summary.step_seconds}));
     return 0;
   } catch (const job::JobStopped&) {
     return 4;
   } catch (const std::exception& e) {
-    std::string message = e.what();
-    for (char& c : message) {
-      if (c == '\n') c = ' ';
-    }
-    write("E " + message + "\n");
+    write(protocol::format(protocol::Failed{e.what()}));
     return 3;
   }
 }
 
 void run_worker(const study::StudyJob& job, const std::string& folder, int fd,
-                double checkpoint_every) {
+                double checkpoint_every, const JobRunner& runner) {
   struct sigaction action {};
   action.sa_handler = on_term;
   sigaction(SIGTERM, &action, nullptr);
@@ -127,7 +116,14 @@ void run_worker(const study::StudyJob& job, const std::string& folder, int fd,
     write_line(fd, line);
   };
   const std::function<bool()> stop = [] { return g_stop != 0; };
-  const int status = run_job_streaming(job, folder, checkpoint_every, write, stop);
+  int status = 0;
+  try {
+    status = runner ? runner(job, folder, checkpoint_every, write, stop)
+                    : run_job_streaming(job, folder, checkpoint_every, write, stop);
+  } catch (const std::exception& e) {
+    write(protocol::format(protocol::Failed{e.what()}));
+    status = 3;
+  }
   ::close(fd);
   std::fflush(nullptr);
   _exit(status);

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "core/safe_file.h"
 #include "store/hdf5_support.h"
 
 namespace store {
@@ -284,23 +285,6 @@ void write_cursor(hid_t file_id, const Checkpoint& checkpoint, const fs::path& f
   if (group.close() < 0) fail(file, "cannot close group /cursor");
 }
 
-// fsync through a descriptor of our own: HDF5's sec2 driver never syncs, and closing the file
-// rewrites its superblock last, so the sync must come after the close.
-void sync_path(const fs::path& path, bool directory, const std::string& what) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | (directory ? O_DIRECTORY : 0));
-  if (fd < 0) {
-    throw drumix::Error(path.string(),
-                        fmt::format("cannot open to sync {}: {}", what, std::strerror(errno)));
-  }
-  const int result = ::fsync(fd);
-  const int error = errno;
-  ::close(fd);
-  if (result != 0) {
-    throw drumix::Error(path.string(),
-                        fmt::format("cannot sync {}: {}", what, std::strerror(error)));
-  }
-}
-
 void write_partial(const fs::path& partial, const Checkpoint& checkpoint) {
   Handle fapl = file_access(partial);
   Handle file = checked(H5Fcreate(partial.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()),
@@ -314,7 +298,9 @@ void write_partial(const fs::path& partial, const Checkpoint& checkpoint) {
   write_cursor(file.get(), checkpoint, partial);
   if (H5Fflush(file.get(), H5F_SCOPE_GLOBAL) < 0) fail(partial, "cannot flush checkpoint file");
   if (file.close() < 0) fail(partial, "cannot close (flush) checkpoint file");
-  sync_path(partial, false, "checkpoint file");
+  // HDF5's sec2 driver never syncs, and closing the file rewrites its superblock last, so the
+  // sync comes after the close.
+  drumix::sync_path(partial, false);
 }
 
 enum class Stored { kF64, kU64, kI64, kI32, kU32, kU8, kString };
@@ -609,9 +595,14 @@ void write_checkpoint(const fs::path& folder, const Checkpoint& checkpoint) {
   const fs::path partial = folder / (std::string(kFileName) + kPartialSuffix);
   try {
     write_partial(partial, checkpoint);
-  } catch (...) {
+  } catch (const drumix::Error&) {
+    const int error = errno;  // what the failed write left, before anything else changes it
     // The handles are closed by now; a half-written partial file is useless to anyone.
     fs::remove(partial, ec);
+    // HDF5 words a full disk as its own internals ("bytes actually written = 1844..."): say it.
+    if (error == ENOSPC || error == EDQUOT || drumix::no_space_left(folder)) {
+      throw drumix::Error("", drumix::write_failure(ENOSPC, current));
+    }
     throw;
   }
 
@@ -632,7 +623,7 @@ void write_checkpoint(const fs::path& folder, const Checkpoint& checkpoint) {
   }
   // The renames live in the folder's entries: without this sync a power cut could lose them and
   // leave neither name pointing at the new file.
-  sync_path(folder, true, "checkpoint folder");
+  drumix::sync_path(folder, true);
 }
 
 Checkpoint read_checkpoint(const fs::path& path) {

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <filesystem>
@@ -14,6 +15,7 @@
 
 #include "core/error.h"
 #include "core/printable.h"
+#include "core/safe_file.h"
 
 namespace store {
 
@@ -388,6 +390,10 @@ class Statement {
     std::string message = sqlite3_errmsg(db_);
     if ((code & 0xff) == SQLITE_BUSY) {
       message = "the database is locked by another writer (is another drumix run going?)";
+    }
+    if ((code & 0xff) == SQLITE_FULL) {
+      // Rolled back whole, like every failed write: free space and run again.
+      throw drumix::Error("", drumix::write_failure(ENOSPC, path_), drumix::Error::Kind::kInternal);
     }
     throw drumix::Error(path_, message + " (in: " + std::string(sql ? sql : "?") + ")",
                         drumix::Error::Kind::kInternal);

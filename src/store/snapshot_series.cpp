@@ -17,6 +17,7 @@
 #include <utility>
 
 #include "core/error.h"
+#include "core/safe_file.h"
 #include "store/hdf5_support.h"
 
 namespace store {
@@ -353,19 +354,7 @@ void SnapshotSeries::write_xdmf() const {
   out += "    </Grid>\n  </Domain>\n</Xdmf>\n";
 
   // A reader (ParaView reloading) sees the old list or the new one, never half a file.
-  const fs::path temporary = xdmf_path_.string() + ".tmp";
-  {
-    std::ofstream stream(temporary, std::ios::binary | std::ios::trunc);
-    stream.write(out.data(), static_cast<std::streamsize>(out.size()));
-    stream.close();
-    if (!stream) {
-      throw drumix::Error(temporary.string(),
-                          fmt::format("cannot write XDMF file: {}", std::strerror(errno)));
-    }
-  }
-  std::error_code ec;
-  fs::rename(temporary, xdmf_path_, ec);
-  if (ec) throw drumix::Error(xdmf_path_.string(), "cannot rename XDMF file: " + ec.message());
+  drumix::replace_file(xdmf_path_, out);
 }
 
 SnapshotFrame read_snapshot(const fs::path& h5_file, std::size_t frame) {

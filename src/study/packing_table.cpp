@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/error.h"
+#include "core/safe_file.h"
 #include "study/drum_job.h"
 #include "study/embedded_schemas.h"
 #include "study/json_document.h"
@@ -102,17 +103,7 @@ void write_packing_table(const PackingTable& table) {
        "changes."},
       {"format_version", 1},
       {"entries", entries}};
-  const std::string temporary = table.path + ".tmp";
-  {
-    std::ofstream out(temporary, std::ios::trunc);
-    out << root.dump(2) << '\n';
-    out.flush();
-    if (!out) throw drumix::Error(temporary, "cannot write the packing table");
-  }
-  std::error_code error;
-  fs::rename(temporary, table.path, error);
-  if (error)
-    throw drumix::Error(table.path, "cannot replace the packing table: " + error.message());
+  drumix::replace_file(table.path, root.dump(2) + '\n');
 }
 
 void upsert(PackingTable& table, const PackingEntry& entry) {

@@ -312,6 +312,49 @@ TEST_F(Resume, ADoneJobThatLostSamplesIsFlaggedAndRerun) {
   EXPECT_EQ(samples(f), samples(*straight_));
 }
 
+// A disk that fills up mid-study (a 700 kB tmpfs under results/; needs root and mount rights,
+// else skipped): the study stops with a plain message and exit 1, the jobs are interrupted, not
+// failed, and no retry is spent; with room again, the same command finishes them with the
+// uninterrupted result.
+TEST_F(Resume, AFullDiskStopsTheStudyCleanlyAndTheRerunResumes) {
+  Folder f("disk-full");
+  const fs::path results = f.dir / "results";
+  fs::create_directories(results);
+  const std::string mount =
+      "mount -t tmpfs -o size=700k tmpfs " + results.string() + " 2>/dev/null";
+  if (std::system(mount.c_str()) != 0) {
+    GTEST_SKIP() << "cannot mount a small tmpfs here (needs root and mount rights)";
+  }
+  const int first = wait_exit(spawn(f, kRun));
+  const std::string log = read_text(f.dir / "run.log");
+  std::vector<store::JobRecord> jobs;
+  {
+    store::ResultsDatabase db(f.db().string(), store::ResultsDatabase::Mode::kReadOnly);
+    jobs = db.jobs("resume");
+  }
+  const std::string grow = "mount -o remount,size=64m " + results.string();
+  const bool grown = std::system(grow.c_str()) == 0;
+  std::vector<std::string> resumed;
+  if (grown) {
+    EXPECT_EQ(wait_exit(spawn(f, kRun)), 0) << read_text(f.dir / "run.log");
+    resumed = samples(f);
+  }
+  // Copy what is needed before the tmpfs goes.
+  std::system(("umount " + results.string()).c_str());
+
+  EXPECT_EQ(first, 1) << log;
+  EXPECT_NE(log.find("no space left on device while writing"), std::string::npos) << log;
+  EXPECT_EQ(log.find("18446744073709551615"), std::string::npos) << "HDF5 internals: " << log;
+  EXPECT_NE(log.find("free space, then run the same command to resume"), std::string::npos);
+  ASSERT_EQ(jobs.size(), 2u);
+  for (const auto& j : jobs) {
+    EXPECT_NE(j.state, store::JobState::kFailed) << j.label << ": " << j.error;
+    EXPECT_NE(j.state, store::JobState::kDone) << j.label;
+  }
+  ASSERT_TRUE(grown);
+  EXPECT_EQ(resumed, samples(*straight_));
+}
+
 // mpirun -n 3 (oversubscribed on 2 cores): the same samples as the local executor; a SIGTERM
 // mid-study and a relaunch complete it with identical results.
 TEST_F(Resume, MpiRunMatchesTheLocalExecutorAndResumesAfterSigterm) {

@@ -1,0 +1,239 @@
+// The local executor and its coordinator driven by fake job runners that speak the worker
+// protocol without running the DEM: whole series, malformed lines, crashes, failures, short
+// series and SIGTERM, each checked in the database the study writes.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <thread>
+
+#include "sched/local_executor.h"
+#include "sched/protocol.h"
+#include "store/results_database.h"
+#include "study/study_spec.h"
+
+namespace sched {
+namespace {
+
+namespace fs = std::filesystem;
+namespace p = protocol;
+using ::testing::HasSubstr;
+
+// Two jobs (10 and 20 rpm) of 1 s sampled every 0.5 s: 3 sample times each. Never simulated.
+constexpr const char* kStudy = R"({
+  "kind": "study", "name": "fake",
+  "base_job": {"kind": "drum", "drum": {"diameter": 0.1, "width": 0.03},
+               "bed": {"diameters": [0.006, 0.006]},
+               "rotation": {"rpm": 10, "duration": 1}, "sampling": {"every": 0.5}},
+  "design": [{"factors": {"rotation.rpm": [10, 20]}}]
+})";
+
+class Executor : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() /
+           ("drumix-sched-" + std::to_string(::getpid()) + "-" + info->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    fs::current_path(dir_);  // results/ goes here (each test runs in its own process)
+    std::ofstream("study.json") << kStudy;
+    study_ = study::load_study("study.json");
+    options_.jobs = 2;
+    options_.retries = 0;
+  }
+  void TearDown() override {
+    fs::current_path(fs::temp_directory_path());
+    fs::remove_all(dir_);
+  }
+
+  store::ResultsDatabase database() const {
+    return store::ResultsDatabase("results/fake/study.sqlite",
+                                  store::ResultsDatabase::Mode::kReadOnly);
+  }
+
+  // The value a fake writes for a job's sample at time t: distinct per job, not round.
+  static double value(const study::StudyJob& job, double t) {
+    return job.job.rotation.rpm / 3.0 + t / 7.0;
+  }
+
+  // Writes the sample times 0, 0.5, ... up to `last` (inclusive) of the "nn" index.
+  static void write_series(const study::StudyJob& job,
+                           const std::function<void(const std::string&)>& write, double last) {
+    write(p::format(p::Resumed{0.0}));
+    for (double t = 0.0; t <= last + 1e-9; t += 0.5) {
+      write(p::format(p::Sample{t, "nn", "all", value(job, t)}) + p::format(p::SampleTimeDone{t}));
+    }
+  }
+
+  // A runner that writes the series up to `last` and says it is done.
+  static JobRunner series_then_done(double last) {
+    return
+        [last](const study::StudyJob& job, const std::string&, double,
+               const std::function<void(const std::string&)>& write, const std::function<bool()>&) {
+          write_series(job, write, last);
+          write(p::format(p::Done{1000, 5000, 1e-5, 0.25}));
+          return 0;
+        };
+  }
+
+  // Waits (at most 20 s) for the coordinator's stop; the exit status of a stopped worker.
+  static int wait_for_stop(const std::function<bool()>& stop) {
+    const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+    while (!stop() && std::chrono::steady_clock::now() < give_up) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    return stop() ? 4 : 3;
+  }
+
+  fs::path dir_;
+  study::Study study_;
+  RunOptions options_;
+};
+
+TEST_F(Executor, FakeJobsThatSpeakTheProtocolAreRecordedWhole) {
+  options_.job_runner = series_then_done(1.0);
+  EXPECT_EQ(run_study(study_, options_), 0);
+  const auto db = database();
+  for (const auto& job : study_.jobs) {
+    const auto record = db.job(job.id());
+    ASSERT_TRUE(record);
+    EXPECT_EQ(record->state, store::JobState::kDone);
+    EXPECT_EQ(record->particles, 1000);
+    EXPECT_EQ(record->recorded_times, 3);
+    const auto samples = db.samples(job.id());
+    ASSERT_EQ(samples.size(), 3u);
+    for (const auto& s : samples) EXPECT_EQ(s.value, value(job, s.t)) << "bit for bit";
+  }
+}
+
+// Each malformed line fails its job (no retry here) with a message quoting it; the sample times
+// completed before it stay, nothing after it is recorded.
+TEST_F(Executor, AMalformedLineFailsTheJobNamingTheLine) {
+  for (const std::string bad : {"S 0.5 nn all notanumber", "S 0.5 nn all", "Q what", "T"}) {
+    SCOPED_TRACE(bad);
+    fs::remove_all("results");
+    options_.job_runner = [bad](const study::StudyJob& job, const std::string&, double,
+                                const std::function<void(const std::string&)>& write,
+                                const std::function<bool()>&) {
+      write_series(job, write, 0.0);
+      write(p::format(p::Sample{0.5, "nn", "all", 0.25}) + bad + "\n");
+      write(p::format(p::SampleTimeDone{0.5}));
+      write(p::format(p::Done{1000, 5000, 1e-5, 0.25}));
+      return 0;
+    };
+    EXPECT_EQ(run_study(study_, options_), 1);
+    const auto db = database();
+    for (const auto& job : study_.jobs) {
+      const auto record = db.job(job.id());
+      EXPECT_EQ(record->state, store::JobState::kFailed);
+      EXPECT_THAT(record->error, HasSubstr("malformed line '" + bad + "'"));
+      EXPECT_EQ(db.samples(job.id()).size(), 1u) << "only the whole sample time before it";
+    }
+  }
+}
+
+TEST_F(Executor, AWorkerThatDiesIsRetriedAndTheRetryCompletes) {
+  options_.retries = 1;
+  options_.job_runner = [](const study::StudyJob& job, const std::string& folder, double,
+                           const std::function<void(const std::string&)>& write,
+                           const std::function<bool()>&) -> int {
+    write_series(job, write, 0.5);
+    const fs::path mark = fs::path(folder) / "first-attempt";
+    if (!fs::exists(mark)) {
+      std::ofstream(mark) << "x";
+      _exit(9);  // a crash mid-series
+    }
+    write_series(job, write, 1.0);
+    write(p::format(p::Done{1000, 5000, 1e-5, 0.25}));
+    return 0;
+  };
+  EXPECT_EQ(run_study(study_, options_), 0);
+  const auto db = database();
+  for (const auto& job : study_.jobs) {
+    const auto record = db.job(job.id());
+    EXPECT_EQ(record->state, store::JobState::kDone);
+    EXPECT_EQ(record->attempts, 2);
+    EXPECT_EQ(db.samples(job.id()).size(), 3u) << "no duplicate from the crashed attempt";
+  }
+}
+
+TEST_F(Executor, AFailureIsRecordedWithItsMessage) {
+  options_.job_runner = [](const study::StudyJob&, const std::string&, double,
+                           const std::function<void(const std::string&)>& write,
+                           const std::function<bool()>&) {
+    write(p::format(p::Resumed{0.0}));
+    write(p::format(p::Failed{"the bed does not fit\nin the drum"}));
+    return 3;
+  };
+  EXPECT_EQ(run_study(study_, options_), 1);
+  for (const auto& job : study_.jobs) {
+    EXPECT_EQ(database().job(job.id())->error, "the bed does not fit in the drum");
+  }
+}
+
+// A worker that says "done" with a sample time missing has not done its job.
+TEST_F(Executor, DoneWithAShortSeriesIsAFailure) {
+  options_.job_runner = series_then_done(0.5);
+  EXPECT_EQ(run_study(study_, options_), 1);
+  for (const auto& job : study_.jobs) {
+    const auto record = database().job(job.id());
+    EXPECT_EQ(record->state, store::JobState::kFailed);
+    EXPECT_THAT(record->error, HasSubstr("2 of its 3 sample times"));
+  }
+}
+
+// A job that runs out of disk space is no failure of the job: it is interrupted without spending
+// a retry, the other running job is stopped at a checkpoint, and the run exits 1.
+TEST_F(Executor, AFullDiskInterruptsTheStudyWithoutSpendingRetries) {
+  options_.retries = 2;
+  options_.job_runner = [](const study::StudyJob& job, const std::string&, double,
+                           const std::function<void(const std::string&)>& write,
+                           const std::function<bool()>& stop) {
+    write_series(job, write, 0.0);
+    if (job.job.rotation.rpm == 10) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(200));
+      write(p::format(p::Failed{"no space left on device while writing results/x/checkpoint.h5"}));
+      return 3;
+    }
+    return wait_for_stop(stop);
+  };
+  EXPECT_EQ(run_study(study_, options_), 1);
+  const auto db = database();
+  for (const auto& job : study_.jobs) {
+    const auto record = db.job(job.id());
+    EXPECT_EQ(record->state, store::JobState::kInterrupted) << job.expanded.label;
+    EXPECT_EQ(record->attempts, 1) << "no retry";
+  }
+}
+
+// SIGTERM to the coordinator: the workers are asked to stop, their jobs end interrupted (to be
+// resumed by the next run), and the run exits 0.
+TEST_F(Executor, SigtermInterruptsTheRunningJobsAndExitsZero) {
+  options_.job_runner = [](const study::StudyJob& job, const std::string&, double,
+                           const std::function<void(const std::string&)>& write,
+                           const std::function<bool()>& stop) {
+    write_series(job, write, 0.0);
+    return wait_for_stop(stop);
+  };
+  std::thread signaller([] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    ::kill(::getpid(), SIGTERM);
+  });
+  EXPECT_EQ(run_study(study_, options_), 0);
+  signaller.join();
+  {
+    const auto db = database();
+    for (const auto& job : study_.jobs) {
+      EXPECT_EQ(db.job(job.id())->state, store::JobState::kInterrupted);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace sched
