@@ -44,6 +44,31 @@ std::vector<std::string> register_study(store::ResultsDatabase& database,
     }
     database.upsert_job(study.name, record);
   }
+  std::vector<store::BlockRecord> blocks;
+  for (const auto& block : study.blocks) {
+    store::BlockRecord record;
+    record.label = block.label;
+    record.kind = block.kind == study::DesignBlock::Kind::kFactorial ? "factorial" : "cases";
+    for (const auto& [path, levels] : block.factors) {
+      store::BlockFactor factor{path, {}};
+      for (const auto& level : levels) {
+        const store::JobFactor value = job_factor(path, level);
+        factor.levels.push_back({value.text, value.number});
+      }
+      record.factors.push_back(std::move(factor));
+    }
+    blocks.push_back(std::move(record));
+  }
+  // Case positions within each block follow the design order of the jobs' labels.
+  std::vector<store::BlockMember> members;
+  std::vector<std::size_t> next_position(blocks.size(), 0);
+  for (const auto& job : study.jobs) {
+    for (std::size_t k = 0; k < job.expanded.labels.size(); ++k) {
+      const std::size_t block = job.expanded.blocks.at(k);
+      members.push_back({block, job.id(), job.expanded.labels[k], next_position.at(block)++});
+    }
+  }
+  database.register_blocks(study.name, blocks, members);
   transaction.commit();
   return unlisted;
 }

@@ -219,6 +219,63 @@ INSERT INTO about (name, kind, description) VALUES
 UPDATE about SET description = description || ' sample_times: the number of sample times ' ||
    'its spec asks for.' WHERE name = 'jobs';
 )sql"},
+    {4, R"sql(
+CREATE TABLE study_blocks (
+  study TEXT NOT NULL REFERENCES studies(name) ON DELETE CASCADE,
+  block INTEGER NOT NULL CHECK (block >= 0),
+  label TEXT NOT NULL,
+  kind TEXT NOT NULL CHECK (kind IN ('factorial', 'cases')),
+  PRIMARY KEY (study, block)
+) WITHOUT ROWID;
+
+CREATE TABLE block_factors (
+  study TEXT NOT NULL,
+  block INTEGER NOT NULL,
+  factor TEXT NOT NULL CHECK (factor <> ''),
+  factor_position INTEGER NOT NULL,
+  level_position INTEGER NOT NULL,
+  level_text TEXT NOT NULL,
+  level_num NUMERIC,
+  PRIMARY KEY (study, block, factor, level_position),
+  FOREIGN KEY (study, block) REFERENCES study_blocks (study, block) ON DELETE CASCADE
+) WITHOUT ROWID;
+
+CREATE TABLE block_jobs (
+  study TEXT NOT NULL,
+  block INTEGER NOT NULL,
+  job TEXT NOT NULL REFERENCES jobs(id) ON DELETE CASCADE,
+  label TEXT NOT NULL,
+  position INTEGER NOT NULL,
+  PRIMARY KEY (study, block, job),
+  FOREIGN KEY (study, block) REFERENCES study_blocks (study, block) ON DELETE CASCADE
+) WITHOUT ROWID;
+CREATE INDEX block_jobs_by_job ON block_jobs (job);
+
+CREATE VIEW block_index_summary AS
+SELECT bj.study, bj.block, b.label AS block_label, b.kind, bj.position, bj.label, bj.job,
+       substr(bj.job, 1, 16) AS short_id, s.index_name, s.region, s.samples, s.mean_value,
+       s.final_value, s.max_value, s.t90
+FROM block_jobs bj JOIN study_blocks b ON b.study = bj.study AND b.block = bj.block
+LEFT JOIN index_summary s ON s.job = bj.job;
+
+-- jobs_wide's columns change with the registered factors; * picks them up at every use.
+CREATE VIEW block_jobs_wide AS
+SELECT b.label AS block_label, bj.block, bj.position AS case_position, bj.label AS case_label, w.*
+FROM block_jobs bj JOIN study_blocks b ON b.study = bj.study AND b.block = bj.block
+JOIN jobs_wide w ON w.study = bj.study AND w.job = bj.job;
+
+INSERT INTO about (name, kind, description) VALUES
+  ('study_blocks', 'table', 'The blocks of each study''s design, in design order (block from ' ||
+   '0): label, kind (factorial or cases).'),
+  ('block_factors', 'table', 'The factors of each block and the levels each takes in it, in ' ||
+   'order (level_text; level_num when numeric).'),
+  ('block_jobs', 'table', 'Which jobs make up each block, with their case label and position ' ||
+   'in it; a job may belong to several blocks.'),
+  ('block_index_summary', 'view', 'Per block and case: the index summaries (mean, final, ' ||
+   'max, t90) of its job, for each index and region.'),
+  ('block_jobs_wide', 'view', 'Per block and case: the job with one column per factor (as ' ||
+   'jobs_wide), for tables by block.');
+)sql"},
 };
 
 constexpr int kLatestVersion = kMigrations[std::size(kMigrations) - 1].version;
@@ -790,6 +847,82 @@ void ResultsDatabase::register_study(const std::string& name, const std::string&
   }
   impl_->rebuild_jobs_wide();
   transaction.commit();
+}
+
+void ResultsDatabase::register_blocks(const std::string& study,
+                                      const std::vector<BlockRecord>& blocks,
+                                      const std::vector<BlockMember>& members) {
+  Transaction transaction(*this);
+  // The design may have changed since the last registration: its blocks are written anew.
+  impl_->prepare("DELETE FROM study_blocks WHERE study = ?1").bind(1, study).run();
+  for (std::size_t b = 0; b < blocks.size(); ++b) {
+    const BlockRecord& block = blocks[b];
+    impl_->prepare("INSERT INTO study_blocks (study, block, label, kind) VALUES (?1, ?2, ?3, ?4)")
+        .bind(1, study)
+        .bind(2, static_cast<std::int64_t>(b))
+        .bind(3, block.label)
+        .bind(4, block.kind)
+        .run();
+    for (std::size_t f = 0; f < block.factors.size(); ++f) {
+      const BlockFactor& factor = block.factors[f];
+      for (std::size_t l = 0; l < factor.levels.size(); ++l) {
+        impl_
+            ->prepare(
+                "INSERT INTO block_factors (study, block, factor, factor_position, "
+                "level_position, level_text, level_num) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)")
+            .bind(1, study)
+            .bind(2, static_cast<std::int64_t>(b))
+            .bind(3, factor.factor)
+            .bind(4, static_cast<std::int64_t>(f))
+            .bind(5, static_cast<std::int64_t>(l))
+            .bind(6, factor.levels[l].text)
+            .bind(7, factor.levels[l].number)
+            .run();
+      }
+    }
+  }
+  for (const BlockMember& member : members) {
+    // A job twice in one block (two cases resolving to the same spec) keeps its first case.
+    impl_
+        ->prepare(
+            "INSERT INTO block_jobs (study, block, job, label, position) VALUES (?1, ?2, ?3, "
+            "?4, ?5) ON CONFLICT (study, block, job) DO NOTHING")
+        .bind(1, study)
+        .bind(2, static_cast<std::int64_t>(member.block))
+        .bind(3, member.job)
+        .bind(4, member.label)
+        .bind(5, static_cast<std::int64_t>(member.position))
+        .run();
+  }
+  transaction.commit();
+}
+
+std::vector<BlockRecord> ResultsDatabase::blocks(const std::string& study) const {
+  std::vector<BlockRecord> blocks;
+  Statement statement =
+      impl_->prepare("SELECT label, kind FROM study_blocks WHERE study = ?1 ORDER BY block");
+  statement.bind(1, study);
+  while (statement.step()) blocks.push_back({statement.text(0), statement.text(1), {}, {}});
+  Statement factors = impl_->prepare(
+      "SELECT block, factor, level_text, level_num FROM block_factors WHERE study = ?1 ORDER BY "
+      "block, factor_position, level_position");
+  factors.bind(1, study);
+  while (factors.step()) {
+    auto& block = blocks.at(static_cast<std::size_t>(factors.integer(0)));
+    const std::string name = factors.text(1);
+    if (block.factors.empty() || block.factors.back().factor != name) {
+      block.factors.push_back({name, {}});
+    }
+    block.factors.back().levels.push_back({factors.text(2), factors.optional_real(3)});
+  }
+  Statement jobs = impl_->prepare(
+      "SELECT block, job, label FROM block_jobs WHERE study = ?1 ORDER BY block, position");
+  jobs.bind(1, study);
+  while (jobs.step()) {
+    blocks.at(static_cast<std::size_t>(jobs.integer(0)))
+        .jobs.push_back({jobs.text(1), jobs.text(2)});
+  }
+  return blocks;
 }
 
 namespace {

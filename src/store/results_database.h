@@ -23,12 +23,16 @@ namespace store {
 //   study_jobs(study, job, label, position)          which jobs make up a study, and their labels
 //   job_factors(job, factor, value_text, value_num)  long form: one row per job and factor
 //   samples(job, t, index_name, region, value)       long form: one row per index sample
+//   study_blocks(study, block, label, kind)           the design's blocks (version 4)
+//   block_factors(study, block, factor, ..., level_text, level_num)   each block's levels
+//   block_jobs(study, block, job, label, position)    which jobs make up each block
 //   job_events(seq, job, at, event, detail)          log: starts, failures, resumes, ...
 //   about(name, kind, description)
 // Views: job_overview, job_factor_table, jobs_wide (one column per factor of every registered
 // study), index_summary (per job, index and region: mean, final, maximum, time to 90 %),
 // job_fill (version 2: per job, the fill its bed got when rotation started), job_series
-// (version 3: per job, the sample times expected and recorded, and whether the series is whole).
+// (version 3: per job, the sample times expected and recorded, and whether the series is whole),
+// block_index_summary and block_jobs_wide (version 4: per design block and case).
 //
 // A job id is a content hash of the job's resolved spec, so the same job can belong to several
 // studies kept in one database: jobs are stored once (their results are the same) and
@@ -39,7 +43,7 @@ namespace store {
 // (WAL mode). Every write is one transaction. Throws drumix::Error whose `where` is the database
 // file.
 
-inline constexpr int kResultsSchemaVersion = 3;
+inline constexpr int kResultsSchemaVersion = 4;
 inline constexpr std::int32_t kResultsApplicationId = 0x44524d58;  // "DRMX"
 
 enum class JobState { kPending, kRunning, kDone, kFailed, kInterrupted };
@@ -100,6 +104,33 @@ struct JobSummary {
   std::int64_t steps = 0;
   double time_step = 0.0;     // [s]
   double wall_seconds = 0.0;  // [s]
+};
+
+// A block of a study's design (schema version 4): label, kind ("factorial" or "cases"), the
+// levels each factor takes in it, and its cases (job id and case label, in design order).
+struct BlockLevel {
+  std::string text;
+  std::optional<double> number;  // when numeric
+};
+struct BlockFactor {
+  std::string factor;
+  std::vector<BlockLevel> levels;
+};
+struct BlockCase {
+  std::string job;
+  std::string label;
+};
+struct BlockRecord {
+  std::string label;
+  std::string kind;
+  std::vector<BlockFactor> factors;
+  std::vector<BlockCase> jobs;  // read only: register_blocks takes its members apart
+};
+struct BlockMember {
+  std::size_t block = 0;  // index into the blocks given with it
+  std::string job;
+  std::string label;         // the case's label in that block
+  std::size_t position = 0;  // the case's place in the block
 };
 
 // One mixing index value at simulated time t [s], for a region of the bed.
@@ -175,6 +206,12 @@ class ResultsDatabase {
     int depth_;
     bool done_ = false;
   };
+
+  // A study's design blocks and which jobs belong to each (the jobs must be registered). Writing
+  // them again replaces them: the design may have changed.
+  void register_blocks(const std::string& study, const std::vector<BlockRecord>& blocks,
+                       const std::vector<BlockMember>& members);
+  std::vector<BlockRecord> blocks(const std::string& study) const;  // with their jobs
 
   // Studies. Registering again updates file and spec and replaces the factor names (in design
   // order), and rebuilds the jobs_wide view with one column per factor of every study.

@@ -57,6 +57,46 @@ bool is_job_setting(const std::string& path) {
   return any;
 }
 
+namespace {
+
+// The blocks of a design the schema has accepted (expand_design checks the rest).
+std::vector<DesignBlock> design_blocks(const nlohmann::ordered_json& design) {
+  std::vector<DesignBlock> blocks;
+  for (const auto& b : design) {
+    DesignBlock block;
+    block.label = b.contains("label") ? b["label"].get<std::string>()
+                                      : "block " + std::to_string(blocks.size() + 1);
+    const auto level_list = [&](const std::string& path) -> std::vector<json>& {
+      for (auto& [factor, levels] : block.factors) {
+        if (factor == path) return levels;
+      }
+      return block.factors.emplace_back(path, std::vector<json>{}).second;
+    };
+    if (b.contains("factors")) {
+      block.kind = DesignBlock::Kind::kFactorial;
+      for (const auto& [path, levels] : b["factors"].items()) {
+        auto& list = level_list(path);
+        if (!levels.is_array()) continue;
+        for (const auto& level : levels) list.push_back(json::parse(level.dump()));
+      }
+    } else {
+      block.kind = DesignBlock::Kind::kCases;
+      for (const auto& c : b.value("cases", nlohmann::ordered_json::array())) {
+        if (!c.contains("set")) continue;
+        for (const auto& [path, value] : c["set"].items()) {
+          auto& list = level_list(path);
+          const json level = json::parse(value.dump());
+          if (std::find(list.begin(), list.end(), level) == list.end()) list.push_back(level);
+        }
+      }
+    }
+    blocks.push_back(std::move(block));
+  }
+  return blocks;
+}
+
+}  // namespace
+
 Study load_study(const std::string& path) {
   JsonDocument document = read_json_file(path);
   validate(document, study_schema_text());
@@ -103,6 +143,7 @@ Study load_study(const std::string& path) {
   };
   // Factors keep the order they are written in.
   const auto ordered_root = nlohmann::ordered_json::parse(study.text);
+  study.blocks = design_blocks(ordered_root["design"]);
   const auto expanded = expand_design(base, ordered_root["design"], context);
   for (const auto& e : expanded) {
     for (const auto& [factor, value] : e.factors) {

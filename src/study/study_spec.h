@@ -19,6 +19,15 @@ struct StudyJob {
   std::string id() const { return expanded.id.short_id(); }
 };
 
+// One block of a study's design, as written: a full factorial or a list of cases, with the
+// levels each factor takes in it (a factorial's levels as listed; a case list's, the distinct
+// values its cases set, in case order).
+struct DesignBlock {
+  std::string label;  // as given, else "block N" (1-based)
+  enum class Kind { kFactorial, kCases } kind = Kind::kFactorial;
+  std::vector<std::pair<std::string, std::vector<nlohmann::json>>> factors;  // path -> levels
+};
+
 // A study file (schemas/study.schema.json), validated and expanded.
 struct Study {
   std::string file;
@@ -29,7 +38,8 @@ struct Study {
   std::map<std::string, nlohmann::json> reference_levels;
   std::string report_index = "nn";
   std::string report_region = "all";
-  std::vector<StudyJob> jobs;  // distinct jobs, in design order
+  std::vector<DesignBlock> blocks;  // in design order; StudyJob::expanded.blocks index them
+  std::vector<StudyJob> jobs;       // distinct jobs, in design order
   std::string results_folder() const { return "results/" + name; }
 };
 

@@ -110,6 +110,13 @@ TEST_F(Executor, FakeJobsThatSpeakTheProtocolAreRecordedWhole) {
     ASSERT_EQ(samples.size(), 3u);
     for (const auto& s : samples) EXPECT_EQ(s.value, value(job, s.t)) << "bit for bit";
   }
+  // The design's one block, registered with its two cases.
+  const auto blocks = db.blocks("fake");
+  ASSERT_EQ(blocks.size(), 1u);
+  EXPECT_EQ(blocks[0].label, "block 1");
+  ASSERT_EQ(blocks[0].jobs.size(), 2u);
+  EXPECT_EQ(blocks[0].jobs[0].job, study_.jobs[0].id());
+  EXPECT_EQ(blocks[0].factors.at(0).levels.at(1).number, 20.0);
 }
 
 // Each malformed line fails its job (no retry here) with a message quoting it; the sample times

@@ -49,6 +49,25 @@ class ResultsDatabaseTest : public ::testing::Test {
     ASSERT_EQ(code, SQLITE_OK) << text;
   }
 
+  // Takes a database of this drumix back to what schema `version` had (each migration undone),
+  // as an older drumix would have left it.
+  void downgrade_to(int version) {
+    std::string sql;
+    if (version < 4) {
+      sql +=
+          "DROP VIEW block_jobs_wide; DROP VIEW block_index_summary; DROP TABLE block_jobs; "
+          "DROP TABLE block_factors; DROP TABLE study_blocks; DELETE FROM about WHERE name LIKE "
+          "'block%' OR name = 'study_blocks';";
+    }
+    if (version < 3) {
+      sql +=
+          "DROP VIEW job_series; DELETE FROM about WHERE name = 'job_series'; ALTER TABLE jobs "
+          "DROP COLUMN sample_times;";
+    }
+    if (version < 2) sql += "DROP VIEW job_fill; DELETE FROM about WHERE name = 'job_fill';";
+    raw_exec(sql + "PRAGMA user_version = " + std::to_string(version));
+  }
+
   static JobRecord make_job(const std::string& id, const std::string& label,
                             const std::string& drum, double rpm) {
     JobRecord job;
@@ -169,10 +188,7 @@ TEST_F(ResultsDatabaseTest, VersionOneDatabaseGainsTheFillViewKeepingItsData) {
                                {0.0, "nn", "all", 0.03},
                                {0.5, "nn", "all", 0.2}});
   }
-  raw_exec(
-      "DROP VIEW job_series; DELETE FROM about WHERE name = 'job_series'; ALTER TABLE jobs DROP "
-      "COLUMN sample_times; DROP VIEW job_fill; DELETE FROM about WHERE name = 'job_fill'; "
-      "PRAGMA user_version = 1");
+  downgrade_to(1);
   try {
     ResultsDatabase db(path_, ResultsDatabase::Mode::kReadOnly);
     FAIL() << "read a version 1 database without upgrading it";
@@ -196,9 +212,7 @@ TEST_F(ResultsDatabaseTest, VersionTwoDatabaseGainsTheSeriesViewKeepingItsData) 
     register_paper(db);
     db.record_samples("aaaa", {{0.0, "nn", "all", 0.03}, {0.5, "nn", "all", 0.2}});
   }
-  raw_exec(
-      "DROP VIEW job_series; DELETE FROM about WHERE name = 'job_series'; ALTER TABLE jobs DROP "
-      "COLUMN sample_times; PRAGMA user_version = 2");
+  downgrade_to(2);
   EXPECT_THROW(ResultsDatabase(path_, ResultsDatabase::Mode::kReadOnly), drumix::Error);
   ResultsDatabase db(path_);
   EXPECT_EQ(db.schema_version(), kResultsSchemaVersion);
@@ -335,6 +349,62 @@ TEST_F(ResultsDatabaseTest, ReadOnlyMediaCanBeQueried) {
   std::system(("umount " + mount.string()).c_str());
   EXPECT_EQ(failure, "");
   EXPECT_TRUE(refused_write);
+}
+
+// Blocks and memberships round-trip; the views give per block the jobs with their factors as
+// columns and their index summaries; registering again replaces them.
+TEST_F(ResultsDatabaseTest, BlocksKeepTheirFactorsLevelsAndJobs) {
+  ResultsDatabase db(path_);
+  register_paper(db);
+  db.record_samples("aaaa", {{0.0, "nn", "all", 0.1}, {1.0, "nn", "all", 0.3}});
+  BlockRecord setups{
+      "set-ups at 8 rpm",
+      "factorial",
+      {{"drum", {{"ordinary", std::nullopt}, {"C", std::nullopt}}}, {"rotation.rpm", {{"8", 8.0}}}},
+      {}};
+  BlockRecord speeds{"speeds", "cases", {{"rotation.rpm", {{"8", 8.0}}}}, {}};
+  db.register_blocks("paper", {setups, speeds},
+                     {{0, "aaaa", "case 1", 0}, {0, "bbbb", "case 4", 1}, {1, "bbbb", "C 8", 0}});
+  const auto blocks = db.blocks("paper");
+  ASSERT_EQ(blocks.size(), 2u);
+  EXPECT_EQ(blocks[0].label, "set-ups at 8 rpm");
+  EXPECT_EQ(blocks[0].kind, "factorial");
+  ASSERT_EQ(blocks[0].factors.size(), 2u);
+  EXPECT_EQ(blocks[0].factors[0].levels.size(), 2u);
+  EXPECT_EQ(blocks[0].factors[1].levels[0].number, 8.0);
+  ASSERT_EQ(blocks[0].jobs.size(), 2u);
+  EXPECT_EQ(blocks[0].jobs[1].label, "case 4");
+  EXPECT_EQ(blocks[1].kind, "cases");
+  ASSERT_EQ(blocks[1].jobs.size(), 1u);
+  EXPECT_EQ(blocks[1].jobs[0].job, "bbbb");
+  EXPECT_EQ(scalar(db,
+                   "SELECT mean_value FROM block_index_summary WHERE block = 0 AND job = "
+                   "'aaaa' AND index_name = 'nn'"),
+            "0.2");
+  EXPECT_EQ(scalar(db, "SELECT drum FROM block_jobs_wide WHERE block = 1"), "C");
+  EXPECT_EQ(scalar(db, "SELECT case_label FROM block_jobs_wide WHERE block = 1"), "C 8");
+  // The design changed: one block left.
+  db.register_blocks("paper", {speeds}, {{0, "aaaa", "fast", 0}});
+  EXPECT_EQ(db.blocks("paper").size(), 1u);
+  EXPECT_EQ(scalar(db, "SELECT COUNT(*) FROM block_jobs"), "1");
+  EXPECT_EQ(scalar(db, "SELECT COUNT(*) FROM block_factors"), "1");
+}
+
+TEST_F(ResultsDatabaseTest, VersionThreeDatabaseGainsTheBlockTablesKeepingItsData) {
+  {
+    ResultsDatabase db(path_);
+    register_paper(db);
+    db.record_samples("aaaa", {{0.0, "nn", "all", 0.03}});
+  }
+  downgrade_to(3);
+  EXPECT_THROW(ResultsDatabase(path_, ResultsDatabase::Mode::kReadOnly), drumix::Error);
+  ResultsDatabase db(path_);
+  EXPECT_EQ(db.schema_version(), kResultsSchemaVersion);
+  EXPECT_EQ(db.samples("aaaa").size(), 1u);
+  EXPECT_TRUE(db.blocks("paper").empty());  // known once the study is registered again
+  EXPECT_EQ(scalar(db, "SELECT COUNT(*) FROM about WHERE name LIKE 'block%'"), "4");
+  db.register_blocks("paper", {{"all", "factorial", {}, {}}}, {{0, "aaaa", "case 1", 0}});
+  EXPECT_EQ(scalar(db, "SELECT COUNT(*) FROM block_jobs_wide"), "1");
 }
 
 TEST_F(ResultsDatabaseTest, AnotherProgramsFileIsRefusedAndLeftAlone) {

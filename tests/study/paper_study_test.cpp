@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <set>
 
 #include "study/study_spec.h"
@@ -14,6 +15,55 @@ std::string factor(const StudyJob& job, const std::string& path) {
     if (p == path) return v.is_string() ? v.get<std::string>() : v.dump();
   }
   return "";
+}
+
+// The design's blocks as the study compares within them: labels, kinds and the levels of each
+// factor, and every job's block memberships (case 8 = C bi at 8 rpm belongs to block 0 only; 60 rpm
+// case 14 and "mu_r 0.005"... are distinct jobs because their durations differ).
+TEST(PaperStudy, KeepsItsThreeBlocksWithTheirFactorsAndLevels) {
+  const Study study = load_study(kPaper);
+  ASSERT_EQ(study.blocks.size(), 3u);
+  EXPECT_EQ(study.blocks[0].label, "Table 2, cases 1-8");
+  EXPECT_EQ(study.blocks[1].label, "Table 2, cases 9-15");
+  EXPECT_EQ(study.blocks[2].label, "rolling friction");
+  for (const auto& b : study.blocks) EXPECT_EQ(b.kind, DesignBlock::Kind::kFactorial);
+  ASSERT_EQ(study.blocks[0].factors.size(), 2u);
+  EXPECT_EQ(study.blocks[0].factors[0].first, "bed.dispersity");
+  EXPECT_EQ(study.blocks[0].factors[1].first, "drum");
+  EXPECT_EQ(study.blocks[0].factors[1].second.size(), 4u);
+  const auto& speeds = study.blocks[1].factors.at(2);
+  EXPECT_EQ(speeds.first, "rotation.rpm");
+  ASSERT_EQ(speeds.second.size(), 7u);
+  EXPECT_EQ(speeds.second.front(), 16);
+  EXPECT_EQ(speeds.second.back(), 80);
+  std::vector<std::size_t> per_block(3, 0);
+  for (const auto& job : study.jobs) {
+    ASSERT_EQ(job.expanded.blocks.size(), job.expanded.labels.size());
+    for (const auto b : job.expanded.blocks) ++per_block.at(b);
+  }
+  EXPECT_EQ(per_block, (std::vector<std::size_t>{8, 7, 5}));
+}
+
+TEST(PaperStudy, UnlabelledBlocksAndCaseListsGetTheirLevels) {
+  const std::string file = ::testing::TempDir() + "blocks-study.json";
+  std::ofstream(file) << R"({"kind": "study", "name": "blocks",
+    "base_job": {"kind": "drum", "drum": {"diameter": 0.1, "width": 0.03},
+                 "bed": {"diameters": [0.006, 0.006]}, "rotation": {"rpm": 10, "duration": 1}},
+    "design": [{"factors": {"rotation.rpm": [10, 20]}},
+               {"cases": [{"label": "fast", "set": {"rotation.rpm": 30}},
+                          {"label": "again", "set": {"rotation.rpm": 10}},
+                          {"label": "C", "set": {"drum": "C", "rotation.rpm": 30}}]}]})";
+  const Study study = load_study(file);
+  ASSERT_EQ(study.blocks.size(), 2u);
+  EXPECT_EQ(study.blocks[0].label, "block 1");
+  EXPECT_EQ(study.blocks[1].label, "block 2");
+  EXPECT_EQ(study.blocks[1].kind, DesignBlock::Kind::kCases);
+  ASSERT_EQ(study.blocks[1].factors.size(), 2u);
+  EXPECT_EQ(study.blocks[1].factors[0].second, (std::vector<nlohmann::json>{30, 10}));
+  EXPECT_EQ(study.blocks[1].factors[1].second, (std::vector<nlohmann::json>{"C"}));
+  // rpm 10 is one job in both blocks.
+  EXPECT_EQ(study.jobs.size(), 4u);
+  EXPECT_EQ(study.jobs[0].expanded.blocks, (std::vector<std::size_t>{0, 1}));
 }
 
 // jobs/paper.json is the reference study: cases 1-15 of its Table 2 and five rolling-friction
