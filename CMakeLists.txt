@@ -13,6 +13,7 @@ option(DRUMIX_WERROR "Treat compiler warnings as errors" OFF)
 option(DRUMIX_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(DRUMIX_BUILD_TESTS "Build the test suite" ON)
 option(DRUMIX_BUILD_BENCH "Build the benchmarks under bench/" ON)
+option(DRUMIX_FUZZ "Build the libFuzzer targets under fuzz/ (clang only; the fuzz preset)" OFF)
 
 # Every dependency is a Debian package (scripts/setup.sh installs them all).
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -49,6 +50,17 @@ if(DRUMIX_SANITIZE)
   endif()
 endif()
 
+if(DRUMIX_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "DRUMIX_FUZZ needs clang (libFuzzer): use the fuzz preset (clang++-14)")
+  endif()
+  # Every drumix library is instrumented for coverage and checked by ASan and UBSan; the fuzz
+  # targets add libFuzzer's main (fuzz/CMakeLists.txt).
+  target_compile_options(drumix_build_flags INTERFACE -fsanitize=fuzzer-no-link,address,undefined
+                                                      -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  target_link_options(drumix_build_flags INTERFACE -fsanitize=address,undefined)
+endif()
+
 include(cmake/DrumixModule.cmake)
 add_subdirectory(src)
 
@@ -57,6 +69,10 @@ if(DRUMIX_BUILD_TESTS)
   find_package(GTest REQUIRED)
   include(GoogleTest)
   add_subdirectory(tests)
+endif()
+
+if(DRUMIX_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 
 if(DRUMIX_BUILD_BENCH)

@@ -1,0 +1,83 @@
+// The inputs libFuzzer found (fuzz/regressions/<target>/, one file each) and the seed corpus
+// (fuzz/seeds/<target>/), replayed through the readers the fuzz targets drive: every one is
+// either read or refused with drumix::Error, the answer a user gets as exit code 2.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <string>
+
+#include "core/error.h"
+#include "mixing/particle_file.h"
+#include "store/checkpoint_file.h"
+#include "study/drum_job.h"
+#include "study/scene_spec.h"
+#include "study/study_spec.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Reader {
+  const char* file_name;  // the input is copied to this name (readers look at extensions)
+  std::function<void(const std::string&)> read;
+};
+
+const std::map<std::string, Reader>& readers() {
+  static const std::map<std::string, Reader> all = {
+      {"study_loader", {"study.json", [](const std::string& p) { study::load_study(p); }}},
+      {"job_loader", {"job.json", [](const std::string& p) { study::load_drum_job(p); }}},
+      {"scene_loader", {"scene.json", [](const std::string& p) { study::load_scene_job(p); }}},
+      {"particle_csv",
+       {"bed.csv",
+        [](const std::string& p) {
+          mixing::read_particle_file(p, mixing::ParticleFileFormat::kCsv);
+        }}},
+      {"particle_dump",
+       {"bed.dump",
+        [](const std::string& p) {
+          mixing::read_particle_file(p, mixing::ParticleFileFormat::kLiggghts);
+          mixing::read_particle_file(p, mixing::ParticleFileFormat::kAuto);
+        }}},
+      {"checkpoint_reader",
+       {"checkpoint.h5", [](const std::string& p) { store::read_checkpoint(p); }}},
+  };
+  return all;
+}
+
+// Every input of fuzz/<kind>/<target>/, through the target's reader.
+int replay(const char* kind) {
+  const fs::path root = fs::path(DRUMIX_SOURCE_DIR) / "fuzz" / kind;
+  const fs::path scratch =
+      fs::temp_directory_path() / ("drumix-fuzz-replay-" + std::to_string(::getpid()));
+  fs::create_directories(scratch);
+  int inputs = 0;
+  for (const auto& [target, reader] : readers()) {
+    if (!fs::is_directory(root / target)) continue;
+    for (const auto& entry : fs::directory_iterator(root / target)) {
+      const fs::path copy = scratch / reader.file_name;
+      fs::copy_file(entry.path(), copy, fs::copy_options::overwrite_existing);
+      ++inputs;
+      try {
+        reader.read(copy.string());
+      } catch (const drumix::Error&) {
+        // the documented refusal
+      } catch (const std::exception& e) {
+        ADD_FAILURE() << target << ": " << entry.path() << ": not a drumix::Error: " << e.what();
+      }
+    }
+  }
+  fs::remove_all(scratch);
+  return inputs;
+}
+
+TEST(FuzzReplay, EveryFoundInputIsReadOrRefusedCleanly) {
+  replay("regressions");  // empty until a fuzzer finds something
+}
+
+TEST(FuzzReplay, TheSeedCorpusIsReadOrRefusedCleanly) { EXPECT_GE(replay("seeds"), 5); }
+
+}  // namespace
