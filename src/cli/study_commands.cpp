@@ -2,11 +2,13 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <iostream>
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <set>
 
 #include "core/error.h"
 #include "report/study_report.h"
@@ -131,6 +133,22 @@ void run_status(const StudyOptions& o) {
           fmt::format(" ({} done with an incomplete series: `drumix run` reruns them)", incomplete);
     }
     std::cout << fmt::format("study {}: {} jobs: {}\n", st.name, jobs.size(), summary);
+    // Per design block: its cases, their replicates, and how many of its runs are done.
+    std::map<std::string, store::JobState> state_of;
+    for (const auto& j : jobs) state_of[j.id] = j.state;
+    for (const auto& block : database.blocks(st.name)) {
+      std::set<std::string> cases;
+      std::size_t replicates = 0;
+      std::size_t done = 0;
+      for (const auto& c : block.jobs) {
+        cases.insert(c.case_label);
+        replicates = std::max(replicates, c.replicate + 1);
+        done += state_of.count(c.job) && state_of[c.job] == store::JobState::kDone;
+      }
+      std::cout << fmt::format("  block \"{}\": {} cases x {} replicate{}, {} of {} runs done\n",
+                               block.label, cases.size(), replicates, replicates == 1 ? "" : "s",
+                               done, block.jobs.size());
+    }
     for (const auto& j : jobs) {
       const std::string flag = j.incomplete_series()
                                    ? fmt::format("  INCOMPLETE: {} of {} sample times",

@@ -65,7 +65,8 @@ std::vector<std::string> register_study(store::ResultsDatabase& database,
   for (const auto& job : study.jobs) {
     for (std::size_t k = 0; k < job.expanded.labels.size(); ++k) {
       const std::size_t block = job.expanded.blocks.at(k);
-      members.push_back({block, job.id(), job.expanded.labels[k], next_position.at(block)++});
+      members.push_back({block, job.id(), job.expanded.labels[k], next_position.at(block)++,
+                         job.expanded.case_labels.at(k), job.expanded.replicates.at(k)});
     }
   }
   database.register_blocks(study.name, blocks, members);

@@ -245,6 +245,8 @@ CREATE TABLE block_jobs (
   block INTEGER NOT NULL,
   job TEXT NOT NULL REFERENCES jobs(id) ON DELETE CASCADE,
   label TEXT NOT NULL,
+  case_label TEXT NOT NULL,
+  replicate INTEGER NOT NULL CHECK (replicate >= 0),
   position INTEGER NOT NULL,
   PRIMARY KEY (study, block, job),
   FOREIGN KEY (study, block) REFERENCES study_blocks (study, block) ON DELETE CASCADE
@@ -252,15 +254,16 @@ CREATE TABLE block_jobs (
 CREATE INDEX block_jobs_by_job ON block_jobs (job);
 
 CREATE VIEW block_index_summary AS
-SELECT bj.study, bj.block, b.label AS block_label, b.kind, bj.position, bj.label, bj.job,
-       substr(bj.job, 1, 16) AS short_id, s.index_name, s.region, s.samples, s.mean_value,
+SELECT bj.study, bj.block, b.label AS block_label, b.kind, bj.position, bj.label, bj.case_label,
+       bj.replicate, bj.job, substr(bj.job, 1, 16) AS short_id, s.index_name, s.region, s.samples, s.mean_value,
        s.final_value, s.max_value, s.t90
 FROM block_jobs bj JOIN study_blocks b ON b.study = bj.study AND b.block = bj.block
 LEFT JOIN index_summary s ON s.job = bj.job;
 
 -- jobs_wide's columns change with the registered factors; * picks them up at every use.
 CREATE VIEW block_jobs_wide AS
-SELECT b.label AS block_label, bj.block, bj.position AS case_position, bj.label AS case_label, w.*
+SELECT b.label AS block_label, bj.block, bj.position AS case_position, bj.case_label,
+       bj.replicate, w.*
 FROM block_jobs bj JOIN study_blocks b ON b.study = bj.study AND b.block = bj.block
 JOIN jobs_wide w ON w.study = bj.study AND w.job = bj.job;
 
@@ -269,8 +272,8 @@ INSERT INTO about (name, kind, description) VALUES
    '0): label, kind (factorial or cases).'),
   ('block_factors', 'table', 'The factors of each block and the levels each takes in it, in ' ||
    'order (level_text; level_num when numeric).'),
-  ('block_jobs', 'table', 'Which jobs make up each block, with their case label and position ' ||
-   'in it; a job may belong to several blocks.'),
+  ('block_jobs', 'table', 'Which jobs make up each block: label (with the replicate), ' ||
+   'case_label (without), replicate (0 first) and position; a job may belong to several blocks.'),
   ('block_index_summary', 'view', 'Per block and case: the index summaries (mean, final, ' ||
    'max, t90) of its job, for each index and region.'),
   ('block_jobs_wide', 'view', 'Per block and case: the job with one column per factor (as ' ||
@@ -885,13 +888,15 @@ void ResultsDatabase::register_blocks(const std::string& study,
     // A job twice in one block (two cases resolving to the same spec) keeps its first case.
     impl_
         ->prepare(
-            "INSERT INTO block_jobs (study, block, job, label, position) VALUES (?1, ?2, ?3, "
-            "?4, ?5) ON CONFLICT (study, block, job) DO NOTHING")
+            "INSERT INTO block_jobs (study, block, job, label, case_label, replicate, position) "
+            "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7) ON CONFLICT (study, block, job) DO NOTHING")
         .bind(1, study)
         .bind(2, static_cast<std::int64_t>(member.block))
         .bind(3, member.job)
         .bind(4, member.label)
-        .bind(5, static_cast<std::int64_t>(member.position))
+        .bind(5, member.case_label.empty() ? member.label : member.case_label)
+        .bind(6, static_cast<std::int64_t>(member.replicate))
+        .bind(7, static_cast<std::int64_t>(member.position))
         .run();
   }
   transaction.commit();
@@ -916,11 +921,13 @@ std::vector<BlockRecord> ResultsDatabase::blocks(const std::string& study) const
     block.factors.back().levels.push_back({factors.text(2), factors.optional_real(3)});
   }
   Statement jobs = impl_->prepare(
-      "SELECT block, job, label FROM block_jobs WHERE study = ?1 ORDER BY block, position");
+      "SELECT block, job, label, case_label, replicate FROM block_jobs WHERE study = ?1 ORDER BY "
+      "block, position");
   jobs.bind(1, study);
   while (jobs.step()) {
     blocks.at(static_cast<std::size_t>(jobs.integer(0)))
-        .jobs.push_back({jobs.text(1), jobs.text(2)});
+        .jobs.push_back(
+            {jobs.text(1), jobs.text(2), jobs.text(3), static_cast<std::size_t>(jobs.integer(4))});
   }
   return blocks;
 }

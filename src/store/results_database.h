@@ -119,6 +119,8 @@ struct BlockFactor {
 struct BlockCase {
   std::string job;
   std::string label;
+  std::string case_label;     // without the replicate
+  std::size_t replicate = 0;  // 0 first
 };
 struct BlockRecord {
   std::string label;
@@ -129,8 +131,10 @@ struct BlockRecord {
 struct BlockMember {
   std::size_t block = 0;  // index into the blocks given with it
   std::string job;
-  std::string label;         // the case's label in that block
-  std::size_t position = 0;  // the case's place in the block
+  std::string label;          // the case's label in that block (with the replicate)
+  std::size_t position = 0;   // the case's place in the block
+  std::string case_label;     // without the replicate (empty: the label)
+  std::size_t replicate = 0;  // 0 first
 };
 
 // One mixing index value at simulated time t [s], for a region of the bed.

@@ -119,7 +119,7 @@ void refuse_unknown_keys(const nlohmann::ordered_json& object, const std::string
 
 std::vector<Case> factorial_cases(const nlohmann::ordered_json& block, std::size_t index,
                                   const std::string& pointer, const Location& at) {
-  refuse_unknown_keys(block, pointer, {"label", "factors", "case_labels"}, at);
+  refuse_unknown_keys(block, pointer, {"label", "factors", "case_labels", "replicates"}, at);
   const std::string block_label = optional_label(block, pointer, at);
   const auto& factors = block.at("factors");
   const std::string factors_pointer = pointer + "/factors";
@@ -182,9 +182,31 @@ std::vector<Case> factorial_cases(const nlohmann::ordered_json& block, std::size
   return cases;
 }
 
+// Factor settings of another case of the same job: the first value of each path is kept.
+void merge_factors(ExpandedJob& same, const FactorValues& factors) {
+  for (const auto& [path, value] : factors) {
+    bool known = false;
+    for (const auto& existing : same.factors) known = known || existing.first == path;
+    if (!known) same.factors.emplace_back(path, value);
+  }
+}
+
+// The replicates a block asks for ("replicates": N), else the study's.
+std::size_t replicates_of(const nlohmann::ordered_json& block, const std::string& pointer,
+                          std::size_t study_replicates, const Location& at) {
+  const auto it = block.find("replicates");
+  if (it == block.end()) return study_replicates;
+  if (!it->is_number_integer() || it->get<std::int64_t>() < 1 ||
+      it->get<std::int64_t>() > static_cast<std::int64_t>(kMaxReplicates)) {
+    at.fail(pointer + "/replicates",
+            "must be a whole number from 1 to " + std::to_string(kMaxReplicates));
+  }
+  return it->get<std::size_t>();
+}
+
 std::vector<Case> explicit_cases(const nlohmann::ordered_json& block, std::size_t index,
                                  const std::string& pointer, const Location& at) {
-  refuse_unknown_keys(block, pointer, {"label", "cases"}, at);
+  refuse_unknown_keys(block, pointer, {"label", "cases", "replicates"}, at);
   const std::string block_label = optional_label(block, pointer, at);
   const auto& list = block.at("cases");
   if (!list.is_array() || list.empty()) at.fail(pointer + "/cases", "must be a non-empty array");
@@ -217,6 +239,17 @@ std::vector<Case> explicit_cases(const nlohmann::ordered_json& block, std::size_
 }
 
 }  // namespace
+
+std::uint64_t replicate_seed(std::uint64_t seed, std::size_t replicate) {
+  if (replicate == 0) return seed;
+  // SplitMix64 of seed + replicate: neighbouring replicates get unrelated seeds. Cut to 53 bits,
+  // so the seed is exact wherever the spec goes (JSON readers that use doubles, SQLite REAL).
+  std::uint64_t z = seed + static_cast<std::uint64_t>(replicate) * 0x9E3779B97F4A7C15ull;
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  z ^= z >> 31;
+  return z & ((1ull << 53) - 1);
+}
 
 void set_job_path(nlohmann::json& job, const std::string& path, const nlohmann::json& value,
                   bool create_missing, const std::string& where) {
@@ -294,26 +327,49 @@ std::vector<ExpandedJob> expand_design(const nlohmann::json& base_job,
       set_job_path(job, c.factors[f].first, c.factors[f].second,
                    static_cast<bool>(context.check_path), at.where(c.factor_pointers[f]));
     }
-    nlohmann::json resolved;
-    try {
-      resolved = context.resolve(job);
-    } catch (const drumix::Error& e) {
-      throw drumix::Error(at.where(c.pointer), "case \"" + c.label + "\": " + e.what(), e.kind());
-    }
-    JobId id = compute_job_id(resolved, context.model_version);
-    const auto [it, inserted] = by_id.emplace(id.full, jobs.size());
-    if (inserted) {
-      jobs.push_back(ExpandedJob{
-          std::move(id), c.label, {c.label}, {c.block}, c.factors, std::move(resolved)});
-      continue;
-    }
-    ExpandedJob& same = jobs[it->second];
-    same.labels.push_back(c.label);
-    same.blocks.push_back(c.block);
-    for (const auto& [path, value] : c.factors) {
-      bool known = false;
-      for (const auto& existing : same.factors) known = known || existing.first == path;
-      if (!known) same.factors.emplace_back(path, value);
+    const auto resolve = [&](const nlohmann::json& spec, const std::string& label) {
+      try {
+        return context.resolve(spec);
+      } catch (const drumix::Error& e) {
+        throw drumix::Error(at.where(c.pointer), "case \"" + label + "\": " + e.what(), e.kind());
+      }
+    };
+    const nlohmann::json first = resolve(job, c.label);
+    const std::size_t replicates =
+        replicates_of(design[c.block], context.design_pointer + "/" + std::to_string(c.block),
+                      context.replicates, at);
+    for (std::size_t r = 0; r < replicates; ++r) {
+      // Replicate r >= 1: the same case with a seed of its own (replicate_seed), so its own job.
+      const std::string label =
+          replicates == 1 ? c.label : c.label + ", replicate " + std::to_string(r + 1);
+      nlohmann::json resolved = first;
+      if (r > 0) {
+        nlohmann::json again = job;
+        // The resolved spec carries the seed (1 when the job gives none).
+        const std::uint64_t seed =
+            first.contains("seed") ? first["seed"].get<std::uint64_t>() : std::uint64_t{1};
+        again["seed"] = replicate_seed(seed, r);
+        resolved = resolve(again, label);
+      }
+      JobId id = compute_job_id(resolved, context.model_version);
+      const auto [it, inserted] = by_id.emplace(id.full, jobs.size());
+      if (inserted) {
+        jobs.push_back(ExpandedJob{std::move(id),
+                                   label,
+                                   {label},
+                                   {c.block},
+                                   {c.label},
+                                   {r},
+                                   c.factors,
+                                   std::move(resolved)});
+        continue;
+      }
+      ExpandedJob& same = jobs[it->second];
+      same.labels.push_back(label);
+      same.blocks.push_back(c.block);
+      same.case_labels.push_back(c.label);
+      same.replicates.push_back(r);
+      merge_factors(same, c.factors);
     }
   }
   return jobs;

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <functional>
 #include <optional>
 #include <string>
@@ -23,6 +24,9 @@ struct ExpandedJob {
   std::string label;                // the first label it was given
   std::vector<std::string> labels;  // every label, in design order (the first is `label`)
   std::vector<std::size_t> blocks;  // index of the design block of each entry of `labels`
+  // Per entry of `labels`: the case's label without the replicate, and the replicate (0 first).
+  std::vector<std::string> case_labels;
+  std::vector<std::size_t> replicates;
   // Factor settings of every case merged into this job, first value of each path kept (later
   // ones resolve to the same spec, or the ids would differ), in order of first appearance.
   FactorValues factors;
@@ -46,7 +50,17 @@ struct ExpansionContext {
 
   // The engine's model version, hashed into every job id.
   std::string model_version;
+
+  // Replicates of every case (the study's "replicates"); a block's own "replicates" overrides it.
+  std::size_t replicates = 1;
 };
+
+inline constexpr std::size_t kMaxReplicates = 100;
+
+// The seed of replicate `replicate` (0-based) of a case whose spec has `seed`: replicate 0 keeps
+// it (so a study that asks for more replicates later reuses the jobs it ran), replicate r >= 1
+// runs with SplitMix64(seed + r * 0x9E3779B97F4A7C15) cut to its low 53 bits.
+std::uint64_t replicate_seed(std::uint64_t seed, std::size_t replicate);
 
 // Expands a study design into its distinct jobs, in design order.
 //
@@ -57,6 +71,9 @@ struct ExpansionContext {
 //     when present, has one entry per generated case.
 //   {"label"?: text, "cases": [{"label"?: text, "set": {PATH: value, ...}}, ...]}
 //     an explicit list of cases.
+// Either may hold "replicates": N (1 to kMaxReplicates; default context.replicates): each case
+// then becomes N jobs, replicate r with the seed replicate_seed(seed, r) and the label
+// "<case>, replicate <r + 1>" (the case's own label when N is 1).
 // A case without a label is named from its factor values ("drum=C, rotation.rpm=16"), after the
 // block's label when it has one. Each case copies `base_job`, sets its factor paths, is resolved
 // and hashed; cases with the same id are one job (see ExpandedJob). Throws drumix::Error located

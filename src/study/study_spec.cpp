@@ -60,12 +60,16 @@ bool is_job_setting(const std::string& path) {
 namespace {
 
 // The blocks of a design the schema has accepted (expand_design checks the rest).
-std::vector<DesignBlock> design_blocks(const nlohmann::ordered_json& design) {
+std::vector<DesignBlock> design_blocks(const nlohmann::ordered_json& design,
+                                       std::size_t replicates) {
   std::vector<DesignBlock> blocks;
   for (const auto& b : design) {
     DesignBlock block;
     block.label = b.contains("label") ? b["label"].get<std::string>()
                                       : "block " + std::to_string(blocks.size() + 1);
+    block.replicates = b.contains("replicates") && b["replicates"].is_number_unsigned()
+                           ? b["replicates"].get<std::size_t>()
+                           : replicates;
     const auto level_list = [&](const std::string& path) -> std::vector<json>& {
       for (auto& [factor, levels] : block.factors) {
         if (factor == path) return levels;
@@ -127,6 +131,7 @@ Study load_study(const std::string& path) {
   ExpansionContext context;
   context.file = path;
   context.model_version = drumix::kModelVersion;
+  context.replicates = root.value("replicates", std::size_t{1});
   context.check_path = [](const std::string& factor) -> std::optional<std::string> {
     if (factor == "kind" || factor == "name" || factor == "description") {
       return "not a factor (a label, not a setting)";
@@ -143,7 +148,7 @@ Study load_study(const std::string& path) {
   };
   // Factors keep the order they are written in.
   const auto ordered_root = nlohmann::ordered_json::parse(study.text);
-  study.blocks = design_blocks(ordered_root["design"]);
+  study.blocks = design_blocks(ordered_root["design"], context.replicates);
   const auto expanded = expand_design(base, ordered_root["design"], context);
   for (const auto& e : expanded) {
     for (const auto& [factor, value] : e.factors) {

@@ -26,6 +26,7 @@ struct DesignBlock {
   std::string label;  // as given, else "block N" (1-based)
   enum class Kind { kFactorial, kCases } kind = Kind::kFactorial;
   std::vector<std::pair<std::string, std::vector<nlohmann::json>>> factors;  // path -> levels
+  std::size_t replicates = 1;  // runs of each case (its own, else the study's "replicates")
 };
 
 // A study file (schemas/study.schema.json), validated and expanded.

@@ -364,7 +364,9 @@ TEST_F(ResultsDatabaseTest, BlocksKeepTheirFactorsLevelsAndJobs) {
       {}};
   BlockRecord speeds{"speeds", "cases", {{"rotation.rpm", {{"8", 8.0}}}}, {}};
   db.register_blocks("paper", {setups, speeds},
-                     {{0, "aaaa", "case 1", 0}, {0, "bbbb", "case 4", 1}, {1, "bbbb", "C 8", 0}});
+                     {{0, "aaaa", "case 1", 0, "case 1", 0},
+                      {0, "bbbb", "case 4", 1, "case 4", 0},
+                      {1, "bbbb", "C 8, replicate 2", 0, "C 8", 1}});
   const auto blocks = db.blocks("paper");
   ASSERT_EQ(blocks.size(), 2u);
   EXPECT_EQ(blocks[0].label, "set-ups at 8 rpm");
@@ -383,8 +385,10 @@ TEST_F(ResultsDatabaseTest, BlocksKeepTheirFactorsLevelsAndJobs) {
             "0.2");
   EXPECT_EQ(scalar(db, "SELECT drum FROM block_jobs_wide WHERE block = 1"), "C");
   EXPECT_EQ(scalar(db, "SELECT case_label FROM block_jobs_wide WHERE block = 1"), "C 8");
+  EXPECT_EQ(scalar(db, "SELECT replicate FROM block_jobs_wide WHERE block = 1"), "1");
+  EXPECT_EQ(blocks[1].jobs[0].replicate, 1u);
   // The design changed: one block left.
-  db.register_blocks("paper", {speeds}, {{0, "aaaa", "fast", 0}});
+  db.register_blocks("paper", {speeds}, {{0, "aaaa", "fast", 0, "fast", 0}});
   EXPECT_EQ(db.blocks("paper").size(), 1u);
   EXPECT_EQ(scalar(db, "SELECT COUNT(*) FROM block_jobs"), "1");
   EXPECT_EQ(scalar(db, "SELECT COUNT(*) FROM block_factors"), "1");
@@ -403,7 +407,8 @@ TEST_F(ResultsDatabaseTest, VersionThreeDatabaseGainsTheBlockTablesKeepingItsDat
   EXPECT_EQ(db.samples("aaaa").size(), 1u);
   EXPECT_TRUE(db.blocks("paper").empty());  // known once the study is registered again
   EXPECT_EQ(scalar(db, "SELECT COUNT(*) FROM about WHERE name LIKE 'block%'"), "4");
-  db.register_blocks("paper", {{"all", "factorial", {}, {}}}, {{0, "aaaa", "case 1", 0}});
+  db.register_blocks("paper", {{"all", "factorial", {}, {}}},
+                     {{0, "aaaa", "case 1", 0, "case 1", 0}});
   EXPECT_EQ(scalar(db, "SELECT COUNT(*) FROM block_jobs_wide"), "1");
 }
 

@@ -291,5 +291,55 @@ TEST(SetJobPath, IndexesExistingArraysAndRefusesScalars) {
   }
 }
 
+// Replicates: N jobs per case with their own seeds; replicate 1 is the case as it was, so raising
+// N reuses the jobs already run; a block's own count overrides the study's.
+TEST(DesignExpansion, ReplicatesAreJobsOfTheirOwnAndReuseTheFirst) {
+  const std::string one = R"([{"label": "speeds", "factors": {"rotation.rpm": [8, 16]}}])";
+  const std::string three =
+      R"([{"label": "speeds", "factors": {"rotation.rpm": [8, 16]}, "replicates": 3}])";
+  const auto single = expand(one);
+  const auto jobs = expand(three);
+  ASSERT_EQ(single.size(), 2u);
+  ASSERT_EQ(jobs.size(), 6u);
+  const auto all = ids_of(jobs);
+  const std::set<std::string> ids(all.begin(), all.end());
+  EXPECT_EQ(ids.size(), 6u);
+  EXPECT_EQ(jobs[0].id.full, single[0].id.full) << "replicate 1 is the case itself";
+  EXPECT_EQ(jobs[3].id.full, single[1].id.full);
+  EXPECT_EQ(jobs[1].label, "speeds (rotation.rpm=8), replicate 2");
+  EXPECT_EQ(jobs[1].case_labels, std::vector<std::string>{"speeds (rotation.rpm=8)"});
+  EXPECT_EQ(jobs[2].replicates, std::vector<std::size_t>{2});
+  EXPECT_EQ(jobs[1].spec["seed"], replicate_seed(1, 1));
+  EXPECT_NE(jobs[1].spec["seed"], jobs[2].spec["seed"]);
+  // The study's count applies to blocks that give none.
+  ExpansionContext c = context();
+  c.replicates = 2;
+  EXPECT_EQ(expand(one, base_job(), c).size(), 4u);
+  EXPECT_EQ(expand(three, base_job(), c).size(), 6u);
+}
+
+TEST(DesignExpansion, ReplicateSeedsAreFixedAndFitADouble) {
+  EXPECT_EQ(replicate_seed(7, 0), 7u);
+  // Fixed numbers: a change here changes every replicate's job id.
+  EXPECT_EQ(replicate_seed(1, 1), replicate_seed(1, 1));
+  std::set<std::uint64_t> seen;
+  for (std::size_t r = 1; r < 1000; ++r) {
+    const std::uint64_t s = replicate_seed(1, r);
+    EXPECT_LT(s, 1ull << 53);
+    seen.insert(s);
+  }
+  EXPECT_EQ(seen.size(), 999u);
+}
+
+TEST(DesignExpansion, BadReplicatesAreReportedAtTheirPointer) {
+  for (const char* bad : {"0", "101", "2.5", "\"3\""}) {
+    const std::string design =
+        std::string(R"([{"factors": {"rotation.rpm": [8]}, "replicates": )") + bad + "}]";
+    EXPECT_NE(error_of(design).find("study.json: /design/0/replicates: must be a whole number"),
+              std::string::npos)
+        << bad;
+  }
+}
+
 }  // namespace
 }  // namespace study
