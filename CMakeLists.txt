@@ -28,6 +28,7 @@ find_package(OpenSSL REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(MPI REQUIRED COMPONENTS CXX)
 find_package(Threads REQUIRED)
+find_package(Boost 1.74 REQUIRED)  # header-only: Boost.Math's Student t (report/)
 
 # Warnings and sanitizers apply to drumix's own targets only, through this interface library.
 add_library(drumix_build_flags INTERFACE)

@@ -12,6 +12,7 @@
 #include "core/error.h"
 #include "core/safe_file.h"
 #include "plot/gnuplot.h"
+#include "report/replicate_stats.h"
 
 namespace report {
 
@@ -144,6 +145,7 @@ class StudyReport {
         fmt::format("{}: effect of each factor on the mean {} ({})", study_.name, index_, region_),
         format, files);
     write_plots(out, levels, files);
+    write_blocks(out, format, files);
     return files;
   }
 
@@ -342,6 +344,170 @@ class StudyReport {
         files.push_back(b.string());
       }
     }
+  }
+
+  // "0.2310 ± 0.0123" (95 % interval), or the mean alone with one run.
+  static std::string with_interval(const Estimate& e, int digits) {
+    if (e.n == 0) return "";
+    if (!e.half_width) return fmt::format("{:.{}f} (one run)", e.mean, digits);
+    return fmt::format("{:.{}f} ± {:.{}f}", e.mean, digits, *e.half_width, digits);
+  }
+
+  // Per design block: its cases over their replicates, and each factor's effect within the
+  // block against the reference level, with 95 % intervals (report/replicate_stats.h).
+  void write_blocks(const fs::path& out, const std::string& format,
+                    std::vector<std::string>& files) const {
+    std::map<std::string, const CaseRow*> by_job;
+    for (const auto& c : cases_) by_job[c.job] = &c;
+    const auto blocks = db_.blocks(study_.name);
+    for (std::size_t b = 0; b < blocks.size(); ++b) {
+      const auto& block = blocks[b];
+      // The block's cases in design order, each with the runs (replicates) that are measured.
+      std::vector<std::string> order;
+      std::map<std::string, std::vector<const CaseRow*>> runs;
+      for (const auto& member : block.jobs) {
+        if (!runs.count(member.case_label)) order.push_back(member.case_label);
+        auto& list = runs[member.case_label];
+        const auto it = by_job.find(member.job);
+        if (it != by_job.end() && it->second->measured && it->second->incomplete.empty()) {
+          list.push_back(it->second);
+        }
+      }
+      const auto measure = [](const std::vector<const CaseRow*>& rows, auto field) {
+        std::vector<double> values;
+        for (const auto* r : rows) {
+          if (const auto v = field(*r)) values.push_back(*v);
+        }
+        return estimate(values);
+      };
+      const auto mean_of = [&](const std::vector<const CaseRow*>& rows) {
+        return measure(rows, [](const CaseRow& r) { return std::optional<double>(r.mean); });
+      };
+      Table cases;
+      cases.columns = {"case"};
+      for (const auto& f : block.factors) cases.columns.push_back(f.factor);
+      for (const char* c : {"runs", "mean index", "final index", "t90 [s]"}) {
+        cases.columns.push_back(c);
+      }
+      for (const auto& label : order) {
+        const auto& rows = runs[label];
+        std::vector<std::string> row{label};
+        for (const auto& f : block.factors) {
+          const std::string job = block_job_of(block, label);
+          const auto it = by_job.find(job);
+          row.push_back(it != by_job.end() && it->second->factors.count(f.factor)
+                            ? it->second->factors.at(f.factor)
+                            : "");
+        }
+        row.push_back(std::to_string(rows.size()));
+        row.push_back(with_interval(mean_of(rows), 4));
+        row.push_back(with_interval(
+            measure(rows, [](const CaseRow& r) { return std::optional<double>(r.final_value); }),
+            4));
+        row.push_back(with_interval(measure(rows, [](const CaseRow& r) { return r.t90; }), 2));
+        cases.rows.push_back(row);
+      }
+      const std::string stem = fmt::format("block_{}", b + 1);
+      write_table(cases, out / (stem + "_cases"),
+                  fmt::format("{}, block {} \"{}\": {} ({}) per case, mean over replicates ± 95 % "
+                              "interval (Student t)",
+                              study_.name, b + 1, block.label, index_, region_),
+                  format, files);
+      write_table(block_factor_table(block, order, runs, by_job), out / (stem + "_factors"),
+                  fmt::format("{}, block {} \"{}\": % change of the mean {} ({}) against the "
+                              "reference level, 95 % interval",
+                              study_.name, b + 1, block.label, index_, region_),
+                  format, files);
+    }
+  }
+
+  static std::string block_job_of(const store::BlockRecord& block, const std::string& label) {
+    for (const auto& member : block.jobs) {
+      if (member.case_label == label) return member.job;
+    }
+    return "";
+  }
+
+  // Each factor of the block with two levels or more: every level against the reference level,
+  // among cases equal in the block's other factors ("with"). The change's interval comes from
+  // both cases' replicates by the delta method with Welch's degrees of freedom.
+  Table block_factor_table(const store::BlockRecord& block, const std::vector<std::string>& order,
+                           std::map<std::string, std::vector<const CaseRow*>>& runs,
+                           const std::map<std::string, const CaseRow*>& by_job) const {
+    Table t;
+    t.columns = {
+        "factor", "level", "with", "runs", "mean " + index_, "reference", "change vs reference [%]",
+        "verdict"};
+    const auto value_of = [&](const std::string& label, const std::string& factor) {
+      const auto it = by_job.find(block_job_of(block, label));
+      if (it == by_job.end() || !it->second->factors.count(factor)) return std::string();
+      return it->second->factors.at(factor);
+    };
+    for (const auto& factor : block.factors) {
+      if (factor.levels.size() < 2) continue;
+      std::string reference = factor.levels.front().text;
+      if (references_.count(factor.factor)) {
+        for (const auto& level : factor.levels) {
+          if (level.text == references_.at(factor.factor)) reference = level.text;
+        }
+      }
+      // Groups of cases equal in the other factors, in case order.
+      std::vector<std::string> group_order;
+      std::map<std::string, std::vector<std::string>> groups;
+      for (const auto& label : order) {
+        std::string others;
+        for (const auto& f : block.factors) {
+          if (f.factor != factor.factor && f.levels.size() > 1) {
+            others += (others.empty() ? "" : ", ") + f.factor + "=" + value_of(label, f.factor);
+          }
+        }
+        if (!groups.count(others)) group_order.push_back(others);
+        groups[others].push_back(label);
+      }
+      for (const auto& others : group_order) {
+        std::string reference_case;
+        for (const auto& label : groups[others]) {
+          if (value_of(label, factor.factor) == reference) reference_case = label;
+        }
+        if (reference_case.empty()) continue;
+        const Estimate ref = mean_estimate(runs[reference_case]);
+        std::vector<double> level_means;
+        for (const auto& label : groups[others]) {
+          const Estimate level = mean_estimate(runs[label]);
+          if (level.n > 0) level_means.push_back(level.mean);
+          const bool is_reference = label == reference_case;
+          std::string change;
+          std::string verdict;
+          if (!is_reference && level.n > 0 && ref.n > 0) {
+            const Change c = percent_change(level, ref);
+            change = c.half_width ? fmt::format("{:+.1f} ± {:.1f}", c.percent, *c.half_width)
+                                  : fmt::format("{:+.1f} (no interval)", c.percent);
+            verdict = !c.half_width         ? "one run: no interval"
+                      : c.distinguishable() ? "distinguishable from run-to-run noise"
+                                            : "within run-to-run noise";
+          }
+          t.rows.push_back({factor.factor, value_of(label, factor.factor), others,
+                            std::to_string(level.n), with_interval(level, 4),
+                            is_reference ? "(reference)" : reference, change, verdict});
+        }
+        if (factor.factor == "contact.rolling_friction" && level_means.size() >= 2) {
+          double sum = 0.0;
+          for (const double m : level_means) sum += m;
+          const double mean = sum / static_cast<double>(level_means.size());
+          const auto [lo, hi] = std::minmax_element(level_means.begin(), level_means.end());
+          t.rows.push_back({factor.factor, "spread (max - min) / mean of the level means", others,
+                            "", fmt::format("{:.4f}", mean != 0.0 ? (*hi - *lo) / mean : 0.0), "",
+                            "", ""});
+        }
+      }
+    }
+    return t;
+  }
+
+  static Estimate mean_estimate(const std::vector<const CaseRow*>& rows) {
+    std::vector<double> values;
+    for (const auto* r : rows) values.push_back(r->mean);
+    return estimate(values);
   }
 
   store::ResultsDatabase& db_;

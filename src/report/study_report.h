@@ -15,6 +15,14 @@ namespace report {
 //                          reference level, averaged over groups of jobs that differ in this
 //                          factor only (so that other factors do not leak into the effect); for
 //                          contact.rolling_friction also the spread (max - min) / mean
+//   block_<N>_cases.{md,csv,json}    per case of design block N (1-based): the runs measured
+//                          (replicates), the mean index over the rotation, final index and t90 as
+//                          mean over replicates ± 95 % interval (Student t; "one run" without)
+//   block_<N>_factors.{md,csv,json}  per factor of the block, each level against the reference
+//                          level (reference_levels, else the block's first) among cases equal in
+//                          the block's other factors: % change ± 95 % interval (delta method,
+//                          Welch's degrees of freedom) and whether it stands out of the
+//                          run-to-run noise; for contact.rolling_friction the spread of the means
 //   index_vs_time_<factor>.{png,svg}, mean_vs_<factor>.{png,svg}   the study's figures
 // `format` "md", "csv" or "json" writes tables in that format only; empty writes all three.
 // Returns the files written.

@@ -1,0 +1,81 @@
+// The report by design block: per case the mean over replicates with its interval, per factor
+// the % change against the block's reference level with its interval and verdict.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "report/study_report.h"
+#include "store/results_database.h"
+
+namespace report {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+std::string read(const fs::path& file) {
+  std::ifstream in(file);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// One block "speeds": rpm 8 (the reference) and rpm 16, three replicates each, whose mean NN
+// indices are 0.9, 1.0, 1.1 and 1.1, 1.2, 1.3 (constant series); and a second block with one
+// run at rpm 16 only.
+TEST(BlockReport, CasesAndEffectsWithIntervalsPerBlock) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("drumix-block-report-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  {
+    store::ResultsDatabase db((dir / "study.sqlite").string());
+    db.register_study("s", "s.json", R"({"reference_levels": {"rotation.rpm": 8}})",
+                      {"rotation.rpm"});
+    const double values[2][3] = {{0.9, 1.0, 1.1}, {1.1, 1.2, 1.3}};
+    std::vector<store::BlockMember> members;
+    for (int level = 0; level < 2; ++level) {
+      for (int r = 0; r < 3; ++r) {
+        store::JobRecord job;
+        job.id = "job" + std::to_string(level) + std::to_string(r);
+        const std::string rpm = level == 0 ? "8" : "16";
+        job.label = "rpm " + rpm + (r ? ", replicate " + std::to_string(r + 1) : "");
+        job.spec_json = "{}";
+        job.sample_times = 2;
+        job.factors = {{"rotation.rpm", rpm, level == 0 ? 8.0 : 16.0}};
+        db.upsert_job("s", job);
+        db.mark_running(job.id, "w");
+        db.record_samples(
+            job.id, {{0.0, "nn", "all", values[level][r]}, {1.0, "nn", "all", values[level][r]}});
+        db.mark_done(job.id, {});
+        members.push_back({0, job.id, job.label, static_cast<std::size_t>(3 * level + r),
+                           "rpm " + rpm, static_cast<std::size_t>(r)});
+      }
+    }
+    members.push_back({1, "job10", "alone", 0, "alone", 0});
+    db.register_blocks("s",
+                       {{"speeds", "factorial", {{"rotation.rpm", {{"8", 8.0}, {"16", 16.0}}}}, {}},
+                        {"one run", "cases", {{"rotation.rpm", {{"16", 16.0}}}}, {}}},
+                       members);
+  }
+  store::ResultsDatabase db((dir / "study.sqlite").string(),
+                            store::ResultsDatabase::Mode::kReadOnly);
+  write_study_report(db, (dir / "report").string(), "csv");
+  const std::string cases = read(dir / "report/block_1_cases.csv");
+  EXPECT_THAT(cases, HasSubstr("rpm 8,8,3,1.0000 ± 0.2484,"));
+  EXPECT_THAT(cases, HasSubstr("rpm 16,16,3,1.2000 ± 0.2484,"));
+  const std::string factors = read(dir / "report/block_1_factors.csv");
+  EXPECT_THAT(factors, HasSubstr("rotation.rpm,16,,3,1.2000 ± 0.2484,8,+20.0 ± 25.4,within "
+                                 "run-to-run noise"));
+  EXPECT_THAT(factors, HasSubstr("rotation.rpm,8,,3,1.0000 ± 0.2484,(reference),,"));
+  EXPECT_THAT(read(dir / "report/block_2_cases.csv"), HasSubstr("alone,16,1,1.1000 (one run),"));
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace report
