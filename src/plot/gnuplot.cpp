@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <fstream>
@@ -186,10 +187,32 @@ void render(const std::string& commands, const fs::path& output, Format format, 
   drumix::commit_file(picture.path(), output);
 }
 
+namespace {
+
+constexpr std::size_t kMaxLegendLabel = 40;
+
+// A legend entry cut to kMaxLegendLabel characters.
+std::string legend_label(const std::string& label) {
+  if (label.size() <= kMaxLegendLabel) return label;
+  return label.substr(0, kMaxLegendLabel - 3) + "...";
+}
+
+}  // namespace
+
 void write_plot(const Figure& figure, const fs::path& output, Format format, Size size) {
   std::string commands;
   auto out = std::back_inserter(commands);
   std::string plots;
+  // A legend beside the plot only when it fits there: a few short labels. Otherwise it goes
+  // below the plot in columns, so that the curves keep the plot's whole width.
+  std::size_t titled = 0;
+  std::size_t longest = 0;
+  for (const auto& series : figure.series) {
+    if (series.label.empty() || series.xs.empty()) continue;
+    ++titled;
+    longest = std::max(longest, std::min(series.label.size(), kMaxLegendLabel));
+  }
+  const bool beside = titled <= 10 && longest <= 28;
   for (std::size_t i = 0; i < figure.series.size(); ++i) {
     const Series& series = figure.series[i];
     if (series.xs.size() != series.ys.size()) {
@@ -205,13 +228,14 @@ void write_plot(const Figure& figure, const fs::path& output, Format format, Siz
       fmt::format_to(out, "{} {}\n", series.xs[k], series.ys[k]);
     }
     commands += "EOD\n";
-    plots += fmt::format("{}$s{} using 1:2 with {} {}", plots.empty() ? "" : ", ", i,
-                         with_clause(series.style),
-                         series.label.empty() ? "notitle" : "title " + quoted(series.label));
+    plots += fmt::format(
+        "{}$s{} using 1:2 with {} {}", plots.empty() ? "" : ", ", i, with_clause(series.style),
+        series.label.empty() ? "notitle" : "title " + quoted(legend_label(series.label)));
   }
   fmt::format_to(out, "set title {}\nset xlabel {}\nset ylabel {}\n", quoted(figure.title),
                  quoted(figure.xlabel), quoted(figure.ylabel));
-  commands += "set grid\nset key outside right top\n";
+  commands += "set grid\n";
+  commands += beside ? "set key outside right top\n" : "set key below maxrows 4\n";
   if (plots.empty()) {
     // gnuplot refuses to autoscale nothing; fixed ranges still draw the titled, empty axes.
     commands += "set xrange [0:1]\nset yrange [0:1]\nplot NaN notitle\n";

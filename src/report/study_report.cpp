@@ -297,7 +297,7 @@ class StudyReport {
       plot::Figure series;
       series.title = fmt::format("{}: {} ({}) by {}", study_.name, index_, region_, factor);
       series.xlabel = "rotation time [s]";
-      series.ylabel = index_;
+      series.ylabel = index_label();
       for (const auto& c : cases_) {
         if (!c.measured || !c.factors.count(factor)) continue;
         const auto samples = db_.query(fmt::format(
@@ -305,7 +305,12 @@ class StudyReport {
             "ORDER BY t",
             quote_sql(c.job), quote_sql(index_), quote_sql(region_)));
         plot::Series s;
-        s.label = c.label + " (" + factor + "=" + c.factors.at(factor) + ")";
+        // The case's label, with the level when it is short (a drum given as a JSON object is
+        // not: the label names it).
+        const std::string& level = c.factors.at(factor);
+        const bool add_level = level.size() <= 12 && level.find('{') == std::string::npos &&
+                               c.label.find(level) == std::string::npos;
+        s.label = add_level ? c.label + " (" + level + ")" : c.label;
         for (const auto& row : samples.rows) {
           s.xs.push_back(number(row[0]));
           s.ys.push_back(number(row[1]));
@@ -315,8 +320,8 @@ class StudyReport {
       if (series.series.empty()) continue;
       plot::Figure means;
       means.title = fmt::format("{}: mean {} against {}", study_.name, index_, factor);
-      means.xlabel = factor;
-      means.ylabel = "mean " + index_;
+      means.xlabel = factor_axis(factor);
+      means.ylabel = "mean " + index_label() + " over the rotation";
       plot::Series m;
       m.label = "mean over its jobs";
       m.style = plot::Style::kLinesPoints;
@@ -419,6 +424,22 @@ class StudyReport {
                               study_.name, b + 1, block.label, index_, region_),
                   format, files);
     }
+  }
+
+  // "nn index (all) [-]": the index, its region and its unit (indices are dimensionless, the
+  // repose angle in degrees).
+  std::string index_label() const {
+    const bool degrees = index_.find("angle") != std::string::npos;
+    return fmt::format("{} index ({}) [{}]", index_, region_, degrees ? "deg" : "-");
+  }
+
+  // A factor's axis with its unit where the factor has one.
+  static std::string factor_axis(const std::string& factor) {
+    static const std::map<std::string, std::string> kUnits = {
+        {"rotation.rpm", "rpm"},    {"rotation.duration", "s"}, {"contact.rolling_friction", "-"},
+        {"bed.fill_fraction", "-"}, {"contact.friction", "-"},  {"protocol.fill_time", "s"}};
+    const auto it = kUnits.find(factor);
+    return it == kUnits.end() ? factor : factor + " [" + it->second + "]";
   }
 
   static std::string block_job_of(const store::BlockRecord& block, const std::string& label) {
@@ -534,6 +555,14 @@ std::vector<std::string> write_study_report(store::ResultsDatabase& database,
   const auto studies = database.studies();
   if (studies.empty()) throw drumix::Error(database.path(), "the database holds no study");
   for (const auto& study : studies) {
+    // The study's name becomes a folder: a database written before names were checked may hold
+    // one that would put the report outside results/.
+    if ((out.empty() || studies.size() > 1) &&
+        (study.name.empty() || study.name == "." || study.name == ".." ||
+         study.name.find('/') != std::string::npos)) {
+      throw drumix::Error(database.path(), "study name '" + study.name +
+                                               "' is not a folder name: give --out for its report");
+    }
     const fs::path folder = !out.empty()
                                 ? (studies.size() == 1 ? fs::path(out) : fs::path(out) / study.name)
                                 : fs::path("results") / study.name / "report";

@@ -2,6 +2,8 @@
 
 #include <filesystem>
 
+#include "core/error.h"
+
 namespace sched {
 
 std::string database_path(const study::Study& study, const std::string& db) {
@@ -11,7 +13,18 @@ std::string database_path(const study::Study& study, const std::string& db) {
 }
 
 std::string job_folder(const study::Study& study, const study::StudyJob& job) {
-  return study.results_folder() + "/jobs/" + job.id();
+  // Names are single path components (study/safe_name.h) and ids hex digits; checked once more
+  // here because every job file is written under this folder.
+  const std::filesystem::path root =
+      std::filesystem::path(study.results_folder()).lexically_normal();
+  const std::filesystem::path folder = (root / "jobs" / job.id()).lexically_normal();
+  if (folder.parent_path().parent_path() != root || root.parent_path() != "results") {
+    throw drumix::Error(
+        study.file,
+        "the job folder " + folder.string() + " would lie outside the study's results folder",
+        drumix::Error::Kind::kInternal);
+  }
+  return folder.string();
 }
 
 store::JobFactor job_factor(const std::string& path, const nlohmann::json& value) {

@@ -11,6 +11,7 @@
 #include <fstream>
 #include <optional>
 #include <random>
+#include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -190,6 +191,39 @@ TEST_F(PlotTest, SvgPlotCarriesItsLabels) {
   ASSERT_TRUE(size.has_value());
   EXPECT_EQ(size->width, 800u);
   EXPECT_EQ(size->height, 600u);
+}
+
+// A legend that does not fit beside the plot (many or long labels) goes below it, in columns,
+// with labels cut to 40 characters; the plot keeps its whole width for the curves.
+TEST_F(PlotTest, ALongLegendGoesBelowThePlotWithShortenedLabels) {
+  // The right edge of the plot area: the frame is the closed path M x0,y0 L x0,y1 L x1,y1 L x1,y0
+  // L x0,y0 Z that gnuplot draws around it.
+  const auto right_edge = [&](const Figure& figure, const std::string& name) {
+    write_plot(figure, dir_ / name, Format::kSvg);
+    const std::string svg = slurp(dir_ / name);
+    static const std::regex frame(
+        R"(M([0-9.]+),([0-9.]+) L\1,([0-9.]+) L([0-9.]+),\3 L\4,\2 L\1,\2 Z)");
+    std::smatch m;
+    EXPECT_TRUE(std::regex_search(svg, m, frame)) << name;
+    return std::pair<double, std::string>(m.empty() ? 0.0 : std::stod(m[4].str()), svg);
+  };
+  Figure few;
+  few.series = {{"case 1", {0, 1}, {0, 1}, Style::kLines},
+                {"case 2", {0, 1}, {1, 0}, Style::kLines}};
+  Figure many;
+  for (int k = 0; k < 12; ++k) {
+    many.series.push_back({"case " + std::to_string(k) + " with a label far too long to sit beside",
+                           {0, 1},
+                           {0, 1.0 * k},
+                           Style::kLines});
+  }
+  const auto [beside_edge, beside] = right_edge(few, "few.svg");
+  const auto [below_edge, below] = right_edge(many, "many.svg");
+  EXPECT_NE(beside.find("<text>case 2</text>"), std::string::npos);
+  EXPECT_NE(below.find("<text>case 3 with a label far too long to s...</text>"), std::string::npos);
+  EXPECT_EQ(below.find("sit beside"), std::string::npos);
+  // Without the legend beside it, the plot area reaches further right.
+  EXPECT_GT(below_edge, beside_edge + 50.0);
 }
 
 TEST_F(PlotTest, FigureWithoutPointsDrawsEmptyAxes) {
