@@ -4,7 +4,7 @@
 //   drumix CASE particles=N steps=S seconds=T particle_steps_per_s=X engine_bytes_per_particle=B
 //          neighbour_pairs_per_particle=P builds=K peak_rss_MiB=M
 // Usage: engine_drum_bench [mono_plain|bi_plain|all] [--steps N] [--settle SECONDS]
-//                          [--from-dump FILE] [--skin METRES] [--meshes DIR]
+//                          [--from-dump FILE] [--write-dump FILE] [--skin METRES] [--meshes DIR]
 // --meshes DIR takes the drum from LIGGGHTS' own STL files in DIR (drum.stl, and shaft.stl plus
 // paddles.stl for configuration C, as bench/liggghts/decks/make_geometry.py writes them), all
 // rotating together, instead of the analytic cylinder and end disks.
@@ -12,13 +12,19 @@
 // with --from-dump, the settled bed LIGGGHTS wrote (bench/liggghts/run_reference.sh leaves
 // settled_CASE.dump: id type x y z radius), so both engines rotate the very same bed.
 // bench/drum_vs_liggghts.sh runs it beside LIGGGHTS-PUBLIC that way.
+// --write-dump FILE writes our settled bed in that format, so later runs skip the settling.
+// state_hash= is an FNV-1a hash of the final positions, velocities and angular velocities in
+// particle-id order: two builds or thread counts that step bit-identically print the same hash.
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <numbers>
+#include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <filesystem>
 #include "dem/drum.h"
@@ -123,8 +129,47 @@ dem::Scene drum_scene(const Case& c, const std::string& dump, const std::string&
   return scene;
 }
 
+// FNV-1a over the bytes of every bead's position, velocity and angular velocity, by id.
+std::uint64_t state_hash(const dem::Particles& p) {
+  std::vector<std::size_t> by_id(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) by_id[p.id[i]] = i;
+  std::uint64_t h = 1469598103934665603ull;
+  const auto add = [&h](const Vec3& v) {
+    for (int d = 0; d < 3; ++d) {
+      std::uint64_t bits = 0;
+      const double x = v[d];
+      std::memcpy(&bits, &x, sizeof bits);
+      for (int b = 0; b < 8; ++b) {
+        h ^= (bits >> (8 * b)) & 0xffu;
+        h *= 1099511628211ull;
+      }
+    }
+  };
+  for (const std::size_t i : by_id) {
+    add(p.position[i]);
+    add(p.velocity[i]);
+    add(p.angular_velocity[i]);
+  }
+  return h;
+}
+
+// The bed in the LIGGGHTS dump layout that --from-dump reads (id type x y z radius).
+void write_dump(const std::string& file, const dem::Particles& p) {
+  std::FILE* out = std::fopen(file.c_str(), "w");
+  if (!out) throw std::runtime_error("cannot write " + file);
+  std::fprintf(out, "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n%zu\n", p.size());
+  std::fprintf(out, "ITEM: BOX BOUNDS ff ff ff\n-0.15 0.15\n-0.01 0.15\n-0.15 0.15\n");
+  std::fprintf(out, "ITEM: ATOMS id type x y z radius\n");
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    std::fprintf(out, "%zu %d %.17g %.17g %.17g %.17g\n", static_cast<std::size_t>(p.id[i]) + 1,
+                 p.species[i] + 1, p.position[i].x(), p.position[i].y(), p.position[i].z(),
+                 p.radius[i]);
+  }
+  std::fclose(out);
+}
+
 void run_case(const Case& c, std::uint64_t steps, double settle, const std::string& dump,
-              const std::string& meshes) {
+              const std::string& meshes, const std::string& write_to) {
   dem::Scene scene = drum_scene(c, dump, meshes);
   if (!dump.empty()) settle = 0.0;
   // Settle without rotation, then restart the same bed with the drum turning at 8 rpm from t = 0
@@ -138,6 +183,7 @@ void run_case(const Case& c, std::uint64_t steps, double settle, const std::stri
                                settled.angular_velocity[i], settled.radius[i], settled.species[i]});
   }
   const double kinetic = settling->energy().translational;
+  if (!write_to.empty()) write_dump(write_to, settled);
   settling.reset();
   for (auto& wall : scene.walls) wall.motion.spin = {0.0, 0.0, 8.0 * 2.0 * std::numbers::pi / 60.0};
   auto engine = dem::make_engine(scene);
@@ -152,13 +198,14 @@ void run_case(const Case& c, std::uint64_t steps, double settle, const std::stri
       "drumix %s particles=%zu steps=%llu seconds=%.3f particle_steps_per_s=%.4g "
       "engine_bytes_per_particle=%.0f neighbour_pairs_per_particle=%.2f "
       "contacts_per_particle=%.2f wall_contacts=%zu "
-      "builds=%llu settled_kinetic_J=%.3g dt=%.5g bed=%s peak_rss_MiB=%.1f\n",
+      "builds=%llu settled_kinetic_J=%.3g dt=%.5g bed=%s state_hash=%016llx peak_rss_MiB=%.1f\n",
       c.name.c_str(), engine->particles().size(), static_cast<unsigned long long>(steps), seconds,
       n * static_cast<double>(steps) / seconds, static_cast<double>(engine->memory_bytes()) / n,
       static_cast<double>(engine->neighbour_pairs()) / n,
       static_cast<double>(engine->contacts().size()) / n, engine->wall_contact_count(),
       static_cast<unsigned long long>(engine->neighbour_builds() - builds_before), kinetic,
-      engine->time_step(), dump.empty() ? "lattice" : "liggghts-dump", bench::peak_resident_mib());
+      engine->time_step(), dump.empty() ? "lattice" : "liggghts-dump",
+      static_cast<unsigned long long>(state_hash(engine->particles())), bench::peak_resident_mib());
   std::fflush(stdout);
 }
 
@@ -170,6 +217,7 @@ int main(int argc, char** argv) {
   double settle = 0.4;
   std::string dump;
   std::string meshes;
+  std::string write_to;
   for (int a = 1; a < argc; ++a) {
     if (!std::strcmp(argv[a], "--steps") && a + 1 < argc) {
       steps = std::atoll(argv[++a]);
@@ -179,6 +227,8 @@ int main(int argc, char** argv) {
       g_skin = std::atof(argv[++a]);
     } else if (!std::strcmp(argv[a], "--from-dump") && a + 1 < argc) {
       dump = argv[++a];
+    } else if (!std::strcmp(argv[a], "--write-dump") && a + 1 < argc) {
+      write_to = argv[++a];
     } else if (!std::strcmp(argv[a], "--settle") && a + 1 < argc) {
       settle = std::atof(argv[++a]);
     } else {
@@ -187,9 +237,10 @@ int main(int argc, char** argv) {
   }
   const bool configuration_c = which == kMonoC.name || which == kBiC.name;
   if (which != "all" && which != kMono.name && which != kBi.name && !configuration_c) {
-    std::fprintf(stderr,
-                 "usage: engine_drum_bench [mono_plain|bi_plain|mono_C|bi_C|all] "
-                 "[--steps N] [--settle SECONDS] [--from-dump FILE] [--meshes DIR]\n");
+    std::fprintf(
+        stderr,
+        "usage: engine_drum_bench [mono_plain|bi_plain|mono_C|bi_C|all] "
+        "[--steps N] [--settle SECONDS] [--from-dump FILE] [--write-dump FILE] [--meshes DIR]\n");
     return 2;
   }
   if (configuration_c && meshes.empty()) {
@@ -205,7 +256,7 @@ int main(int argc, char** argv) {
         !(which == "all" && !configuration_c && c->name.find("_C") == std::string::npos)) {
       continue;
     }
-    run_case(*c, steps > 0 ? steps : (c->bidisperse ? 1000 : 2000), settle, dump, meshes);
+    run_case(*c, steps > 0 ? steps : (c->bidisperse ? 1000 : 2000), settle, dump, meshes, write_to);
   }
   return 0;
 }

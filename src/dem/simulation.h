@@ -179,6 +179,11 @@ class Simulation final : public Engine {
              bytes(slot_start_) + bytes(slot_group_) + bytes(wall_history_) +
              bytes(slot_touching_) + bytes(slot_now_);
     total += bytes(spheres_) + bytes(contact_q_) + bytes(contact_rows_);
+    total += bytes(previous_row_start_) + bytes(previous_partner_) + bytes(previous_history_) +
+             bytes(previous_touching_);
+    total += bytes(scratch_cell_start_) + bytes(scratch_cell_of_) + bytes(scratch_members_) +
+             bytes(scratch_fill_) + bytes(scratch_pairs_) + bytes(scratch_order_) +
+             bytes(scratch_keys_) + bytes(scratch_wall_cell_start_);
     return total;
   }
 
@@ -521,10 +526,12 @@ class Simulation final : public Engine {
     const double cell_size = 2.0 * min_radius_ + skin_;
     const CellGrid grid(p_.position, std::max(cell_size, 1e-9), 8 * n + 64);
 
-    std::vector<std::uint32_t> order(n);
+    std::vector<std::uint32_t>& order = scratch_order_;
+    order.resize(n);
     std::iota(order.begin(), order.end(), 0u);
     if (reorder) {
-      std::vector<std::uint64_t> keys(n);
+      std::vector<std::uint64_t>& keys = scratch_keys_;
+      keys.resize(n);
       for (std::size_t i = 0; i < n; ++i) {
         keys[i] = (static_cast<std::uint64_t>(grid.cell_of(p_.position[i])) << 32) | p_.id[i];
       }
@@ -533,12 +540,20 @@ class Simulation final : public Engine {
       p_.permute(order);
       for (std::size_t i = 0; i < n; ++i) index_of_id_[p_.id[i]] = i;
     }
+    sync_spheres();  // the pair search reads them
 
     // Old lists, indexed by the old slots: new slot i was old slot order[i].
-    std::vector<std::uint32_t> old_row = std::move(row_start_);
-    std::vector<std::uint32_t> old_partner = std::move(partner_);
-    std::vector<History> old_history = std::move(history_);
-    std::vector<std::uint8_t> old_touching = std::move(touching_);
+    // The pair lists swap with the previous build's: the old ones are read for the histories,
+    // and their buffers (with the capacity the last build gave them) take the new ones, so a
+    // build does not allocate and page-fault megabytes afresh (4 % of a poured fill).
+    std::swap(row_start_, previous_row_start_);
+    std::swap(partner_, previous_partner_);
+    std::swap(history_, previous_history_);
+    std::swap(touching_, previous_touching_);
+    const std::vector<std::uint32_t>& old_row = previous_row_start_;
+    const std::vector<std::uint32_t>& old_partner = previous_partner_;
+    const std::vector<History>& old_history = previous_history_;
+    const std::vector<std::uint8_t>& old_touching = previous_touching_;
     std::vector<std::uint32_t> old_slot_start = std::move(slot_start_);
     std::vector<std::uint32_t> old_slot_group = std::move(slot_group_);
     std::vector<History> old_wall_history = std::move(wall_history_);
@@ -606,46 +621,74 @@ class Simulation final : public Engine {
   }
 
   // Half list, rows sorted by partner: pairs (i, j > i) within R_i + R_j + skin.
+  //
+  // Each pair is searched for by its larger bead (the one of higher index when both are equal):
+  // R_i + R_j + skin <= 2 R_i + skin when R_j <= R_i, so a bead need only scan the box of reach
+  // 2 R_i + skin. A small bead of a bi-disperse bed (most of the beads) then scans about a third
+  // of the cells that a reach of R_i + R_max + skin needed, and the list is the same set of pairs
+  // in the same order, so the stepping does not change. The pairs are binned into their rows
+  // (by the smaller index) by a counting sort, then each row is sorted by partner.
   void build_pairs_grid(const CellGrid& grid) {
-    const std::size_t n = p_.size();
+    const std::uint32_t n = static_cast<std::uint32_t>(p_.size());
     const std::size_t cells = grid.cell_count();
-    std::vector<std::uint32_t> cell_start(cells + 1, 0);
-    std::vector<std::uint32_t> cell_of(n);
-    for (std::size_t i = 0; i < n; ++i) {
+    std::vector<std::uint32_t>& cell_start = scratch_cell_start_;
+    std::vector<std::uint32_t>& cell_of = scratch_cell_of_;
+    std::vector<std::uint32_t>& members = scratch_members_;
+    cell_start.assign(cells + 1, 0);
+    cell_of.resize(n);
+    for (std::uint32_t i = 0; i < n; ++i) {
       cell_of[i] = grid.cell_of(p_.position[i]);
       ++cell_start[cell_of[i] + 1];
     }
     for (std::size_t c = 0; c < cells; ++c) cell_start[c + 1] += cell_start[c];
-    std::vector<std::uint32_t> members(n);
+    members.resize(n);
     {
-      std::vector<std::uint32_t> fill(cell_start.begin(), cell_start.end() - 1);
+      std::vector<std::uint32_t>& fill = scratch_fill_;
+      fill.assign(cell_start.begin(), cell_start.end() - 1);
       for (std::uint32_t i = 0; i < n; ++i) members[fill[cell_of[i]]++] = i;
     }
-    row_start_.assign(n + 1, 0);
-    partner_.clear();
-    partner_.reserve(8 * n);
+    const Sphere* spheres = spheres_.data();
+    std::vector<std::uint64_t>& found = scratch_pairs_;  // (row << 32) | partner
+    found.clear();
     for (std::uint32_t i = 0; i < n; ++i) {
-      // Each bead searches the cells that the box of its own reach overlaps, so a small bead does
-      // not scan the volume a large one needs, and no bead scans whole cells beyond its reach
-      // (cells fit the small beads). The reach is padded by a relative 1e-9 so that rounding in
-      // the box corners cannot drop a pair that listed() accepts: listed() alone decides.
-      const double reach = (p_.radius[i] + max_radius_ + skin_) * (1.0 + 1e-9);
+      const Sphere si = spheres[i];
+      // The reach is padded by a relative 1e-9 so that rounding in the box corners cannot drop
+      // a pair that the test below (listed()'s expression) accepts: that test alone decides.
+      const double reach = (2.0 * si.radius + skin_) * (1.0 + 1e-9);
       const drumix::Vec3& x = p_.position[i];
       const auto lo = grid.coordinates(x - drumix::Vec3::Constant(reach));
       const auto hi = grid.coordinates(x + drumix::Vec3::Constant(reach));
-      const std::size_t row_begin = partner_.size();
       for (int z = lo[2]; z <= hi[2]; ++z) {
         for (int y = lo[1]; y <= hi[1]; ++y) {
           const std::uint32_t first = grid.index({lo[0], y, z});
           const std::uint32_t last = grid.index({hi[0], y, z});
           for (std::uint32_t m = cell_start[first]; m < cell_start[last + 1]; ++m) {
             const std::uint32_t j = members[m];
-            if (j > i && listed(i, j)) partner_.push_back(j);
+            const Sphere& sj = spheres[j];
+            if (sj.radius > si.radius || (sj.radius == si.radius && j <= i)) continue;
+            const drumix::Vec3 d(si.x - sj.x, si.y - sj.y, si.z - sj.z);
+            const double cutoff = si.radius + sj.radius + skin_;
+            if (d.squaredNorm() > cutoff * cutoff) continue;
+            const std::uint32_t a = std::min(i, j);
+            const std::uint32_t b = std::max(i, j);
+            found.push_back((static_cast<std::uint64_t>(a) << 32) | b);
           }
         }
       }
-      std::sort(partner_.begin() + static_cast<std::ptrdiff_t>(row_begin), partner_.end());
-      row_start_[i + 1] = static_cast<std::uint32_t>(partner_.size());
+    }
+    row_start_.assign(n + 1, 0);
+    for (const std::uint64_t f : found) ++row_start_[(f >> 32) + 1];
+    for (std::uint32_t i = 0; i < n; ++i) row_start_[i + 1] += row_start_[i];
+    partner_.resize(found.size());
+    {
+      std::vector<std::uint32_t>& fill = scratch_fill_;
+      fill.assign(row_start_.begin(), row_start_.end() - 1);
+      for (const std::uint64_t f : found) {
+        partner_[fill[f >> 32]++] = static_cast<std::uint32_t>(f & 0xffffffffu);
+      }
+    }
+    for (std::uint32_t i = 0; i < n; ++i) {
+      std::sort(partner_.begin() + row_start_[i], partner_.begin() + row_start_[i + 1]);
     }
   }
 
@@ -680,7 +723,8 @@ class Simulation final : public Engine {
         grid_lower + grid.cell_size() * drumix::Vec3(dims[0], dims[1], dims[2]);
     std::vector<std::pair<std::array<int, 3>, std::array<int, 3>>> ranges(elements_.size());
     std::vector<std::uint8_t> binned(elements_.size(), 0);
-    std::vector<std::uint32_t> cell_start(cells + 1, 0);
+    std::vector<std::uint32_t>& cell_start = scratch_wall_cell_start_;
+    cell_start.assign(cells + 1, 0);
     for (std::size_t e = 0; e < elements_.size(); ++e) {
       const auto& ref = elements_[e];
       if (!poses_[ref.wall].active) continue;
@@ -971,6 +1015,20 @@ class Simulation final : public Engine {
     double x, y, z, radius;
   };
   std::vector<Sphere> spheres_;
+  // The previous build's pair lists (see build_lists).
+  std::vector<std::uint32_t> previous_row_start_;
+  std::vector<std::uint32_t> previous_partner_;
+  std::vector<History> previous_history_;
+  std::vector<std::uint8_t> previous_touching_;
+  // Reused by every neighbour build, so a build allocates (and page-faults) nothing new.
+  std::vector<std::uint32_t> scratch_cell_start_;
+  std::vector<std::uint32_t> scratch_cell_of_;
+  std::vector<std::uint32_t> scratch_members_;
+  std::vector<std::uint32_t> scratch_fill_;
+  std::vector<std::uint64_t> scratch_pairs_;
+  std::vector<std::uint32_t> scratch_order_;
+  std::vector<std::uint64_t> scratch_keys_;
+  std::vector<std::uint32_t> scratch_wall_cell_start_;
   // The pairs touching now, from detect_pair_contacts: their list entries q, grouped in rows of
   // particle i (a row ends at contact index `end`). Both arrays are sized for the whole list and
   // all particles; the first contact_row_count_ rows are in use.
