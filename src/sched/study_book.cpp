@@ -14,6 +14,7 @@
 #include "core/safe_file.h"
 #include "sched/job_checkpoint.h"
 #include "sched/study_database.h"
+#include "store/checkpoint_file.h"
 
 namespace sched {
 
@@ -40,14 +41,6 @@ std::vector<std::unique_ptr<StudyLock>> lock_study(const study::Study& study,
     }
   }
   return locks;
-}
-
-// Removes a job's checkpoints, so that its next run starts from t = 0.
-void discard_checkpoints(const std::filesystem::path& folder) {
-  for (const char* name : {"checkpoint.h5", "checkpoint.prev.h5", "checkpoint.h5.partial"}) {
-    std::error_code ignored;
-    std::filesystem::remove(folder / name, ignored);
-  }
 }
 
 }  // namespace
@@ -131,7 +124,7 @@ void StudyBook::check_checkpoint(const study::StudyJob& job) {
       "before that{}: the checkpoint is discarded and the job restarts from t = 0",
       t, next, held.count,
       held.count > 0 ? fmt::format(" (the last at t = {} s)", held.last) : std::string());
-  discard_checkpoints(folder);
+  store::remove_checkpoints(folder);
   store::ResultsDatabase::Transaction transaction(database_);
   database_.log_event(job.id(), "checkpoint_discarded", detail);
   transaction.commit();
@@ -250,7 +243,7 @@ bool StudyBook::finished(const study::StudyJob& job, int status, const std::stri
       live.error = fmt::format(
           "the run ended with {} of its {} sample times in the database: rerunning it from t = 0",
           held.count, expected);
-      discard_checkpoints(job_folder(study_, job));
+      store::remove_checkpoints(job_folder(study_, job));
     }
   }
   if (live.done && status == 0) {

@@ -663,6 +663,14 @@ Checkpoint read_checkpoint(const fs::path& path) {
   return checkpoint;
 }
 
+void remove_checkpoints(const fs::path& folder) {
+  for (const std::string& name : {std::string(kFileName), std::string(kPreviousName),
+                                  std::string(kFileName) + kPartialSuffix}) {
+    std::error_code ignored;
+    fs::remove(folder / name, ignored);
+  }
+}
+
 CheckpointLoad load_newest_checkpoint(const fs::path& folder, const std::string& job_id,
                                       const std::string& spec_hash) {
   CheckpointLoad load;

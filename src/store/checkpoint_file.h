@@ -74,4 +74,9 @@ struct CheckpointLoad {
 CheckpointLoad load_newest_checkpoint(const std::filesystem::path& folder,
                                       const std::string& job_id, const std::string& spec_hash);
 
+// Removes every checkpoint file of `folder` (checkpoint.h5, checkpoint.prev.h5 and a leftover
+// checkpoint.h5.partial), so that the job's next run starts from t = 0. Files that do not exist
+// or cannot be removed are passed over.
+void remove_checkpoints(const std::filesystem::path& folder);
+
 }  // namespace store
