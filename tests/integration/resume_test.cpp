@@ -266,9 +266,15 @@ TEST_F(Resume, ADeletedDatabaseRestartsJobsWhoseCheckpointsItCannotBack) {
   std::this_thread::sleep_for(std::chrono::duration<double>(0.5 * run_seconds_));
   ::kill(pid, SIGKILL);
   wait_exit(pid);
+  // Only a checkpoint past the first sample needs samples the new database lacks; one taken
+  // during the fill or settling (next_sample 0) agrees with an empty database and is resumed.
   int checkpointed = 0;
+  int with_samples = 0;
   for (const auto& entry : fs::directory_iterator(f.dir / "results/resume/jobs")) {
-    checkpointed += fs::exists(entry.path() / "checkpoint.h5");
+    const fs::path file = entry.path() / "checkpoint.h5";
+    if (!fs::exists(file)) continue;
+    ++checkpointed;
+    with_samples += store::read_checkpoint(file).counters.at("next_sample") > 0;
   }
   ASSERT_GT(checkpointed, 0) << "no job had a checkpoint yet";
   for (const char* suffix : {"", "-wal", "-shm"}) fs::remove(f.db().string() + suffix);
@@ -276,7 +282,7 @@ TEST_F(Resume, ADeletedDatabaseRestartsJobsWhoseCheckpointsItCannotBack) {
   store::ResultsDatabase db(f.db().string(), store::ResultsDatabase::Mode::kReadOnly);
   const auto events =
       db.query("SELECT detail FROM job_events WHERE event = 'checkpoint_discarded'");
-  EXPECT_EQ(events.rows.size(), static_cast<std::size_t>(checkpointed));
+  EXPECT_EQ(events.rows.size(), static_cast<std::size_t>(with_samples));
   if (!events.rows.empty()) {
     EXPECT_NE(events.rows[0][0].text.find("restarts from t = 0"), std::string::npos)
         << events.rows[0][0].text;
