@@ -44,7 +44,7 @@ struct Case {
   bool bidisperse;
 };
 
-// The anchors' counts (../shared/anchors/liggghts/RESULTS.md): 70 % fill at packing 0.6, 1:1
+// The LIGGGHTS reference case's counts (bench/liggghts/README.md): 70 % fill at packing 0.6, 1:1
 // volume.
 const Case kMono{"mono_plain", 3457, 3457, false};
 const Case kBi{"bi_plain", 3457, 27660, true};

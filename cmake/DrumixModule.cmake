@@ -2,8 +2,8 @@
 #
 # Declares the static library drumix_<NAME> for the folder src/<NAME>. Its headers are reachable as
 # "<NAME>/header.h" only by targets that link it: each module gets a private include root holding a
-# single link to its own folder, so an #include of a module that DESIGN.md does not allow fails to
-# build instead of silently crossing a boundary.
+# single link to its own folder, so an #include of a module that docs/architecture.md does not
+# allow fails to build instead of silently crossing a boundary.
 function(drumix_module name)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPENDS" ${ARGN})
   set(root ${PROJECT_BINARY_DIR}/module-includes/${name})

@@ -1,4 +1,4 @@
-# One static library per folder; each links only what ../shared/DESIGN.md allows, so a
+# One static library per folder; each links only what docs/architecture.md allows, so a
 # forbidden #include fails to build (include paths come only through target_link_libraries).
 add_subdirectory(core)
 add_subdirectory(mixing)

@@ -8,7 +8,7 @@
 #include "core/error.h"
 #include "core/version.h"
 
-// Exit codes (../shared/DESIGN.md): 0 success, 1 a run with failed jobs or an internal error,
+// Exit codes (docs/commands.md): 0 success, 1 a run with failed jobs or an internal error,
 // 2 bad input or usage.
 int main(int argc, char** argv) {
   CLI::App app{"drumix: DEM simulation and mixing analysis of rotating drum mixers", "drumix"};

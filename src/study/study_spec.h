@@ -45,7 +45,7 @@ struct Study {
 };
 
 // The engine's throughput the plan's estimates assume [particle-steps per second and core],
-// measured with bench/engine_drum_bench on the study's beds (see README).
+// measured with bench/engine_drum_bench on the study's beds (docs/cluster.md, docs/benchmarks.md).
 inline constexpr double kEstimatedParticleStepsPerSecond = 8e6;
 
 // Reads, validates (schema; then the base job and every case as a drum job; factor paths against

@@ -8,7 +8,7 @@
 #include "contact/pair_material.h"
 #include "contact/pair_quantities.h"
 
-// The inputs of §10 of shared/physics/contact-models.md (LIGGGHTS 3.8.0 worked examples) and the
+// The inputs of §10 of docs/contact-models.md (LIGGGHTS 3.8.0 worked examples) and the
 // tolerance the unit tests hold the printed numbers to.
 namespace contact::spec {
 

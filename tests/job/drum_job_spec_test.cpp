@@ -194,7 +194,7 @@ TEST(DrumJobCli, BadJobExitsWithTwoNamingFileAndPointer) {
   const std::string out =
       run(std::string(DRUMIX_BINARY) + " simulate '" + file.string() + "' --dry-run", status);
   ASSERT_TRUE(WIFEXITED(status)) << out;
-  EXPECT_EQ(WEXITSTATUS(status), 2) << out;  // bad input, as the README says
+  EXPECT_EQ(WEXITSTATUS(status), 2) << out;  // bad input, as docs/commands.md says
   EXPECT_THAT(out, HasSubstr("drumix: " + file.string() + ": /rotation/rpm: ")) << out;
   fs::remove_all(folder);
 }

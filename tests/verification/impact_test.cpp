@@ -1,5 +1,5 @@
 // Head-on impacts (issue 3, verification 1 and 2): restitution, contact duration, peak force and
-// overlap against closed forms and the worked numbers of ../shared/physics/contact-models.md §10.
+// overlap against closed forms and the worked numbers of docs/contact-models.md §10.
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -10,7 +10,7 @@ namespace verification {
 
 using drumix::Vec3;
 
-// The study's glass beads (../shared/DESIGN.md): ρ 2700, Y 1e7, ν 0.22.
+// The study's glass beads (docs/architecture.md): ρ 2700, Y 1e7, ν 0.22.
 inline contact::Material glass() { return {2700.0, 1e7, 0.22}; }
 
 // A scene with one species of glass and one wall material (the same glass unless given),
