@@ -28,6 +28,13 @@ find_package(OpenSSL REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(MPI REQUIRED COMPONENTS CXX)
 find_package(Threads REQUIRED)
+# Threads inside a job (dem/). GCC's libgomp always comes with the compiler; a compiler without
+# OpenMP (clang without libomp, in the fuzzing build) builds a single-threaded engine.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  find_package(OpenMP REQUIRED COMPONENTS CXX)
+else()
+  find_package(OpenMP COMPONENTS CXX)
+endif()
 find_package(Boost 1.74 REQUIRED)  # header-only: Boost.Math's Student t (report/)
 
 # Warnings and sanitizers apply to drumix's own targets only, through this interface library.

@@ -5,6 +5,7 @@
 //          neighbour_pairs_per_particle=P builds=K peak_rss_MiB=M
 // Usage: engine_drum_bench [mono_plain|bi_plain|all] [--steps N] [--settle SECONDS]
 //                          [--from-dump FILE] [--write-dump FILE] [--skin METRES] [--meshes DIR]
+//                          [--threads T]
 // --meshes DIR takes the drum from LIGGGHTS' own STL files in DIR (drum.stl, and shaft.stl plus
 // paddles.stl for configuration C, as bench/liggghts/decks/make_geometry.py writes them), all
 // rotating together, instead of the analytic cylinder and end disks.
@@ -40,6 +41,7 @@ namespace {
 using drumix::Vec3;
 
 double g_skin = 0.002;
+int g_threads = 1;
 constexpr double kDrumRadius = 0.14;
 constexpr double kDrumWidth = 0.14;
 
@@ -187,6 +189,7 @@ void run_case(const Case& c, std::uint64_t steps, double settle, const std::stri
   settling.reset();
   for (auto& wall : scene.walls) wall.motion.spin = {0.0, 0.0, 8.0 * 2.0 * std::numbers::pi / 60.0};
   auto engine = dem::make_engine(scene);
+  engine->set_threads(g_threads);
   engine->run(200);  // warm-up, as the anchors' 200-step run
   const auto builds_before = engine->neighbour_builds();
   const auto start = std::chrono::steady_clock::now();
@@ -195,12 +198,13 @@ void run_case(const Case& c, std::uint64_t steps, double settle, const std::stri
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const double n = static_cast<double>(engine->particles().size());
   std::printf(
-      "drumix %s particles=%zu steps=%llu seconds=%.3f particle_steps_per_s=%.4g "
+      "drumix %s threads=%d particles=%zu steps=%llu seconds=%.3f particle_steps_per_s=%.4g "
       "engine_bytes_per_particle=%.0f neighbour_pairs_per_particle=%.2f "
       "contacts_per_particle=%.2f wall_contacts=%zu "
       "builds=%llu settled_kinetic_J=%.3g dt=%.5g bed=%s state_hash=%016llx peak_rss_MiB=%.1f\n",
-      c.name.c_str(), engine->particles().size(), static_cast<unsigned long long>(steps), seconds,
-      n * static_cast<double>(steps) / seconds, static_cast<double>(engine->memory_bytes()) / n,
+      c.name.c_str(), engine->threads(), engine->particles().size(),
+      static_cast<unsigned long long>(steps), seconds, n * static_cast<double>(steps) / seconds,
+      static_cast<double>(engine->memory_bytes()) / n,
       static_cast<double>(engine->neighbour_pairs()) / n,
       static_cast<double>(engine->contacts().size()) / n, engine->wall_contact_count(),
       static_cast<unsigned long long>(engine->neighbour_builds() - builds_before), kinetic,
@@ -227,6 +231,8 @@ int main(int argc, char** argv) {
       g_skin = std::atof(argv[++a]);
     } else if (!std::strcmp(argv[a], "--from-dump") && a + 1 < argc) {
       dump = argv[++a];
+    } else if (!std::strcmp(argv[a], "--threads") && a + 1 < argc) {
+      g_threads = std::atoi(argv[++a]);
     } else if (!std::strcmp(argv[a], "--write-dump") && a + 1 < argc) {
       write_to = argv[++a];
     } else if (!std::strcmp(argv[a], "--settle") && a + 1 < argc) {
@@ -237,10 +243,10 @@ int main(int argc, char** argv) {
   }
   const bool configuration_c = which == kMonoC.name || which == kBiC.name;
   if (which != "all" && which != kMono.name && which != kBi.name && !configuration_c) {
-    std::fprintf(
-        stderr,
-        "usage: engine_drum_bench [mono_plain|bi_plain|mono_C|bi_C|all] "
-        "[--steps N] [--settle SECONDS] [--from-dump FILE] [--write-dump FILE] [--meshes DIR]\n");
+    std::fprintf(stderr,
+                 "usage: engine_drum_bench [mono_plain|bi_plain|mono_C|bi_C|all] "
+                 "[--steps N] [--settle SECONDS] [--from-dump FILE] [--write-dump FILE] [--meshes "
+                 "DIR] [--threads T]\n");
     return 2;
   }
   if (configuration_c && meshes.empty()) {

@@ -8,3 +8,10 @@
 #else
 #define DRUMIX_ALWAYS_INLINE inline
 #endif
+
+// The same for a lambda: written after its parameter list.
+#if defined(__GNUC__)
+#define DRUMIX_ALWAYS_INLINE_LAMBDA __attribute__((always_inline))
+#else
+#define DRUMIX_ALWAYS_INLINE_LAMBDA
+#endif

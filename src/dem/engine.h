@@ -30,8 +30,9 @@ struct EnergyBudget {
 //
 // Each step is LIGGGHTS' nve/sphere (spec §5): half kick v += dt/2 F/m, drift x += dt v, half
 // kick ω += dt/2 T/I; neighbour check; forces at x(t+dt) (pairs, then gravity, then walls at their
-// pose at t+dt); half kicks of v and ω. Single-threaded and deterministic: the same scene gives
-// bit-identical results.
+// pose at t+dt); half kicks of v and ω. Deterministic: the same scene gives bit-identical results,
+// on any number of threads (set_threads): every contact's force is computed alone, and every
+// bead sums its contacts in the same fixed order whichever thread does it.
 class Engine {
  public:
   virtual ~Engine() = default;
@@ -45,6 +46,10 @@ class Engine {
   // Advances `steps` time steps. Throws drumix::Error when a position becomes non-finite (the
   // time step is then far too large for the contact stiffness).
   virtual void run(std::uint64_t steps) = 0;
+
+  // Threads for the stepping from now on (>= 1; default 1). Results do not depend on it.
+  virtual void set_threads(int threads) = 0;
+  virtual int threads() const = 0;
 
   virtual double time() const = 0;       // [s]
   virtual double time_step() const = 0;  // [s]

@@ -15,6 +15,7 @@
 #include "contact/tangential_history.h"
 #include "core/error.h"
 #include "core/inline.h"
+#include "core/parallel.h"
 #include "core/random.h"
 #include "dem/cell_grid.h"
 #include "dem/contact_tables.h"
@@ -157,6 +158,13 @@ class Simulation final : public Engine {
     for (std::uint64_t s = 0; s < steps; ++s) step();
   }
 
+  void set_threads(int threads) override {
+    if (threads < 1) throw drumix::Error("engine", "the thread count must be at least 1");
+    // Without OpenMP the parallel regions run on one thread: the results are the same.
+    threads_ = drumix::kHaveThreads ? threads : 1;
+  }
+  int threads() const override { return threads_; }
+
   double time() const override { return time_; }
   double time_step() const override { return dt_; }
   std::uint64_t step_count() const override { return step_; }
@@ -179,11 +187,12 @@ class Simulation final : public Engine {
              bytes(slot_start_) + bytes(slot_group_) + bytes(wall_history_) +
              bytes(slot_touching_) + bytes(slot_now_);
     total += bytes(spheres_) + bytes(contact_q_) + bytes(contact_rows_);
-    total += bytes(previous_row_start_) + bytes(previous_partner_) + bytes(previous_history_) +
-             bytes(previous_touching_);
+    total += bytes(previous_row_start_) + bytes(previous_partner_) + bytes(previous_touching_);
     total += bytes(scratch_cell_start_) + bytes(scratch_cell_of_) + bytes(scratch_members_) +
              bytes(scratch_fill_) + bytes(scratch_pairs_) + bytes(scratch_order_) +
              bytes(scratch_keys_) + bytes(scratch_wall_cell_start_);
+    total += bytes(chunk_power_) + bytes(block_start_);
+    for (const auto& c : crossing_) total += bytes(c);
     return total;
   }
 
@@ -463,6 +472,9 @@ class Simulation final : public Engine {
     // reads the positions anyway.
     double max_sq = 0.0;
     double sum_sq = 0.0;  // std::max drops a NaN; a sum keeps it for needs_rebuild to see
+    // (max is exact in any order; of the sum only whether it is finite is used)
+    DRUMIX_OMP(omp parallel for num_threads(threads_) schedule(static) if (threads_ > 1)
+                   reduction(max : max_sq) reduction(+ : sum_sq))
     for (std::size_t i = 0; i < n; ++i) {
       p_.velocity[i] += half * p_.inverse_mass[i] * p_.force[i];
       p_.position[i] += dt_ * p_.velocity[i];
@@ -481,6 +493,7 @@ class Simulation final : public Engine {
     update_wall_poses();
     if (needs_rebuild(max_sq)) rebuild();
     compute_forces(/*update_history=*/true);
+    DRUMIX_OMP(omp parallel for num_threads(threads_) schedule(static) if (threads_ > 1))
     for (std::size_t i = 0; i < n; ++i) {
       p_.velocity[i] += half * p_.inverse_mass[i] * p_.force[i];
       p_.angular_velocity[i] += half * p_.inverse_inertia[i] * p_.torque[i];
@@ -545,14 +558,14 @@ class Simulation final : public Engine {
     // Old lists, indexed by the old slots: new slot i was old slot order[i].
     // The pair lists swap with the previous build's: the old ones are read for the histories,
     // and their buffers (with the capacity the last build gave them) take the new ones, so a
-    // build does not allocate and page-fault megabytes afresh (4 % of a poured fill).
+    // build does not allocate and page-fault megabytes afresh. The histories (24 bytes a list
+    // entry) are moved instead, to keep the engine's memory per bead low.
     std::swap(row_start_, previous_row_start_);
     std::swap(partner_, previous_partner_);
-    std::swap(history_, previous_history_);
     std::swap(touching_, previous_touching_);
+    const std::vector<History> old_history = std::move(history_);
     const std::vector<std::uint32_t>& old_row = previous_row_start_;
     const std::vector<std::uint32_t>& old_partner = previous_partner_;
-    const std::vector<History>& old_history = previous_history_;
     const std::vector<std::uint8_t>& old_touching = previous_touching_;
     std::vector<std::uint32_t> old_slot_start = std::move(slot_start_);
     std::vector<std::uint32_t> old_slot_group = std::move(slot_group_);
@@ -797,44 +810,144 @@ class Simulation final : public Engine {
 
   void compute_forces(bool update_history) {
     const std::size_t n = p_.size();
-    std::fill(p_.force.begin(), p_.force.end(), drumix::Vec3::Zero());
-    std::fill(p_.torque.begin(), p_.torque.end(), drumix::Vec3::Zero());
-    detect_pair_contacts();
-    pair_forces(update_history);
-    for (std::size_t i = 0; i < n; ++i) p_.force[i] += p_.mass[i] * scene_.gravity;
-
-    double power = 0.0;
-    for (std::uint32_t i = 0; i < n; ++i) {
-      if (candidate_start_[i] == candidate_start_[i + 1]) continue;
-      const contact::ParticleState pi{p_.position[i], p_.velocity[i], p_.angular_velocity[i],
-                                      p_.radius[i]};
-      for (std::uint32_t c = candidate_start_[i]; c < candidate_start_[i + 1]; ++c) {
-        const ElementRef& ref = elements_[candidate_element_[c]];
-        const WallPose& pose = poses_[ref.wall];
-        const std::uint32_t slot = candidate_slot_[c];
-        // One contact per flat surface: where a bead sits exactly over a seam of a triangulated
-        // plane, both triangles may claim it; the first one of the group acts.
-        if (!pose.active || slot_now_[slot]) continue;
-        drumix::Vec3 point;
-        drumix::Vec3 wall_velocity;
-        contact::PairKinematics k;
-        if (!wall_contact(ref, pose, pi, k, point, wall_velocity)) continue;
-        slot_now_[slot] = 1;
-        const auto f = detail::contact_forces<Model>(
-            params_, tables_.wall(p_.particle_class[i], scene_.walls[ref.wall].material), k, dt_,
-            update_history, wall_history_[slot]);
-        p_.force[i] += f.force_i;
-        p_.torque[i] += f.torque_i;
-        power += f.force_i.dot(wall_velocity);
-      }
-      // Primitive and mesh wall histories end as soon as the contact does (spec §6).
-      for (std::uint32_t s = slot_start_[i]; s < slot_start_[i + 1]; ++s) {
-        if (slot_touching_[s] && !slot_now_[s]) wall_history_[s] = History{};
-        slot_touching_[s] = slot_now_[s];
-        slot_now_[s] = 0;
-      }
+    DRUMIX_OMP(omp parallel for num_threads(threads_) schedule(static) if (threads_ > 1))
+    for (std::size_t i = 0; i < n; ++i) {
+      p_.force[i] = drumix::Vec3::Zero();
+      p_.torque[i] = drumix::Vec3::Zero();
     }
-    if (update_history) work_by_walls_ += power * dt_;
+    if (threads_ > 1) {
+      parallel_pair_forces(update_history);
+    } else {
+      detect_pair_contacts();
+      pair_forces(update_history);
+    }
+
+    // Gravity, then the walls, bead by bead. The walls' power is summed per fixed chunk of beads
+    // and the chunks in order, so the work done by the walls is the same on any thread count.
+    const std::size_t chunks = (n + kChunk - 1) / kChunk;
+    chunk_power_.assign(chunks, 0.0);
+    DRUMIX_OMP(omp parallel for num_threads(threads_) schedule(static) if (threads_ > 1))
+    for (std::size_t c = 0; c < chunks; ++c) {
+      double power = 0.0;
+      const std::uint32_t last = static_cast<std::uint32_t>(std::min(n, (c + 1) * kChunk));
+      for (std::uint32_t i = static_cast<std::uint32_t>(c * kChunk); i < last; ++i) {
+        p_.force[i] += p_.mass[i] * scene_.gravity;
+        power += wall_forces(i, update_history);
+      }
+      chunk_power_[c] = power;
+    }
+    if (update_history) {
+      double power = 0.0;
+      for (const double p : chunk_power_) power += p;
+      work_by_walls_ += power * dt_;
+    }
+  }
+
+  // The wall contacts of bead i, added to its force and torque; returns their power [W].
+  double wall_forces(std::uint32_t i, bool update_history) {
+    if (candidate_start_[i] == candidate_start_[i + 1]) return 0.0;
+    double power = 0.0;
+    const contact::ParticleState pi{p_.position[i], p_.velocity[i], p_.angular_velocity[i],
+                                    p_.radius[i]};
+    for (std::uint32_t c = candidate_start_[i]; c < candidate_start_[i + 1]; ++c) {
+      const ElementRef& ref = elements_[candidate_element_[c]];
+      const WallPose& pose = poses_[ref.wall];
+      const std::uint32_t slot = candidate_slot_[c];
+      // One contact per flat surface: where a bead sits exactly over a seam of a triangulated
+      // plane, both triangles may claim it; the first one of the group acts.
+      if (!pose.active || slot_now_[slot]) continue;
+      drumix::Vec3 point;
+      drumix::Vec3 wall_velocity;
+      contact::PairKinematics k;
+      if (!wall_contact(ref, pose, pi, k, point, wall_velocity)) continue;
+      slot_now_[slot] = 1;
+      const auto f = detail::contact_forces<Model>(
+          params_, tables_.wall(p_.particle_class[i], scene_.walls[ref.wall].material), k, dt_,
+          update_history, wall_history_[slot]);
+      p_.force[i] += f.force_i;
+      p_.torque[i] += f.torque_i;
+      power += f.force_i.dot(wall_velocity);
+    }
+    // Primitive and mesh wall histories end as soon as the contact does (spec §6).
+    for (std::uint32_t s = slot_start_[i]; s < slot_start_[i + 1]; ++s) {
+      if (slot_touching_[s] && !slot_now_[s]) wall_history_[s] = History{};
+      slot_touching_[s] = slot_now_[s];
+      slot_now_[s] = 0;
+    }
+    return power;
+  }
+
+  // The pair forces on several threads, with the same result as detect_pair_contacts +
+  // pair_forces bit for bit. Those add contact (i, j) (i < j, rows by i) to bead j at once
+  // (force[j] -= F) and to bead i with the rest of i's row; so bead b gets -F of its contacts as
+  // a partner in row order, then the sum of its own row. Here each thread takes a block of
+  // consecutive rows (about equal shares of the list) and runs that same loop over it, except
+  // for the few contacts whose partner lies in a later block (near a block boundary, as the
+  // beads are sorted along the cell grid): (A) each thread computes those first and keeps them;
+  // (B) after a barrier each thread adds the ones aimed at its block, from earlier blocks in row
+  // order, then runs its rows, taking the kept forces where its own contacts cross out. Every
+  // bead thus sums in the serial order, and every contact is computed once.
+  void parallel_pair_forces(bool update_history) {
+    const std::uint32_t n = static_cast<std::uint32_t>(p_.size());
+    const std::size_t entries = partner_.size();
+    if (contact_q_.size() < entries) contact_q_.resize(entries);
+    if (contact_rows_.size() < n) contact_rows_.resize(n);
+    const std::uint32_t* row_start = row_start_.data();
+    const std::uint32_t* partner = partner_.data();
+    drumix::Vec3* force = p_.force.data();
+    drumix::Vec3* torque = p_.torque.data();
+
+    DRUMIX_OMP(omp parallel num_threads(threads_)) {
+      const int team = drumix::team_size();
+      DRUMIX_OMP(omp single) {
+        block_start_.assign(static_cast<std::size_t>(team) + 1, n);
+        block_start_[0] = 0;
+        for (int b = 1; b < team; ++b) {
+          const std::size_t target = entries * static_cast<std::size_t>(b) / team;
+          const auto at = std::lower_bound(row_start_.begin(), row_start_.end() - 1,
+                                           static_cast<std::uint32_t>(target));
+          block_start_[static_cast<std::size_t>(b)] =
+              std::max(block_start_[static_cast<std::size_t>(b) - 1],
+                       static_cast<std::uint32_t>(at - row_start_.begin()));
+        }
+        crossing_.resize(static_cast<std::size_t>(team));
+      }  // (an implicit barrier)
+      const auto t = static_cast<std::size_t>(drumix::thread_index());
+      const std::uint32_t first_bead = block_start_[t];
+      const std::uint32_t end_bead = block_start_[t + 1];
+      // This block's touching pairs, in its own parts of contact_q_ and contact_rows_.
+      std::uint32_t* block_q = contact_q_.data() + row_start[first_bead];
+      ContactRow* block_rows = contact_rows_.data() + first_bead;
+      const std::uint32_t row_count = detect_rows(first_bead, end_bead, block_q, block_rows).rows;
+      // (A) The contacts reaching into a later block.
+      std::vector<CrossingForce>& crossing = crossing_[t];
+      crossing.clear();
+      {
+        std::uint32_t k = 0;
+        for (std::uint32_t r = 0; r < row_count; ++r) {
+          const std::uint32_t i = block_rows[r].i;
+          const contact::ParticleState pi{p_.position[i], p_.velocity[i], p_.angular_velocity[i],
+                                          p_.radius[i]};
+          for (; k < block_rows[r].end; ++k) {
+            const std::uint32_t q = block_q[k];
+            if (partner[q] < end_bead) continue;
+            const auto f = pair_force(i, pi, q, update_history);
+            crossing.push_back({partner[q], f.force_i, f.torque_i, f.torque_j});
+          }
+        }
+      }
+      DRUMIX_OMP(omp barrier)
+      // (B) First what earlier blocks' rows gave this block's beads, in row order...
+      for (std::size_t s = 0; s < t; ++s) {
+        for (const CrossingForce& c : crossing_[s]) {
+          if (c.j < first_bead || c.j >= end_bead) continue;
+          force[c.j] -= c.force_i;
+          torque[c.j] += c.torque_j;
+        }
+      }
+      // ... then this block's rows, as pair_forces runs them.
+      run_rows(block_rows, row_count, block_q, update_history, end_bead, crossing.data());
+    }
   }
 
   // Pass 1 of the pair forces: which listed pairs overlap now. Only the compact spheres_ are
@@ -845,19 +958,41 @@ class Simulation final : public Engine {
   // only then.
   void detect_pair_contacts() {
     const std::uint32_t n = static_cast<std::uint32_t>(p_.size());
+    // At most one contact per list entry, and one row per particle.
+    if (contact_q_.size() < partner_.size()) contact_q_.resize(partner_.size());
+    if (contact_rows_.size() < n) contact_rows_.resize(n);
+    contact_row_count_ = detect_rows(0, n, contact_q_.data(), contact_rows_.data()).rows;
+  }
+
+  // A row of touching pairs: those of particle i, up to contact index `end`.
+  struct ContactRow {
+    std::uint32_t i;
+    std::uint32_t end;
+  };
+  // A contact of parallel_pair_forces' block that reaches into a later block: its partner and
+  // its forces.
+  struct CrossingForce {
+    std::uint32_t j;
+    drumix::Vec3 force_i;
+    drumix::Vec3 torque_i;
+    drumix::Vec3 torque_j;
+  };
+  struct DetectedRows {
+    std::uint32_t contacts = 0;
+    std::uint32_t rows = 0;
+  };
+  // Pass 1 for the rows of beads first_bead .. end_bead - 1: the touching entries q into `q_out`
+  // and the rows with a contact into `rows_out` (row ends counted from q_out).
+  DetectedRows detect_rows(std::uint32_t first_bead, std::uint32_t end_bead, std::uint32_t* q_out,
+                           ContactRow* rows_out) {
     const bool clear_separated = scene_.neighbours.separated_history == SeparatedHistory::kClear;
     const std::uint32_t* row_start = row_start_.data();
     const std::uint32_t* partner = partner_.data();
     const Sphere* spheres = spheres_.data();
     std::uint8_t* touching = touching_.data();
-    // At most one contact per list entry, and one row per particle.
-    if (contact_q_.size() < partner_.size()) contact_q_.resize(partner_.size());
-    if (contact_rows_.size() < n) contact_rows_.resize(n);
-    std::uint32_t* contact_q = contact_q_.data();
-    ContactRow* rows = contact_rows_.data();
     std::uint32_t contacts = 0;
     std::uint32_t row_count = 0;
-    for (std::uint32_t i = 0; i < n; ++i) {
+    for (std::uint32_t i = first_bead; i < end_bead; ++i) {
       const Sphere si = spheres[i];
       const std::uint32_t first = contacts;
       for (std::uint32_t q = row_start[i]; q < row_start[i + 1]; ++q) {
@@ -867,46 +1002,69 @@ class Simulation final : public Engine {
         const double r_sq = d.squaredNorm();
         const double sum = si.radius + sj.radius;
         const bool now = r_sq < sum * sum && r_sq != 0.0;  // coincident centres: no normal
-        contact_q[contacts] = q;
+        q_out[contacts] = q;
         contacts += now;
         if (touching[q] != static_cast<std::uint8_t>(now)) {
           if (!now && clear_separated) history_[q] = History{};
           touching[q] = now;
         }
       }
-      rows[row_count] = {i, contacts};
+      rows_out[row_count] = {i, contacts};
       row_count += contacts != first;
     }
-    contact_row_count_ = row_count;
+    return {contacts, row_count};
   }
 
   // Pass 2: the forces of the overlapping pairs, in list order (rows by i, each by partner), so
   // the sums are the same whatever else the list holds. Bead i's sums stay in registers over its
   // row (a flat loop adding to force[i] per contact was 10 % slower).
   void pair_forces(bool update_history) {
+    run_rows(contact_rows_.data(), contact_row_count_, contact_q_.data(), update_history,
+             static_cast<std::uint32_t>(p_.size()), nullptr);
+  }
+
+  // The force of listed pair q (bead i, in state pi, and its partner).
+  DRUMIX_ALWAYS_INLINE contact::ContactForces pair_force(std::uint32_t i,
+                                                         const contact::ParticleState& pi,
+                                                         std::uint32_t q, bool update_history) {
+    const std::uint32_t j = partner_[q];
+    const contact::ParticleState pj{p_.position[j], p_.velocity[j], p_.angular_velocity[j],
+                                    p_.radius[j]};
+    const drumix::Vec3 d = pi.position - pj.position;
+    const contact::PairKinematics kin = contact::pair_kinematics_at(d, d.squaredNorm(), pi, pj);
+    return detail::contact_forces<Model>(params_,
+                                         tables_.pair(p_.particle_class[i], p_.particle_class[j]),
+                                         kin, dt_, update_history, history_[q]);
+  }
+
+  // Rows of touching pairs (rows_[r] ends at contact index rows[r].end of q_list), in list
+  // order: bead i's sums stay in registers over its row and are added to it at the row's end,
+  // each partner j gets -F at once. Contacts whose partner lies at or beyond `end_bead` were
+  // computed beforehand (parallel_pair_forces): their forces come from `kept`, in order, and only
+  // i's side is added here.
+  DRUMIX_ALWAYS_INLINE void run_rows(const ContactRow* rows, std::uint32_t row_count,
+                                     const std::uint32_t* q_list, bool update_history,
+                                     std::uint32_t end_bead, const CrossingForce* kept) {
     const std::uint32_t* partner = partner_.data();
-    const std::uint32_t* contact_q = contact_q_.data();
     drumix::Vec3* force = p_.force.data();
     drumix::Vec3* torque = p_.torque.data();
     std::uint32_t k = 0;
-    for (std::uint32_t r = 0; r < contact_row_count_; ++r) {
-      const ContactRow& row = contact_rows_[r];
-      const std::uint32_t i = row.i;
+    for (std::uint32_t r = 0; r < row_count; ++r) {
+      const std::uint32_t i = rows[r].i;
       const contact::ParticleState pi{p_.position[i], p_.velocity[i], p_.angular_velocity[i],
                                       p_.radius[i]};
-      const std::uint16_t class_i = p_.particle_class[i];
       drumix::Vec3 force_i = drumix::Vec3::Zero();
       drumix::Vec3 torque_i = drumix::Vec3::Zero();
-      for (; k < row.end; ++k) {
-        const std::uint32_t q = contact_q[k];
+      for (; k < rows[r].end; ++k) {
+        const std::uint32_t q = q_list[k];
         const std::uint32_t j = partner[q];
-        const contact::ParticleState pj{p_.position[j], p_.velocity[j], p_.angular_velocity[j],
-                                        p_.radius[j]};
-        const drumix::Vec3 d = pi.position - pj.position;
-        const contact::PairKinematics kin = contact::pair_kinematics_at(d, d.squaredNorm(), pi, pj);
-        const auto f =
-            detail::contact_forces<Model>(params_, tables_.pair(class_i, p_.particle_class[j]), kin,
-                                          dt_, update_history, history_[q]);
+        if (j >= end_bead) {
+          force_i += kept->force_i;
+          torque_i += kept->torque_i;
+          ++kept;
+          continue;
+        }
+        const auto f = pair_force(i, pi, q, update_history);
         force_i += f.force_i;
         torque_i += f.torque_i;
         force[j] -= f.force_i;
@@ -1018,7 +1176,6 @@ class Simulation final : public Engine {
   // The previous build's pair lists (see build_lists).
   std::vector<std::uint32_t> previous_row_start_;
   std::vector<std::uint32_t> previous_partner_;
-  std::vector<History> previous_history_;
   std::vector<std::uint8_t> previous_touching_;
   // Reused by every neighbour build, so a build allocates (and page-faults) nothing new.
   std::vector<std::uint32_t> scratch_cell_start_;
@@ -1032,13 +1189,19 @@ class Simulation final : public Engine {
   // The pairs touching now, from detect_pair_contacts: their list entries q, grouped in rows of
   // particle i (a row ends at contact index `end`). Both arrays are sized for the whole list and
   // all particles; the first contact_row_count_ rows are in use.
-  struct ContactRow {
-    std::uint32_t i;
-    std::uint32_t end;
-  };
   std::vector<std::uint32_t> contact_q_;
   std::vector<ContactRow> contact_rows_;
   std::uint32_t contact_row_count_ = 0;
+
+  // Threads (set_threads) and what the threaded loops need beyond the serial ones; chunks of
+  // kChunk beads are the unit of their fixed-order partial results.
+  static constexpr std::size_t kChunk = 1024;
+  int threads_ = 1;
+  std::vector<double> chunk_power_;
+  // Per thread of parallel_pair_forces: the first bead of its block (and n at the end), its
+  // contacts into later blocks, in row order.
+  std::vector<std::uint32_t> block_start_;
+  std::vector<std::vector<CrossingForce>> crossing_;
 
   // Walls: elements, history groups (wall, local group), current poses, per-particle candidates
   // and history slots (one per group a particle is near).

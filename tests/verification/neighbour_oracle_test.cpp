@@ -2,14 +2,19 @@
 // state copied out and restored (verification 10).
 #include <gtest/gtest.h>
 
+#include <string>
+
+#include "core/error.h"
+#include "core/parallel.h"
 #include "core/random.h"
 #include "scene_builder.h"
 
 namespace verification {
 namespace {
 
-// A dense random bi-disperse bed (10 mm and 5 mm) falling into a box under gravity.
-dem::Scene bidisperse_scene(bool reference) {
+// A dense random bi-disperse bed (10 mm and 5 mm), `side`^3 beads, falling into a box under
+// gravity.
+dem::Scene bidisperse_scene(bool reference, int side = 8) {
   dem::Scene scene = basic_scene(0.67, 0.5, 0.01);
   scene.contact.models.rolling = contact::RollingModel::kEpsd2;
   scene.species.push_back({"small", glass()});
@@ -18,9 +23,9 @@ dem::Scene bidisperse_scene(bool reference) {
   scene.wall_pairs = {{c}, {c}};
   scene.gravity = Vec3(0, 0, -9.81);
   drumix::Random random(42);
-  for (int i = 0; i < 8; ++i)
-    for (int j = 0; j < 8; ++j)
-      for (int k = 0; k < 8; ++k) {
+  for (int i = 0; i < side; ++i)
+    for (int j = 0; j < side; ++j)
+      for (int k = 0; k < side; ++k) {
         const bool large = (i + j + k) % 3 == 0;
         const Vec3 x =
             0.0105 * Vec3(i + 0.5, j + 0.5, k + 0.5) +
@@ -29,7 +34,7 @@ dem::Scene bidisperse_scene(bool reference) {
                                        Vec3(random.normal(), random.normal(), 0) * 0.1,
                                        Vec3::Zero(), large ? 0 : 1));
       }
-  add_box_walls(scene, 0.084, /*open_top=*/true);
+  add_box_walls(scene, 0.0105 * side, /*open_top=*/true);
   scene.neighbours.reference_search = reference;
   return scene;
 }
@@ -86,6 +91,57 @@ TEST(EngineState, SameSceneGivesBitIdenticalRuns) {
   a->run(500);
   b->run(500);
   EXPECT_EQ(a->particles().position, b->particles().position);
+}
+
+// Everything two engines' particles hold, compared bit for bit.
+void expect_identical(const dem::Engine& a, const dem::Engine& b, const std::string& what) {
+  const auto& p = a.particles();
+  const auto& q = b.particles();
+  ASSERT_EQ(p.id, q.id) << what;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    ASSERT_EQ(p.position[i], q.position[i]) << what << ", particle " << p.id[i];
+    ASSERT_EQ(p.velocity[i], q.velocity[i]) << what << ", particle " << p.id[i];
+    ASSERT_EQ(p.angular_velocity[i], q.angular_velocity[i]) << what << ", particle " << p.id[i];
+    ASSERT_EQ(p.force[i], q.force[i]) << what << ", particle " << p.id[i];
+    ASSERT_EQ(p.torque[i], q.torque[i]) << what << ", particle " << p.id[i];
+  }
+  const dem::EngineState s = a.state();
+  const dem::EngineState t = b.state();
+  ASSERT_EQ(s.pair_histories.size(), t.pair_histories.size()) << what;
+  for (std::size_t h = 0; h < s.pair_histories.size(); ++h) {
+    ASSERT_EQ(s.pair_histories[h].values, t.pair_histories[h].values) << what;
+  }
+  ASSERT_EQ(s.wall_histories.size(), t.wall_histories.size()) << what;
+  EXPECT_EQ(s.work_by_walls, t.work_by_walls) << what;
+  EXPECT_EQ(a.energy().dissipated, b.energy().dissipated) << what;
+  EXPECT_EQ(a.neighbour_builds(), b.neighbour_builds()) << what;
+}
+
+// Threads inside a job (issue 13): 1, 2, 3 and 4 threads step a falling, piling bed of 1 728
+// beads with rolling friction (history in both models) bit-identically (0.13 s: it piles up),
+// through rebuilds, and an engine checkpointed on 2 threads continues on 3 exactly as one that
+// never stopped.
+TEST(ThreadedStepping, EveryThreadCountGivesTheSameBitsAsOne) {
+  const dem::Scene scene = bidisperse_scene(false, 12);
+  auto serial = dem::make_engine(scene);
+  serial->run(3000);
+  ASSERT_GT(serial->neighbour_builds(), 3u);
+  ASSERT_GT(serial->contacts().size(), 800u);
+  for (int threads : {2, 3, 4}) {
+    auto threaded = dem::make_engine(scene);
+    threaded->set_threads(threads);
+    EXPECT_EQ(threaded->threads(), drumix::kHaveThreads ? threads : 1);
+    threaded->run(3000);
+    expect_identical(*serial, *threaded, std::to_string(threads) + " threads");
+  }
+  auto first = dem::make_engine(scene);
+  first->set_threads(2);
+  first->run(1300);
+  auto resumed = dem::restore_engine(scene, first->state());
+  resumed->set_threads(3);
+  resumed->run(1700);
+  expect_identical(*serial, *resumed, "2 threads, then resumed on 3");
+  EXPECT_THROW(resumed->set_threads(0), drumix::Error);
 }
 
 }  // namespace
