@@ -171,6 +171,10 @@ Study load_study(const std::string& path) {
       study.reference_levels[factor] = level;
     }
   }
+  if (root.contains("published")) {
+    study.published =
+        read_published(document, study.blocks, study.reference_levels, study.report_index);
+  }
   return study;
 }
 

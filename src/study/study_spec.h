@@ -1,6 +1,7 @@
 #pragma once
 
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -8,6 +9,7 @@
 
 #include "study/design_expansion.h"
 #include "study/drum_job.h"
+#include "study/published_findings.h"
 
 namespace study {
 
@@ -39,8 +41,9 @@ struct Study {
   std::map<std::string, nlohmann::json> reference_levels;
   std::string report_index = "nn";
   std::string report_region = "all";
-  std::vector<DesignBlock> blocks;  // in design order; StudyJob::expanded.blocks index them
-  std::vector<StudyJob> jobs;       // distinct jobs, in design order
+  std::vector<DesignBlock> blocks;     // in design order; StudyJob::expanded.blocks index them
+  std::vector<StudyJob> jobs;          // distinct jobs, in design order
+  std::optional<Published> published;  // what a source reports about the design
   std::string results_folder() const { return "results/" + name; }
 };
 

@@ -102,6 +102,18 @@ TEST(StudyCommands, MalformedStudiesAreRefusedWithTheirPathAndLeaveNoDatabase) {
        [](json& s) {
          s["base_job"]["protocol"] = {{"fill_time", 3600}};
        }},
+      {"published finding of no block", "/published/findings/0/block",
+       [](json& s) {
+         s["published"] = json::parse(R"({"source": "a paper", "findings": [{"block": "speeds",
+             "factor": "rotation.rpm", "kind": "optimum", "level": 10}]})");
+       }},
+      {"published level not in its block", "/published/findings/1/level",
+       [](json& s) {
+         s["published"] = json::parse(R"({"source": "a paper", "findings": [
+             {"block": "block 1", "factor": "rotation.rpm", "kind": "optimum", "level": 10},
+             {"block": "block 1", "factor": "rotation.rpm", "kind": "percent_change",
+              "level": 30, "value": 5}]})");
+       }},
       {"ten million sample times", "/base_job/sampling/every",
        [](json& s) {
          s["base_job"]["rotation"]["duration"] = 1000;

@@ -1,0 +1,186 @@
+// A study file's "published" section: findings checked against the design (block by label,
+// factor, levels, the other factors' "given" levels), each error at its JSON pointer.
+#include "study/published_findings.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "core/error.h"
+#include "study/study_spec.h"
+
+namespace study {
+namespace {
+
+using nlohmann::json;
+
+// Three blocks: rpm x drum.width (two factors that vary), speeds, drums given as objects.
+json base_study() {
+  return json::parse(R"json({"kind": "study", "name": "published",
+    "base_job": {"kind": "drum", "drum": {"diameter": 0.1, "width": 0.03},
+                 "bed": {"diameters": [0.006, 0.006]}, "rotation": {"rpm": 10, "duration": 1}},
+    "design": [
+      {"label": "set-ups", "factors": {"rotation.rpm": [10, 20], "drum.width": [0.03, 0.04]}},
+      {"label": "speeds", "factors": {"rotation.rpm": [10, 20, 30]}},
+      {"label": "drums", "factors": {"drum": [{"diameter": 0.1, "width": 0.03},
+                                              {"diameter": 0.12, "width": 0.03}]}}],
+    "reference_levels": {"rotation.rpm": 20},
+    "published": {"source": "A. Author, A drum study (2020)", "findings": []}})json");
+}
+
+std::string write(const json& study) {
+  const std::string file = ::testing::TempDir() + "published-study.json";
+  std::ofstream(file) << study.dump(2);
+  return file;
+}
+
+// The error's location (what follows the file name) for a study with these findings.
+std::string error_at(const std::vector<json>& findings) {
+  json study = base_study();
+  study["published"]["findings"] = json(findings);
+  const std::string file = write(study);
+  try {
+    load_study(file);
+  } catch (const drumix::Error& e) {
+    EXPECT_EQ(e.kind(), drumix::Error::Kind::kInput) << e.what();
+    EXPECT_EQ(e.where().rfind(file + ": ", 0), 0u) << e.where();
+    return e.where().substr(file.size() + 2) + " | " + e.message();
+  }
+  return "no error";
+}
+
+json finding(const std::string& text) { return json::parse(text); }
+
+TEST(PublishedFindings, ValidSectionIsReadWithItsDefaults) {
+  json study = base_study();
+  study["published"] = json::parse(R"json({
+    "source": "A. Author, A drum study (2020)", "note": "one run per case",
+    "scope": "signs_and_rankings",
+    "findings": [
+      {"block": "speeds", "factor": "rotation.rpm", "kind": "percent_change", "level": 30.0,
+       "value": 12.5, "quote": "30 rpm mixes best", "where": "abstract"},
+      {"block": "set-ups", "factor": "rotation.rpm", "kind": "percent_change", "level": 10,
+       "reference": 20, "given": {"drum.width": 0.04}, "value": -3, "index": "lacey_5x5x5"},
+      {"block": "speeds", "factor": "rotation.rpm", "kind": "optimum", "level": 30},
+      {"block": "drums", "factor": "drum", "kind": "optimum",
+       "level": {"width": 0.03, "diameter": 0.12}},
+      {"block": "speeds", "factor": "rotation.rpm", "kind": "spread_bound", "max_percent": 0.85}
+    ]})json");
+  const Study loaded = load_study(write(study));
+  ASSERT_TRUE(loaded.published);
+  const Published& p = *loaded.published;
+  EXPECT_EQ(p.source, "A. Author, A drum study (2020)");
+  EXPECT_EQ(p.note, "one run per case");
+  EXPECT_EQ(p.scope, Published::Scope::kSignsAndRankings);
+  ASSERT_EQ(p.findings.size(), 5u);
+  const PublishedFinding& change = p.findings[0];
+  EXPECT_EQ(change.kind, PublishedFinding::Kind::kPercentChange);
+  EXPECT_EQ(change.block, 1u);
+  EXPECT_EQ(change.index, "nn") << "the report's index by default";
+  EXPECT_EQ(change.level.dump(), "30") << "spelled as the block spells it";
+  EXPECT_EQ(change.reference, 20) << "the study's reference level";
+  EXPECT_TRUE(change.given.empty());
+  EXPECT_EQ(change.value, 12.5);
+  EXPECT_EQ(change.quote, "30 rpm mixes best");
+  EXPECT_EQ(change.where, "abstract");
+  const PublishedFinding& held = p.findings[1];
+  EXPECT_EQ(held.block, 0u);
+  EXPECT_EQ(held.index, "lacey_5x5x5");
+  ASSERT_EQ(held.given.size(), 1u);
+  EXPECT_EQ(held.given[0].first, "drum.width");
+  EXPECT_EQ(held.given[0].second, 0.04);
+  EXPECT_EQ(p.findings[2].kind, PublishedFinding::Kind::kOptimum);
+  EXPECT_EQ(p.findings[3].level, json::parse(R"({"diameter": 0.12, "width": 0.03})"));
+  EXPECT_EQ(p.findings[4].kind, PublishedFinding::Kind::kSpreadBound);
+  EXPECT_EQ(p.findings[4].value, 0.85);
+  EXPECT_EQ(to_string(p.scope), "signs_and_rankings");
+  EXPECT_EQ(to_string(p.findings[4].kind), "spread_bound");
+}
+
+TEST(PublishedFindings, ReferenceDefaultsToTheBlocksFirstLevelWithoutAStudyReference) {
+  json study = base_study();
+  study.erase("reference_levels");
+  study["published"]["findings"] = json::array({finding(
+      R"({"block": "speeds", "factor": "rotation.rpm", "kind": "percent_change",
+          "level": 30, "value": 1})")});
+  const Study loaded = load_study(write(study));
+  EXPECT_EQ(loaded.published->findings[0].reference, 10);
+  EXPECT_FALSE(load_study(write(base_study())).published->findings.size());
+}
+
+TEST(PublishedFindings, UnknownBlockIsAnErrorAtItsPointer) {
+  EXPECT_EQ(error_at({finding(R"({"block": "Speeds", "factor": "rotation.rpm",
+                                  "kind": "optimum", "level": 10})")}),
+            "/published/findings/0/block | no design block is labelled \"Speeds\" (the blocks: "
+            "\"set-ups\", \"speeds\", \"drums\")");
+}
+
+TEST(PublishedFindings, FactorNotInTheBlockIsAnError) {
+  EXPECT_EQ(error_at({finding(R"({"block": "speeds", "factor": "rotation.rpm", "kind": "optimum",
+                                  "level": 10})"),
+                      finding(R"({"block": "speeds", "factor": "drum.width",
+                                  "kind": "optimum", "level": 0.03})")}),
+            "/published/findings/1/factor | not a factor of the block \"speeds\" (its factors: "
+            "rotation.rpm)");
+}
+
+TEST(PublishedFindings, LevelNotAmongTheBlocksLevelsIsAnError) {
+  EXPECT_EQ(error_at({finding(R"({"block": "speeds", "factor": "rotation.rpm",
+                                  "kind": "percent_change", "level": 40, "value": 5})")}),
+            "/published/findings/0/level | 40 is not a level of rotation.rpm in the block "
+            "\"speeds\" (its levels: 10, 20, 30)");
+  EXPECT_EQ(error_at({finding(R"({"block": "speeds", "factor": "rotation.rpm",
+                                  "kind": "percent_change", "level": 30, "reference": 15,
+                                  "value": 5})")})
+                .substr(0, 42),
+            "/published/findings/0/reference | 15 is no");
+  // A drum object is one level only with the same keys and values.
+  EXPECT_EQ(error_at({finding(R"({"block": "drums", "factor": "drum", "kind": "optimum",
+                                  "level": {"diameter": 0.12}})")})
+                .substr(0, 38),
+            "/published/findings/0/level | {\"diamet");
+}
+
+TEST(PublishedFindings, OtherFactorsMustBeGivenAtLevelsOfTheBlock) {
+  const std::string change =
+      R"({"block": "set-ups", "factor": "rotation.rpm", "kind": "percent_change",
+          "level": 10, "value": 5)";
+  EXPECT_EQ(error_at({finding(change + "}")}),
+            "/published/findings/0 | the block \"set-ups\" also varies drum.width: say at which "
+            "of its levels the finding holds, e.g. \"given\": {\"drum.width\": 0.03}");
+  EXPECT_EQ(error_at({finding(change + R"(, "given": {"drum.width": 0.05}})")}),
+            "/published/findings/0/given/drum.width | 0.05 is not a level of drum.width in the "
+            "block \"set-ups\" (its levels: 0.03, 0.04)");
+  EXPECT_EQ(error_at({finding(change + R"(, "given": {"drum.width": 0.03, "drum": "C"}})")}),
+            "/published/findings/0/given/drum | not a factor of the block \"set-ups\"");
+  EXPECT_EQ(error_at({finding(change + R"(, "given": {"rotation.rpm": 10}})")}),
+            "/published/findings/0/given/rotation.rpm | the finding's own factor cannot be held "
+            "fixed");
+}
+
+TEST(PublishedFindings, FieldsOfTheWrongKindAndMissingOnesAreErrors) {
+  EXPECT_EQ(error_at({finding(R"({"block": "speeds", "factor": "rotation.rpm",
+                                  "kind": "optimum", "level": 10, "max_percent": 1})")}),
+            "/published/findings/0/max_percent | not a field of a optimum finding");
+  EXPECT_EQ(error_at({finding(R"({"block": "speeds", "factor": "rotation.rpm",
+                                  "kind": "percent_change", "level": 20, "value": 1})")}),
+            "/published/findings/0/level | the level is its own reference (20): a change needs "
+            "two levels");
+  // The schema: a percent change needs its value, and unknown keys are errors.
+  EXPECT_EQ(error_at({finding(R"({"block": "speeds", "factor": "rotation.rpm",
+                                  "kind": "percent_change", "level": 30})")})
+                .substr(0, 22),
+            "/published/findings/0 ");
+  EXPECT_EQ(error_at({finding(R"({"block": "speeds", "factor": "rotation.rpm",
+                                  "kind": "optimum", "levle": 30})")})
+                .substr(0, 23),
+            "/published/findings/0 |");
+  EXPECT_EQ(error_at({finding(R"({"block": "speeds", "factor": "rotation.rpm",
+                                  "kind": "best", "level": 30})")})
+                .substr(0, 27),
+            "/published/findings/0/kind ");
+}
+
+}  // namespace
+}  // namespace study
