@@ -1,6 +1,7 @@
 #include "sched/study_database.h"
 
 #include <filesystem>
+#include <optional>
 
 #include "core/error.h"
 
@@ -34,6 +35,40 @@ store::JobFactor job_factor(const std::string& path, const nlohmann::json& value
   if (value.is_number()) factor.number = value.get<double>();
   return factor;
 }
+
+namespace {
+
+// The study file's published findings as the database keeps them: levels spelled as the block's
+// levels are (block_factors.level_text), so the report matches them to its cases by text.
+std::optional<store::PublishedRecord> published_record(const study::Study& study) {
+  if (!study.published) return std::nullopt;
+  store::PublishedRecord record{
+      study.published->source, study.published->note, study::to_string(study.published->scope), {}};
+  for (const auto& f : study.published->findings) {
+    store::PublishedFindingRecord finding;
+    finding.block = f.block;
+    finding.block_label = study.blocks.at(f.block).label;
+    finding.factor = f.factor;
+    finding.kind = study::to_string(f.kind);
+    finding.index_name = f.index;
+    if (f.kind != study::PublishedFinding::Kind::kSpreadBound) {
+      finding.level = job_factor(f.factor, f.level).text;
+    }
+    if (f.kind == study::PublishedFinding::Kind::kPercentChange) {
+      finding.reference = job_factor(f.factor, f.reference).text;
+    }
+    nlohmann::ordered_json given = nlohmann::ordered_json::object();
+    for (const auto& [path, level] : f.given) given[path] = job_factor(path, level).text;
+    finding.given_json = given.dump();
+    if (f.kind != study::PublishedFinding::Kind::kOptimum) finding.value = f.value;
+    finding.quote = f.quote;
+    finding.where = f.where;
+    record.findings.push_back(std::move(finding));
+  }
+  return record;
+}
+
+}  // namespace
 
 std::vector<std::string> register_study(store::ResultsDatabase& database,
                                         const study::Study& study) {
@@ -83,6 +118,7 @@ std::vector<std::string> register_study(store::ResultsDatabase& database,
     }
   }
   database.register_blocks(study.name, blocks, members);
+  database.register_published(study.name, published_record(study));
   transaction.commit();
   return unlisted;
 }

@@ -279,6 +279,43 @@ INSERT INTO about (name, kind, description) VALUES
   ('block_jobs_wide', 'view', 'Per block and case: the job with one column per factor (as ' ||
    'jobs_wide), for tables by block.');
 )sql"},
+    {5, R"sql(
+CREATE TABLE study_published (
+  study TEXT PRIMARY KEY REFERENCES studies(name) ON DELETE CASCADE,
+  source TEXT NOT NULL,
+  note TEXT NOT NULL,
+  scope TEXT NOT NULL CHECK (scope IN ('numbers', 'signs_and_rankings'))
+) WITHOUT ROWID;
+
+-- A finding names its block by number (and keeps the label for people): registering the blocks
+-- again deletes the study's findings with them, and register_published writes them anew.
+CREATE TABLE published_findings (
+  study TEXT NOT NULL REFERENCES study_published(study) ON DELETE CASCADE,
+  position INTEGER NOT NULL CHECK (position >= 0),
+  block INTEGER NOT NULL,
+  block_label TEXT NOT NULL,
+  factor TEXT NOT NULL CHECK (factor <> ''),
+  kind TEXT NOT NULL CHECK (kind IN ('percent_change', 'optimum', 'spread_bound')),
+  index_name TEXT NOT NULL CHECK (index_name <> ''),
+  level_text TEXT,
+  reference_text TEXT,
+  given_json TEXT NOT NULL,
+  value REAL,
+  quote TEXT NOT NULL,
+  where_text TEXT NOT NULL,
+  PRIMARY KEY (study, position),
+  FOREIGN KEY (study, block) REFERENCES study_blocks (study, block) ON DELETE CASCADE
+) WITHOUT ROWID;
+
+INSERT INTO about (name, kind, description) VALUES
+  ('study_published', 'table', 'Per study, the published source its file names (source, ' ||
+   'note) and what of its numbers is comparable (scope: numbers, or signs_and_rankings for a ' ||
+   'scaled study).'),
+  ('published_findings', 'table', 'The source''s findings, in order: the block (number and ' ||
+   'label), factor, kind (percent_change, optimum, spread_bound), index_name, level_text and ' ||
+   'reference_text (as block_factors.level_text), given_json (the other factors'' levels), ' ||
+   'value (% change, or the spread bound in %), quote and where_text.');
+)sql"},
 };
 
 constexpr int kLatestVersion = kMigrations[std::size(kMigrations) - 1].version;
@@ -930,6 +967,72 @@ std::vector<BlockRecord> ResultsDatabase::blocks(const std::string& study) const
             {jobs.text(1), jobs.text(2), jobs.text(3), static_cast<std::size_t>(jobs.integer(4))});
   }
   return blocks;
+}
+
+void ResultsDatabase::register_published(const std::string& study,
+                                         const std::optional<PublishedRecord>& record) {
+  Transaction transaction(*this);
+  impl_->prepare("DELETE FROM study_published WHERE study = ?1").bind(1, study).run();
+  if (record) {
+    impl_
+        ->prepare(
+            "INSERT INTO study_published (study, source, note, scope) VALUES (?1, ?2, ?3, ?4)")
+        .bind(1, study)
+        .bind(2, record->source)
+        .bind(3, record->note)
+        .bind(4, record->scope)
+        .run();
+    for (std::size_t k = 0; k < record->findings.size(); ++k) {
+      const PublishedFindingRecord& f = record->findings[k];
+      impl_
+          ->prepare(
+              "INSERT INTO published_findings (study, position, block, block_label, factor, "
+              "kind, index_name, level_text, reference_text, given_json, value, quote, "
+              "where_text) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13)")
+          .bind(1, study)
+          .bind(2, static_cast<std::int64_t>(k))
+          .bind(3, static_cast<std::int64_t>(f.block))
+          .bind(4, f.block_label)
+          .bind(5, f.factor)
+          .bind(6, f.kind)
+          .bind(7, f.index_name)
+          .bind(8, f.level)
+          .bind(9, f.reference)
+          .bind(10, f.given_json)
+          .bind(11, f.value)
+          .bind(12, f.quote)
+          .bind(13, f.where)
+          .run();
+    }
+  }
+  transaction.commit();
+}
+
+std::optional<PublishedRecord> ResultsDatabase::published(const std::string& study) const {
+  std::optional<PublishedRecord> record;
+  {
+    Statement statement =
+        impl_->prepare("SELECT source, note, scope FROM study_published WHERE study = ?1");
+    statement.bind(1, study);
+    if (!statement.step()) return std::nullopt;
+    record = PublishedRecord{statement.text(0), statement.text(1), statement.text(2), {}};
+  }
+  Statement findings = impl_->prepare(
+      "SELECT block, block_label, factor, kind, index_name, level_text, reference_text, "
+      "given_json, value, quote, where_text FROM published_findings WHERE study = ?1 ORDER BY "
+      "position");
+  findings.bind(1, study);
+  while (findings.step()) {
+    const auto optional_text = [&](int column) {
+      return findings.is_null(column) ? std::nullopt
+                                      : std::optional<std::string>(findings.text(column));
+    };
+    record->findings.push_back({static_cast<std::size_t>(findings.integer(0)), findings.text(1),
+                                findings.text(2), findings.text(3), findings.text(4),
+                                optional_text(5), optional_text(6), findings.text(7),
+                                findings.optional_real(8), findings.text(9), findings.text(10)});
+  }
+  return record;
 }
 
 namespace {

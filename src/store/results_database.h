@@ -26,6 +26,8 @@ namespace store {
 //   study_blocks(study, block, label, kind)           the design's blocks (version 4)
 //   block_factors(study, block, factor, ..., level_text, level_num)   each block's levels
 //   block_jobs(study, block, job, label, position)    which jobs make up each block
+//   study_published(study, source, note, scope)       a published source (version 5)
+//   published_findings(study, position, block, ...)   what it reports about the blocks
 //   job_events(seq, job, at, event, detail)          log: starts, failures, resumes, ...
 //   about(name, kind, description)
 // Views: job_overview, job_factor_table, jobs_wide (one column per factor of every registered
@@ -43,7 +45,7 @@ namespace store {
 // (WAL mode). Every write is one transaction. Throws drumix::Error whose `where` is the database
 // file.
 
-inline constexpr int kResultsSchemaVersion = 4;
+inline constexpr int kResultsSchemaVersion = 5;
 inline constexpr std::int32_t kResultsApplicationId = 0x44524d58;  // "DRMX"
 
 enum class JobState { kPending, kRunning, kDone, kFailed, kInterrupted };
@@ -137,6 +139,28 @@ struct BlockMember {
   std::size_t replicate = 0;  // 0 first
 };
 
+// What a published source reports about a study's design blocks (schema version 5), for the
+// report's comparison. Levels are spelled as block_factors.level_text spells them.
+struct PublishedFindingRecord {
+  std::size_t block = 0;  // the block's number in the study (from 0)
+  std::string block_label;
+  std::string factor;
+  std::string kind;  // "percent_change", "optimum" or "spread_bound"
+  std::string index_name;
+  std::optional<std::string> level;      // percent_change, optimum
+  std::optional<std::string> reference;  // percent_change
+  std::string given_json = "{}";         // {"bed.dispersity": "mono"}: the other factors' levels
+  std::optional<double> value;           // [%]: the change, or the spread's bound
+  std::string quote;
+  std::string where;
+};
+struct PublishedRecord {
+  std::string source;
+  std::string note;
+  std::string scope = "numbers";  // or "signs_and_rankings"
+  std::vector<PublishedFindingRecord> findings;
+};
+
 // One mixing index value at simulated time t [s], for a region of the bed.
 struct Sample {
   double t = 0.0;
@@ -216,6 +240,12 @@ class ResultsDatabase {
   void register_blocks(const std::string& study, const std::vector<BlockRecord>& blocks,
                        const std::vector<BlockMember>& members);
   std::vector<BlockRecord> blocks(const std::string& study) const;  // with their jobs
+
+  // A study's published source and findings (their blocks registered first); nullopt removes
+  // them. Writing them again replaces them, as the study file may have changed; registering the
+  // blocks again removes them (they name blocks by number), so write them after the blocks.
+  void register_published(const std::string& study, const std::optional<PublishedRecord>& record);
+  std::optional<PublishedRecord> published(const std::string& study) const;
 
   // Studies. Registering again updates file and spec and replaces the factor names (in design
   // order), and rebuilds the jobs_wide view with one column per factor of every study.

@@ -1,2 +1,4 @@
-# The coordinator/worker protocol, and the executors driven by fake job runners (no DEM run).
-drumix_test(sched_tests SOURCES protocol_test.cpp executor_test.cpp DEPENDS drumix_sched)
+# The coordinator/worker protocol, the executors driven by fake job runners (no DEM run), and a
+# study's registration in its database.
+drumix_test(sched_tests SOURCES protocol_test.cpp executor_test.cpp study_database_test.cpp
+            DEPENDS drumix_sched)

@@ -53,6 +53,11 @@ class ResultsDatabaseTest : public ::testing::Test {
   // as an older drumix would have left it.
   void downgrade_to(int version) {
     std::string sql;
+    if (version < 5) {
+      sql +=
+          "DROP TABLE published_findings; DROP TABLE study_published; DELETE FROM about WHERE "
+          "name IN ('published_findings', 'study_published');";
+    }
     if (version < 4) {
       sql +=
           "DROP VIEW block_jobs_wide; DROP VIEW block_index_summary; DROP TABLE block_jobs; "
@@ -410,6 +415,104 @@ TEST_F(ResultsDatabaseTest, VersionThreeDatabaseGainsTheBlockTablesKeepingItsDat
   db.register_blocks("paper", {{"all", "factorial", {}, {}}},
                      {{0, "aaaa", "case 1", 0, "case 1", 0}});
   EXPECT_EQ(scalar(db, "SELECT COUNT(*) FROM block_jobs_wide"), "1");
+}
+
+// A study's published findings name blocks by number: written after the blocks, replaced when
+// written again, gone with the blocks they name when the blocks are written anew.
+TEST_F(ResultsDatabaseTest, PublishedFindingsAreKeptReplacedAndRemovedWithTheirBlocks) {
+  ResultsDatabase db(path_);
+  register_paper(db);
+  const BlockRecord setups{
+      "set-ups", "factorial", {{"drum", {{"ordinary", std::nullopt}, {"C", std::nullopt}}}}, {}};
+  const std::vector<BlockMember> members = {{0, "aaaa", "case 1", 0, "case 1", 0},
+                                            {0, "bbbb", "case 4", 1, "case 4", 0}};
+  db.register_blocks("paper", {setups}, members);
+  EXPECT_FALSE(db.published("paper"));
+  PublishedRecord published{"A. Author (2020)", "one run per case", "signs_and_rankings", {}};
+  PublishedFindingRecord change;
+  change.block = 0;
+  change.block_label = "set-ups";
+  change.factor = "drum";
+  change.kind = "percent_change";
+  change.index_name = "nn";
+  change.level = "C";
+  change.reference = "ordinary";
+  change.given_json = R"({"bed.dispersity":"mono"})";
+  change.value = 15.36;
+  change.where = "abstract";
+  PublishedFindingRecord best = change;
+  best.kind = "optimum";
+  best.reference.reset();
+  best.value.reset();
+  best.quote = "C mixes best";
+  published.findings = {change, best};
+  db.register_published("paper", published);
+  auto back = db.published("paper");
+  ASSERT_TRUE(back);
+  EXPECT_EQ(back->source, "A. Author (2020)");
+  EXPECT_EQ(back->note, "one run per case");
+  EXPECT_EQ(back->scope, "signs_and_rankings");
+  ASSERT_EQ(back->findings.size(), 2u);
+  EXPECT_EQ(back->findings[0].level, "C");
+  EXPECT_EQ(back->findings[0].reference, "ordinary");
+  EXPECT_EQ(back->findings[0].given_json, R"({"bed.dispersity":"mono"})");
+  EXPECT_EQ(back->findings[0].value, 15.36);
+  EXPECT_EQ(back->findings[0].where, "abstract");
+  EXPECT_FALSE(back->findings[1].reference);
+  EXPECT_FALSE(back->findings[1].value);
+  EXPECT_EQ(back->findings[1].quote, "C mixes best");
+  EXPECT_EQ(scalar(db, "SELECT value FROM published_findings WHERE position = 0"), "15.36");
+  // Written again (a resume, or an edited file): replaced, not added to.
+  published.findings = {best};
+  db.register_published("paper", published);
+  EXPECT_EQ(db.published("paper")->findings.size(), 1u);
+  EXPECT_EQ(scalar(db, "SELECT COUNT(*) FROM published_findings"), "1");
+  // The blocks written anew: the findings named the old ones and go with them.
+  db.register_blocks("paper", {setups}, members);
+  EXPECT_TRUE(db.published("paper")->findings.empty());
+  db.register_published("paper", published);
+  EXPECT_EQ(db.published("paper")->findings.size(), 1u);
+  db.register_published("paper", std::nullopt);
+  EXPECT_FALSE(db.published("paper"));
+  EXPECT_EQ(scalar(db, "SELECT COUNT(*) FROM published_findings"), "0");
+  // A finding must name a block of its study.
+  best.block = 7;
+  published.findings = {best};
+  EXPECT_THROW(db.register_published("paper", published), drumix::Error);
+  EXPECT_FALSE(db.published("paper")) << "the failed write left nothing behind";
+}
+
+TEST_F(ResultsDatabaseTest, VersionFourDatabaseGainsThePublishedTablesKeepingItsData) {
+  {
+    ResultsDatabase db(path_);
+    register_paper(db);
+    db.record_samples("aaaa", {{0.0, "nn", "all", 0.03}});
+    db.register_blocks("paper",
+                       {{"all", "factorial", {{"drum", {{"ordinary", std::nullopt}}}}, {}}},
+                       {{0, "aaaa", "case 1", 0, "case 1", 0}});
+  }
+  downgrade_to(4);
+  try {
+    ResultsDatabase db(path_, ResultsDatabase::Mode::kReadOnly);
+    FAIL() << "read a version 4 database without upgrading it";
+  } catch (const drumix::Error& e) {
+    EXPECT_THAT(e.message(), HasSubstr("older drumix (schema version 4"));
+  }
+  ResultsDatabase db(path_);
+  EXPECT_EQ(db.schema_version(), kResultsSchemaVersion);
+  EXPECT_EQ(db.samples("aaaa").size(), 1u);
+  ASSERT_EQ(db.blocks("paper").size(), 1u);
+  EXPECT_EQ(db.blocks("paper")[0].jobs.size(), 1u);
+  EXPECT_FALSE(db.published("paper"));  // known once the study is registered again
+  EXPECT_EQ(scalar(db, "SELECT COUNT(*) FROM about WHERE name LIKE '%published%'"), "2");
+  PublishedFindingRecord best;
+  best.block_label = "all";
+  best.factor = "drum";
+  best.kind = "optimum";
+  best.index_name = "nn";
+  best.level = "ordinary";
+  db.register_published("paper", PublishedRecord{"source", "", "numbers", {best}});
+  EXPECT_EQ(scalar(db, "SELECT kind FROM published_findings"), "optimum");
 }
 
 TEST_F(ResultsDatabaseTest, AnotherProgramsFileIsRefusedAndLeftAlone) {
