@@ -13,6 +13,7 @@
 #include "core/safe_file.h"
 #include "plot/gnuplot.h"
 #include "report/replicate_stats.h"
+#include "report/spread_interval.h"
 
 namespace report {
 
@@ -492,10 +493,10 @@ class StudyReport {
         }
         if (reference_case.empty()) continue;
         const Estimate ref = mean_estimate(runs[reference_case]);
-        std::vector<double> level_means;
+        std::vector<Estimate> level_means;
         for (const auto& label : groups[others]) {
           const Estimate level = mean_estimate(runs[label]);
-          if (level.n > 0) level_means.push_back(level.mean);
+          if (level.n > 0) level_means.push_back(level);
           const bool is_reference = label == reference_case;
           std::string change;
           std::string verdict;
@@ -512,13 +513,16 @@ class StudyReport {
                             is_reference ? "(reference)" : reference, change, verdict});
         }
         if (factor.factor == "contact.rolling_friction" && level_means.size() >= 2) {
-          double sum = 0.0;
-          for (const double m : level_means) sum += m;
-          const double mean = sum / static_cast<double>(level_means.size());
-          const auto [lo, hi] = std::minmax_element(level_means.begin(), level_means.end());
-          t.rows.push_back({factor.factor, "spread (max - min) / mean of the level means", others,
-                            "", fmt::format("{:.4f}", mean != 0.0 ? (*hi - *lo) / mean : 0.0), "",
-                            "", ""});
+          const Spread spread = spread_of_means(level_means);
+          const bool interval = spread.low && spread.high;
+          t.rows.push_back(
+              {factor.factor, "spread (max - min) / mean of the level means", others, "",
+               interval
+                   ? fmt::format("{:.4f} [{:.4f}, {:.4f}]", spread.value, *spread.low, *spread.high)
+                   : fmt::format("{:.4f}", spread.value),
+               "", "",
+               interval ? "95 % interval: parametric bootstrap of the level means"
+                        : "one run: no interval"});
         }
       }
     }

@@ -23,6 +23,7 @@ namespace report {
 //                          the block's other factors: % change ± 95 % interval (delta method,
 //                          Welch's degrees of freedom) and whether it stands out of the
 //                          run-to-run noise; for contact.rolling_friction the spread of the means
+//                          with its 95 % interval (parametric bootstrap, report/spread_interval.h)
 //   index_vs_time_<factor>.{png,svg}, mean_vs_<factor>.{png,svg}   the study's figures
 // `format` "md", "csv" or "json" writes tables in that format only; empty writes all three.
 // Returns the files written.
