@@ -12,6 +12,7 @@
 #include "core/error.h"
 #include "core/safe_file.h"
 #include "plot/gnuplot.h"
+#include "report/averaging_window.h"
 #include "report/replicate_stats.h"
 #include "report/spread_interval.h"
 
@@ -121,6 +122,10 @@ class StudyReport {
       if (spec.contains("report")) {
         index_ = spec["report"].value("index", index_);
         region_ = spec["report"].value("region", region_);
+        if (spec["report"].contains("average_every") &&
+            spec["report"]["average_every"].is_number()) {
+          average_every_ = spec["report"]["average_every"].get<double>();
+        }
       }
       if (spec.contains("reference_levels")) {
         for (const auto& [factor, level] : spec["reference_levels"].items()) {
@@ -168,6 +173,12 @@ class StudyReport {
       if (!row[5].is_null()) c.t90 = number(row[5]);
       cases_.push_back(c);
     }
+    if (average_every_) {
+      const auto& means = means_of(index_);
+      for (auto& c : cases_) {
+        if (c.measured && means.count(c.job)) c.mean = means.at(c.job);
+      }
+    }
     const auto factors = db_.query(fmt::format(
         "SELECT jf.job, jf.factor, jf.value_text FROM job_factors jf JOIN study_jobs sj "
         "ON sj.job = jf.job WHERE sj.study = {}",
@@ -185,6 +196,39 @@ class StudyReport {
     for (auto& c : cases_) {
       if (incomplete.count(c.job)) c.incomplete = incomplete[c.job];
     }
+  }
+
+  // Each job's mean `index` (the report's region) over the rotation: the mean over every sample,
+  // or with report.average_every the mean at its multiples (report/averaging_window.h).
+  const std::map<std::string, double>& means_of(const std::string& index) const {
+    const auto cached = means_.find(index);
+    if (cached != means_.end()) return cached->second;
+    std::map<std::string, double>& means = means_[index];
+    if (!average_every_) {
+      const auto rows = db_.query(fmt::format(
+          "SELECT s.job, s.mean_value FROM index_summary s JOIN study_jobs sj ON sj.job = s.job "
+          "WHERE sj.study = {} AND s.index_name = {} AND s.region = {}",
+          quote_sql(study_.name), quote_sql(index), quote_sql(region_)));
+      for (const auto& row : rows.rows) means[row[0].text] = number(row[1]);
+      return means;
+    }
+    const auto rows = db_.query(fmt::format(
+        "SELECT s.job, s.t, s.value FROM samples s JOIN study_jobs sj ON sj.job = s.job WHERE "
+        "sj.study = {} AND s.index_name = {} AND s.region = {} ORDER BY s.job, s.t",
+        quote_sql(study_.name), quote_sql(index), quote_sql(region_)));
+    std::map<std::string, std::vector<std::pair<double, double>>> series;
+    for (const auto& row : rows.rows) {
+      series[row[0].text].emplace_back(number(row[1]), number(row[2]));
+    }
+    for (const auto& [job, values] : series) {
+      if (const auto mean = mean_every(values, *average_every_)) means[job] = *mean;
+    }
+    return means;
+  }
+
+  // How the mean index over the rotation is taken, for table titles.
+  std::string averaging() const {
+    return average_every_ ? fmt::format(", the index averaged every {:g} s", *average_every_) : "";
   }
 
   Table case_table() const {
@@ -416,13 +460,13 @@ class StudyReport {
       const std::string stem = fmt::format("block_{}", b + 1);
       write_table(cases, out / (stem + "_cases"),
                   fmt::format("{}, block {} \"{}\": {} ({}) per case, mean over replicates ± 95 % "
-                              "interval (Student t)",
-                              study_.name, b + 1, block.label, index_, region_),
+                              "interval (Student t){}",
+                              study_.name, b + 1, block.label, index_, region_, averaging()),
                   format, files);
       write_table(block_factor_table(block, order, runs, by_job), out / (stem + "_factors"),
                   fmt::format("{}, block {} \"{}\": % change of the mean {} ({}) against the "
-                              "reference level, 95 % interval",
-                              study_.name, b + 1, block.label, index_, region_),
+                              "reference level, 95 % interval{}",
+                              study_.name, b + 1, block.label, index_, region_, averaging()),
                   format, files);
     }
   }
@@ -539,6 +583,8 @@ class StudyReport {
   store::StudyRecord study_;
   std::string index_ = "nn";
   std::string region_ = "all";
+  std::optional<double> average_every_;  // [s] (report.average_every)
+  mutable std::map<std::string, std::map<std::string, double>> means_;  // index -> job -> mean
   std::map<std::string, std::string> references_;
   std::vector<std::string> factors_;
   std::vector<CaseRow> cases_;

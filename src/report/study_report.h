@@ -25,6 +25,8 @@ namespace report {
 //                          run-to-run noise; for contact.rolling_friction the spread of the means
 //                          with its 95 % interval (parametric bootstrap, report/spread_interval.h)
 //   index_vs_time_<factor>.{png,svg}, mean_vs_<factor>.{png,svg}   the study's figures
+// With report.average_every the mean index over the rotation is the mean at its multiples
+// (report/averaging_window.h), in every table but cases_all_indices.csv.
 // `format` "md", "csv" or "json" writes tables in that format only; empty writes all three.
 // Returns the files written.
 std::vector<std::string> write_study_report(store::ResultsDatabase& database,

@@ -114,6 +114,10 @@ TEST(StudyCommands, MalformedStudiesAreRefusedWithTheirPathAndLeaveNoDatabase) {
              {"block": "block 1", "factor": "rotation.rpm", "kind": "percent_change",
               "level": 30, "value": 5}]})");
        }},
+      {"average_every of 0 s", "/report/average_every",
+       [](json& s) {
+         s["report"] = {{"average_every", 0}};
+       }},
       {"ten million sample times", "/base_job/sampling/every",
        [](json& s) {
          s["base_job"]["rotation"]["duration"] = 1000;

@@ -1,5 +1,6 @@
 // The report by design block: per case the mean over replicates with its interval, per factor
-// the % change against the block's reference level with its interval and verdict.
+// the % change against the block's reference level with its interval and verdict; means taken
+// every report.average_every seconds.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -88,6 +89,47 @@ TEST(BlockReport, CasesAndEffectsWithIntervalsPerBlock) {
   const std::string means = read(dir / "report/mean_vs_rotation_rpm.svg");
   EXPECT_TRUE(has(means, "<text>rotation.rpm [rpm]</text>"));
   EXPECT_TRUE(has(means, "<text> 16</text>")) << "x tick labels";
+  fs::remove_all(dir);
+}
+
+// report.average_every (in the study's spec_json, where the report reads report.index too): the
+// mean index over the rotation is the mean at the multiples, in every table but the all-indices
+// one.
+TEST(BlockReport, MeansAreTakenEveryGivenSecondsWhenTheStudyAsks) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("drumix-average-every-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  {
+    store::ResultsDatabase db((dir / "study.sqlite").string());
+    db.register_study("s", "s.json", R"({"report": {"average_every": 1}})", {"rotation.rpm"});
+    store::JobRecord job;
+    job.id = "job";
+    job.label = "rpm 8";
+    job.spec_json = "{}";
+    job.sample_times = 5;
+    job.factors = {{"rotation.rpm", "8", 8.0}};
+    db.upsert_job("s", job);
+    db.mark_running("job", "w");
+    // Every 0.5 s: 0, 1, 0, 1, 0. The mean of all five is 0.4, of those at t = 0, 1, 2 zero.
+    db.record_samples("job", {{0.0, "nn", "all", 0.0},
+                              {0.5, "nn", "all", 1.0},
+                              {1.0, "nn", "all", 0.0},
+                              {1.5, "nn", "all", 1.0},
+                              {2.0, "nn", "all", 0.0}});
+    db.mark_done("job", {});
+    db.register_blocks("s", {{"one", "cases", {{"rotation.rpm", {{"8", 8.0}}}}, {}}},
+                       {{0, "job", "rpm 8", 0, "rpm 8", 0}});
+  }
+  store::ResultsDatabase db((dir / "study.sqlite").string(),
+                            store::ResultsDatabase::Mode::kReadOnly);
+  write_study_report(db, (dir / "report").string(), "");
+  const std::string cases = read(dir / "report/block_1_cases.md");
+  EXPECT_THAT(cases, HasSubstr("rpm 8 | 8 | 1 | 0.0000 (one run)"));
+  EXPECT_THAT(cases, HasSubstr("the index averaged every 1 s"));
+  EXPECT_THAT(read(dir / "report/cases.csv"), HasSubstr("rpm 8,job,8,0.0000,0.0000,1.0000,"));
+  // The all-indices table keeps the database's plain mean over every sample.
+  EXPECT_THAT(read(dir / "report/cases_all_indices.csv"), HasSubstr(",0.4,"));
   fs::remove_all(dir);
 }
 
