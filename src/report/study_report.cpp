@@ -13,6 +13,7 @@
 #include "core/safe_file.h"
 #include "plot/gnuplot.h"
 #include "report/averaging_window.h"
+#include "report/published_comparison.h"
 #include "report/replicate_stats.h"
 #include "report/spread_interval.h"
 
@@ -60,14 +61,20 @@ struct Table {
   std::vector<std::vector<std::string>> rows;
 
   std::string markdown() const {
+    // A '|' in a cell (a quoted source) would end it.
+    const auto cell_text = [](const std::string& text) {
+      std::string out;
+      for (const char c : text) out += c == '|' ? std::string("\\|") : std::string(1, c);
+      return out;
+    };
     std::string out = "|";
-    for (const auto& c : columns) out += " " + c + " |";
+    for (const auto& c : columns) out += " " + cell_text(c) + " |";
     out += "\n|";
     for (std::size_t k = 0; k < columns.size(); ++k) out += "---|";
     out += "\n";
     for (const auto& row : rows) {
       out += "|";
-      for (const auto& cell : row) out += " " + cell + " |";
+      for (const auto& cell : row) out += " " + cell_text(cell) + " |";
       out += "\n";
     }
     return out;
@@ -101,10 +108,15 @@ void write_file(const fs::path& path, const std::string& text, std::vector<std::
   files.push_back(path.string());
 }
 
+// `preamble`: Markdown paragraphs between the title and the table (the .md only).
 void write_table(const Table& table, const fs::path& stem, const std::string& title,
-                 const std::string& format, std::vector<std::string>& files) {
+                 const std::string& format, std::vector<std::string>& files,
+                 const std::string& preamble = "") {
   if (format.empty() || format == "md") {
-    write_file(stem.string() + ".md", "# " + title + "\n\n" + table.markdown(), files);
+    write_file(
+        stem.string() + ".md",
+        "# " + title + "\n\n" + (preamble.empty() ? "" : preamble + "\n\n") + table.markdown(),
+        files);
   }
   if (format.empty() || format == "csv") write_file(stem.string() + ".csv", table.csv(), files);
   if (format.empty() || format == "json") {
@@ -152,6 +164,7 @@ class StudyReport {
         format, files);
     write_plots(out, levels, files);
     write_blocks(out, format, files);
+    write_comparison(out, format, files);
     return files;
   }
 
@@ -403,26 +416,42 @@ class StudyReport {
     return fmt::format("{:.{}f} ± {:.{}f}", e.mean, digits, *e.half_width, digits);
   }
 
+  // The block's cases in design order, each with the runs (replicates) that are measured.
+  struct BlockCases {
+    std::vector<std::string> order;
+    std::map<std::string, std::vector<const CaseRow*>> runs;
+  };
+  BlockCases block_cases(const store::BlockRecord& block,
+                         const std::map<std::string, const CaseRow*>& by_job) const {
+    BlockCases cases;
+    for (const auto& member : block.jobs) {
+      if (!cases.runs.count(member.case_label)) cases.order.push_back(member.case_label);
+      auto& list = cases.runs[member.case_label];
+      const auto it = by_job.find(member.job);
+      if (it != by_job.end() && it->second->measured && it->second->incomplete.empty()) {
+        list.push_back(it->second);
+      }
+    }
+    return cases;
+  }
+
+  std::map<std::string, const CaseRow*> cases_by_job() const {
+    std::map<std::string, const CaseRow*> by_job;
+    for (const auto& c : cases_) by_job[c.job] = &c;
+    return by_job;
+  }
+
   // Per design block: its cases over their replicates, and each factor's effect within the
   // block against the reference level, with 95 % intervals (report/replicate_stats.h).
   void write_blocks(const fs::path& out, const std::string& format,
                     std::vector<std::string>& files) const {
-    std::map<std::string, const CaseRow*> by_job;
-    for (const auto& c : cases_) by_job[c.job] = &c;
+    const auto by_job = cases_by_job();
     const auto blocks = db_.blocks(study_.name);
     for (std::size_t b = 0; b < blocks.size(); ++b) {
       const auto& block = blocks[b];
-      // The block's cases in design order, each with the runs (replicates) that are measured.
-      std::vector<std::string> order;
-      std::map<std::string, std::vector<const CaseRow*>> runs;
-      for (const auto& member : block.jobs) {
-        if (!runs.count(member.case_label)) order.push_back(member.case_label);
-        auto& list = runs[member.case_label];
-        const auto it = by_job.find(member.job);
-        if (it != by_job.end() && it->second->measured && it->second->incomplete.empty()) {
-          list.push_back(it->second);
-        }
-      }
+      BlockCases cases_of_block = block_cases(block, by_job);
+      const auto& order = cases_of_block.order;
+      auto& runs = cases_of_block.runs;
       const auto measure = [](const std::vector<const CaseRow*>& rows, auto field) {
         std::vector<double> values;
         for (const auto* r : rows) {
@@ -571,6 +600,103 @@ class StudyReport {
       }
     }
     return t;
+  }
+
+  // Each level of the finding's factor in its block, over the runs of the cases that hold the
+  // other factors at the finding's "given" levels: the mean of the finding's index.
+  std::vector<LevelEstimate> finding_levels(
+      const store::PublishedFindingRecord& finding, const std::vector<store::BlockRecord>& blocks,
+      const std::map<std::string, const CaseRow*>& by_job) const {
+    std::vector<LevelEstimate> levels;
+    if (finding.block >= blocks.size()) return levels;
+    const auto& block = blocks[finding.block];
+    std::vector<std::pair<std::string, std::string>> given;
+    try {
+      const json given_levels = json::parse(finding.given_json);
+      for (const auto& [factor, level] : given_levels.items()) {
+        given.emplace_back(factor, level.is_string() ? level.get<std::string>() : level.dump());
+      }
+    } catch (const json::exception&) {
+      // given_json is drumix's own (sched/study_database.cpp); were it unreadable, the finding
+      // would be read as holding at no particular level, which its row then shows.
+    }
+    const auto cases = block_cases(block, by_job);
+    const auto value_of = [&](const std::string& label, const std::string& factor) {
+      const auto it = by_job.find(block_job_of(block, label));
+      if (it == by_job.end() || !it->second->factors.count(factor)) return std::string();
+      return it->second->factors.at(factor);
+    };
+    const auto& means = means_of(finding.index_name);
+    for (const auto& factor : block.factors) {
+      if (factor.factor != finding.factor) continue;
+      for (const auto& level : factor.levels) {
+        std::vector<double> values;
+        for (const auto& label : cases.order) {
+          if (value_of(label, finding.factor) != level.text) continue;
+          const bool held = std::all_of(given.begin(), given.end(), [&](const auto& g) {
+            return value_of(label, g.first) == g.second;
+          });
+          if (!held) continue;
+          for (const auto* run : cases.runs.at(label)) {
+            const auto it = means.find(run->job);
+            if (it != means.end()) values.push_back(it->second);
+          }
+        }
+        levels.push_back({level.text, estimate(values)});
+      }
+    }
+    return levels;
+  }
+
+  // comparison.{md,csv,json}: the study file's published findings beside ours. Written for every
+  // study, saying so when it has none, so that no comparison of an earlier report is left
+  // standing beside the new tables.
+  void write_comparison(const fs::path& out, const std::string& format,
+                        std::vector<std::string>& files) const {
+    const auto published = db_.published(study_.name);
+    const auto blocks = db_.blocks(study_.name);
+    const auto by_job = cases_by_job();
+    std::vector<FindingData> data;
+    if (published) {
+      for (const auto& finding : published->findings) {
+        data.push_back({finding, finding_levels(finding, blocks, by_job)});
+      }
+    }
+    const ComparisonTable comparison = compare_with_published(data);
+    const Table table{comparison.columns, comparison.rows};
+    const std::string title =
+        fmt::format("{}: comparison with the published findings", study_.name);
+    std::string preamble;
+    if (!published) {
+      preamble =
+          "The study file has no \"published\" section: nothing to compare (docs/comparison.md).";
+    } else {
+      preamble = "Source: " + published->source;
+      if (!published->note.empty()) preamble += "\n\nNote: " + published->note;
+      preamble += "\n\n" + scope_note(published->scope);
+      preamble += fmt::format(
+          "\n\nOurs: each level's mean {} ({}) over the rotation{}, over its runs (replicates) "
+          "in the finding's block, among the cases at the finding's \"with\" levels; a % change "
+          "± the half width of its 95 % interval (delta method, Welch's degrees of freedom, as "
+          "block_N_factors); a spread with its 95 % interval [low, high] by a parametric "
+          "bootstrap (docs/replicates.md). Ranking: a block's changes of one factor ordered "
+          "largest first, theirs against ours.",
+          index_, region_, averaging());
+    }
+    if (format.empty() || format == "md") {
+      write_table(table, out / "comparison", title, "md", files, preamble);
+    }
+    if (format.empty() || format == "csv") write_file(out / "comparison.csv", table.csv(), files);
+    if (format.empty() || format == "json") {
+      json document = json::object();
+      document["study"] = study_.name;
+      document["source"] = published ? json(published->source) : json(nullptr);
+      document["note"] = published ? json(published->note) : json(nullptr);
+      document["scope"] = published ? json(published->scope) : json(nullptr);
+      document["scope_note"] = published ? json(scope_note(published->scope)) : json(nullptr);
+      document["findings"] = table.to_json();
+      write_file(out / "comparison.json", document.dump(2) + "\n", files);
+    }
   }
 
   static Estimate mean_estimate(const std::vector<const CaseRow*>& rows) {

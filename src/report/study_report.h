@@ -24,6 +24,9 @@ namespace report {
 //                          Welch's degrees of freedom) and whether it stands out of the
 //                          run-to-run noise; for contact.rolling_friction the spread of the means
 //                          with its 95 % interval (parametric bootstrap, report/spread_interval.h)
+//   comparison.{md,csv,json}  each published finding of the study file (the database's
+//                          published_findings) beside ours (report/published_comparison.h); says
+//                          so when there are none
 //   index_vs_time_<factor>.{png,svg}, mean_vs_<factor>.{png,svg}   the study's figures
 // With report.average_every the mean index over the rotation is the mean at its multiples
 // (report/averaging_window.h), in every table but cases_all_indices.csv.
