@@ -182,5 +182,25 @@ TEST(PublishedFindings, FieldsOfTheWrongKindAndMissingOnesAreErrors) {
             "/published/findings/0/kind ");
 }
 
+TEST(PublishedFindings, ShippedStudiesCarryTheReferenceStudysFindings) {
+  for (const char* name : {"paper.json", "paper-scaled.json"}) {
+    const Study study = load_study(std::string(DRUMIX_SOURCE_DIR) + "/jobs/" + name);
+    ASSERT_TRUE(study.published) << name;
+    const auto& findings = study.published->findings;
+    ASSERT_EQ(findings.size(), 10u) << name;
+    EXPECT_EQ(findings[0].given.at(0).second, "mono");
+    EXPECT_EQ(findings[0].value, 15.36);
+    // The scaled study's drums are objects, matched to its design's levels.
+    EXPECT_EQ(findings[0].level.is_object(), std::string(name) == "paper-scaled.json");
+    EXPECT_EQ(findings[2].reference, 16);
+    EXPECT_EQ(findings[7].where, "conclusions");
+    EXPECT_EQ(findings[8].level, 48);
+    EXPECT_EQ(findings[9].kind, PublishedFinding::Kind::kSpreadBound);
+    EXPECT_EQ(study.published->scope, std::string(name) == "paper.json"
+                                          ? Published::Scope::kNumbers
+                                          : Published::Scope::kSignsAndRankings);
+  }
+}
+
 }  // namespace
 }  // namespace study
