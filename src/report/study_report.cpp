@@ -12,7 +12,10 @@
 #include "core/error.h"
 #include "core/safe_file.h"
 #include "plot/gnuplot.h"
+#include "report/averaging_window.h"
+#include "report/published_comparison.h"
 #include "report/replicate_stats.h"
+#include "report/spread_interval.h"
 
 namespace report {
 
@@ -58,14 +61,20 @@ struct Table {
   std::vector<std::vector<std::string>> rows;
 
   std::string markdown() const {
+    // A '|' in a cell (a quoted source) would end it.
+    const auto cell_text = [](const std::string& text) {
+      std::string out;
+      for (const char c : text) out += c == '|' ? std::string("\\|") : std::string(1, c);
+      return out;
+    };
     std::string out = "|";
-    for (const auto& c : columns) out += " " + c + " |";
+    for (const auto& c : columns) out += " " + cell_text(c) + " |";
     out += "\n|";
     for (std::size_t k = 0; k < columns.size(); ++k) out += "---|";
     out += "\n";
     for (const auto& row : rows) {
       out += "|";
-      for (const auto& cell : row) out += " " + cell + " |";
+      for (const auto& cell : row) out += " " + cell_text(cell) + " |";
       out += "\n";
     }
     return out;
@@ -99,10 +108,15 @@ void write_file(const fs::path& path, const std::string& text, std::vector<std::
   files.push_back(path.string());
 }
 
+// `preamble`: Markdown paragraphs between the title and the table (the .md only).
 void write_table(const Table& table, const fs::path& stem, const std::string& title,
-                 const std::string& format, std::vector<std::string>& files) {
+                 const std::string& format, std::vector<std::string>& files,
+                 const std::string& preamble = "") {
   if (format.empty() || format == "md") {
-    write_file(stem.string() + ".md", "# " + title + "\n\n" + table.markdown(), files);
+    write_file(
+        stem.string() + ".md",
+        "# " + title + "\n\n" + (preamble.empty() ? "" : preamble + "\n\n") + table.markdown(),
+        files);
   }
   if (format.empty() || format == "csv") write_file(stem.string() + ".csv", table.csv(), files);
   if (format.empty() || format == "json") {
@@ -120,6 +134,10 @@ class StudyReport {
       if (spec.contains("report")) {
         index_ = spec["report"].value("index", index_);
         region_ = spec["report"].value("region", region_);
+        if (spec["report"].contains("average_every") &&
+            spec["report"]["average_every"].is_number()) {
+          average_every_ = spec["report"]["average_every"].get<double>();
+        }
       }
       if (spec.contains("reference_levels")) {
         for (const auto& [factor, level] : spec["reference_levels"].items()) {
@@ -146,6 +164,7 @@ class StudyReport {
         format, files);
     write_plots(out, levels, files);
     write_blocks(out, format, files);
+    write_comparison(out, format, files);
     return files;
   }
 
@@ -167,6 +186,12 @@ class StudyReport {
       if (!row[5].is_null()) c.t90 = number(row[5]);
       cases_.push_back(c);
     }
+    if (average_every_) {
+      const auto& means = means_of(index_);
+      for (auto& c : cases_) {
+        if (c.measured && means.count(c.job)) c.mean = means.at(c.job);
+      }
+    }
     const auto factors = db_.query(fmt::format(
         "SELECT jf.job, jf.factor, jf.value_text FROM job_factors jf JOIN study_jobs sj "
         "ON sj.job = jf.job WHERE sj.study = {}",
@@ -184,6 +209,39 @@ class StudyReport {
     for (auto& c : cases_) {
       if (incomplete.count(c.job)) c.incomplete = incomplete[c.job];
     }
+  }
+
+  // Each job's mean `index` (the report's region) over the rotation: the mean over every sample,
+  // or with report.average_every the mean at its multiples (report/averaging_window.h).
+  const std::map<std::string, double>& means_of(const std::string& index) const {
+    const auto cached = means_.find(index);
+    if (cached != means_.end()) return cached->second;
+    std::map<std::string, double>& means = means_[index];
+    if (!average_every_) {
+      const auto rows = db_.query(fmt::format(
+          "SELECT s.job, s.mean_value FROM index_summary s JOIN study_jobs sj ON sj.job = s.job "
+          "WHERE sj.study = {} AND s.index_name = {} AND s.region = {}",
+          quote_sql(study_.name), quote_sql(index), quote_sql(region_)));
+      for (const auto& row : rows.rows) means[row[0].text] = number(row[1]);
+      return means;
+    }
+    const auto rows = db_.query(fmt::format(
+        "SELECT s.job, s.t, s.value FROM samples s JOIN study_jobs sj ON sj.job = s.job WHERE "
+        "sj.study = {} AND s.index_name = {} AND s.region = {} ORDER BY s.job, s.t",
+        quote_sql(study_.name), quote_sql(index), quote_sql(region_)));
+    std::map<std::string, std::vector<std::pair<double, double>>> series;
+    for (const auto& row : rows.rows) {
+      series[row[0].text].emplace_back(number(row[1]), number(row[2]));
+    }
+    for (const auto& [job, values] : series) {
+      if (const auto mean = mean_every(values, *average_every_)) means[job] = *mean;
+    }
+    return means;
+  }
+
+  // How the mean index over the rotation is taken, for table titles.
+  std::string averaging() const {
+    return average_every_ ? fmt::format(", the index averaged every {:g} s", *average_every_) : "";
   }
 
   Table case_table() const {
@@ -358,26 +416,42 @@ class StudyReport {
     return fmt::format("{:.{}f} ± {:.{}f}", e.mean, digits, *e.half_width, digits);
   }
 
+  // The block's cases in design order, each with the runs (replicates) that are measured.
+  struct BlockCases {
+    std::vector<std::string> order;
+    std::map<std::string, std::vector<const CaseRow*>> runs;
+  };
+  BlockCases block_cases(const store::BlockRecord& block,
+                         const std::map<std::string, const CaseRow*>& by_job) const {
+    BlockCases cases;
+    for (const auto& member : block.jobs) {
+      if (!cases.runs.count(member.case_label)) cases.order.push_back(member.case_label);
+      auto& list = cases.runs[member.case_label];
+      const auto it = by_job.find(member.job);
+      if (it != by_job.end() && it->second->measured && it->second->incomplete.empty()) {
+        list.push_back(it->second);
+      }
+    }
+    return cases;
+  }
+
+  std::map<std::string, const CaseRow*> cases_by_job() const {
+    std::map<std::string, const CaseRow*> by_job;
+    for (const auto& c : cases_) by_job[c.job] = &c;
+    return by_job;
+  }
+
   // Per design block: its cases over their replicates, and each factor's effect within the
   // block against the reference level, with 95 % intervals (report/replicate_stats.h).
   void write_blocks(const fs::path& out, const std::string& format,
                     std::vector<std::string>& files) const {
-    std::map<std::string, const CaseRow*> by_job;
-    for (const auto& c : cases_) by_job[c.job] = &c;
+    const auto by_job = cases_by_job();
     const auto blocks = db_.blocks(study_.name);
     for (std::size_t b = 0; b < blocks.size(); ++b) {
       const auto& block = blocks[b];
-      // The block's cases in design order, each with the runs (replicates) that are measured.
-      std::vector<std::string> order;
-      std::map<std::string, std::vector<const CaseRow*>> runs;
-      for (const auto& member : block.jobs) {
-        if (!runs.count(member.case_label)) order.push_back(member.case_label);
-        auto& list = runs[member.case_label];
-        const auto it = by_job.find(member.job);
-        if (it != by_job.end() && it->second->measured && it->second->incomplete.empty()) {
-          list.push_back(it->second);
-        }
-      }
+      BlockCases cases_of_block = block_cases(block, by_job);
+      const auto& order = cases_of_block.order;
+      auto& runs = cases_of_block.runs;
       const auto measure = [](const std::vector<const CaseRow*>& rows, auto field) {
         std::vector<double> values;
         for (const auto* r : rows) {
@@ -415,13 +489,13 @@ class StudyReport {
       const std::string stem = fmt::format("block_{}", b + 1);
       write_table(cases, out / (stem + "_cases"),
                   fmt::format("{}, block {} \"{}\": {} ({}) per case, mean over replicates ± 95 % "
-                              "interval (Student t)",
-                              study_.name, b + 1, block.label, index_, region_),
+                              "interval (Student t){}",
+                              study_.name, b + 1, block.label, index_, region_, averaging()),
                   format, files);
       write_table(block_factor_table(block, order, runs, by_job), out / (stem + "_factors"),
                   fmt::format("{}, block {} \"{}\": % change of the mean {} ({}) against the "
-                              "reference level, 95 % interval",
-                              study_.name, b + 1, block.label, index_, region_),
+                              "reference level, 95 % interval{}",
+                              study_.name, b + 1, block.label, index_, region_, averaging()),
                   format, files);
     }
   }
@@ -492,10 +566,10 @@ class StudyReport {
         }
         if (reference_case.empty()) continue;
         const Estimate ref = mean_estimate(runs[reference_case]);
-        std::vector<double> level_means;
+        std::vector<Estimate> level_means;
         for (const auto& label : groups[others]) {
           const Estimate level = mean_estimate(runs[label]);
-          if (level.n > 0) level_means.push_back(level.mean);
+          if (level.n > 0) level_means.push_back(level);
           const bool is_reference = label == reference_case;
           std::string change;
           std::string verdict;
@@ -512,17 +586,117 @@ class StudyReport {
                             is_reference ? "(reference)" : reference, change, verdict});
         }
         if (factor.factor == "contact.rolling_friction" && level_means.size() >= 2) {
-          double sum = 0.0;
-          for (const double m : level_means) sum += m;
-          const double mean = sum / static_cast<double>(level_means.size());
-          const auto [lo, hi] = std::minmax_element(level_means.begin(), level_means.end());
-          t.rows.push_back({factor.factor, "spread (max - min) / mean of the level means", others,
-                            "", fmt::format("{:.4f}", mean != 0.0 ? (*hi - *lo) / mean : 0.0), "",
-                            "", ""});
+          const Spread spread = spread_of_means(level_means);
+          const bool interval = spread.low && spread.high;
+          t.rows.push_back(
+              {factor.factor, "spread (max - min) / mean of the level means", others, "",
+               interval
+                   ? fmt::format("{:.4f} [{:.4f}, {:.4f}]", spread.value, *spread.low, *spread.high)
+                   : fmt::format("{:.4f}", spread.value),
+               "", "",
+               interval ? "95 % interval: parametric bootstrap of the level means"
+                        : "one run: no interval"});
         }
       }
     }
     return t;
+  }
+
+  // Each level of the finding's factor in its block, over the runs of the cases that hold the
+  // other factors at the finding's "given" levels: the mean of the finding's index.
+  std::vector<LevelEstimate> finding_levels(
+      const store::PublishedFindingRecord& finding, const std::vector<store::BlockRecord>& blocks,
+      const std::map<std::string, const CaseRow*>& by_job) const {
+    std::vector<LevelEstimate> levels;
+    if (finding.block >= blocks.size()) return levels;
+    const auto& block = blocks[finding.block];
+    std::vector<std::pair<std::string, std::string>> given;
+    try {
+      const json given_levels = json::parse(finding.given_json);
+      for (const auto& [factor, level] : given_levels.items()) {
+        given.emplace_back(factor, level.is_string() ? level.get<std::string>() : level.dump());
+      }
+    } catch (const json::exception&) {
+      // given_json is drumix's own (sched/study_database.cpp); were it unreadable, the finding
+      // would be read as holding at no particular level, which its row then shows.
+    }
+    const auto cases = block_cases(block, by_job);
+    const auto value_of = [&](const std::string& label, const std::string& factor) {
+      const auto it = by_job.find(block_job_of(block, label));
+      if (it == by_job.end() || !it->second->factors.count(factor)) return std::string();
+      return it->second->factors.at(factor);
+    };
+    const auto& means = means_of(finding.index_name);
+    for (const auto& factor : block.factors) {
+      if (factor.factor != finding.factor) continue;
+      for (const auto& level : factor.levels) {
+        std::vector<double> values;
+        for (const auto& label : cases.order) {
+          if (value_of(label, finding.factor) != level.text) continue;
+          const bool held = std::all_of(given.begin(), given.end(), [&](const auto& g) {
+            return value_of(label, g.first) == g.second;
+          });
+          if (!held) continue;
+          for (const auto* run : cases.runs.at(label)) {
+            const auto it = means.find(run->job);
+            if (it != means.end()) values.push_back(it->second);
+          }
+        }
+        levels.push_back({level.text, estimate(values)});
+      }
+    }
+    return levels;
+  }
+
+  // comparison.{md,csv,json}: the study file's published findings beside ours. Written for every
+  // study, saying so when it has none, so that no comparison of an earlier report is left
+  // standing beside the new tables.
+  void write_comparison(const fs::path& out, const std::string& format,
+                        std::vector<std::string>& files) const {
+    const auto published = db_.published(study_.name);
+    const auto blocks = db_.blocks(study_.name);
+    const auto by_job = cases_by_job();
+    std::vector<FindingData> data;
+    if (published) {
+      for (const auto& finding : published->findings) {
+        data.push_back({finding, finding_levels(finding, blocks, by_job)});
+      }
+    }
+    const ComparisonTable comparison = compare_with_published(data);
+    const Table table{comparison.columns, comparison.rows};
+    const std::string title =
+        fmt::format("{}: comparison with the published findings", study_.name);
+    std::string preamble;
+    if (!published) {
+      preamble =
+          "The study file has no \"published\" section: nothing to compare (docs/comparison.md).";
+    } else {
+      preamble = "Source: " + published->source;
+      if (!published->note.empty()) preamble += "\n\nNote: " + published->note;
+      preamble += "\n\n" + scope_note(published->scope);
+      preamble += fmt::format(
+          "\n\nOurs: each level's mean {} ({}) over the rotation{}, over its runs (replicates) "
+          "in the finding's block, among the cases at the finding's \"with\" levels; a % change "
+          "± the half width of its 95 % interval (delta method, Welch's degrees of freedom, as "
+          "block_N_factors); a spread with its 95 % interval [low, high] by a parametric "
+          "bootstrap (docs/replicates.md). Ranking: a block's changes of one factor ordered "
+          "largest first, theirs against ours.",
+          index_, region_, averaging());
+    }
+    if (format.empty() || format == "md") {
+      write_table(table, out / "comparison", title, "md", files, preamble);
+    }
+    if (format.empty() || format == "csv") write_file(out / "comparison.csv", table.csv(), files);
+    if (format.empty() || format == "json") {
+      json document = json::object();
+      document["study"] = study_.name;
+      document["source"] = published ? json(published->source) : json(nullptr);
+      document["note"] = published ? json(published->note) : json(nullptr);
+      document["scope"] = published ? json(published->scope) : json(nullptr);
+      document["scope_note"] = published ? json(scope_note(published->scope)) : json(nullptr);
+      document["findings"] = table.to_json();
+      write_file(out / "comparison.json", document.dump(2) + "\n", files);
+    }
   }
 
   static Estimate mean_estimate(const std::vector<const CaseRow*>& rows) {
@@ -535,6 +709,8 @@ class StudyReport {
   store::StudyRecord study_;
   std::string index_ = "nn";
   std::string region_ = "all";
+  std::optional<double> average_every_;  // [s] (report.average_every)
+  mutable std::map<std::string, std::map<std::string, double>> means_;  // index -> job -> mean
   std::map<std::string, std::string> references_;
   std::vector<std::string> factors_;
   std::vector<CaseRow> cases_;
