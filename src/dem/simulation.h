@@ -189,10 +189,11 @@ class Simulation final : public Engine {
     total += bytes(spheres_) + bytes(contact_q_) + bytes(contact_rows_);
     total += bytes(previous_row_start_) + bytes(previous_partner_) + bytes(previous_touching_);
     total += bytes(scratch_cell_start_) + bytes(scratch_cell_of_) + bytes(scratch_members_) +
-             bytes(scratch_fill_) + bytes(scratch_pairs_) + bytes(scratch_order_) +
-             bytes(scratch_keys_) + bytes(scratch_wall_cell_start_);
+             bytes(scratch_fill_) + bytes(scratch_order_) + bytes(scratch_keys_) +
+             bytes(scratch_wall_cell_start_);
     total += bytes(chunk_power_) + bytes(block_start_);
     for (const auto& c : crossing_) total += bytes(c);
+    for (const auto& f : scratch_pairs_) total += bytes(f);
     return total;
   }
 
@@ -583,6 +584,8 @@ class Simulation final : public Engine {
         scene_.neighbours.separated_history == SeparatedHistory::kKeepUntilRebuild;
     const std::size_t old_count = old_row.empty() ? 0 : old_row.size() - 1;
     if (keep_history && !old_row.empty()) {
+      // Row by row, each writing only its own entries.
+      DRUMIX_OMP(omp parallel for num_threads(threads_) schedule(static) if (threads_ > 1))
       for (std::uint32_t i = 0; i < n; ++i) {
         for (std::uint32_t q = row_start_[i]; q < row_start_[i + 1]; ++q) {
           const std::uint32_t j = partner_[q];
@@ -661,45 +664,59 @@ class Simulation final : public Engine {
       for (std::uint32_t i = 0; i < n; ++i) members[fill[cell_of[i]]++] = i;
     }
     const Sphere* spheres = spheres_.data();
-    std::vector<std::uint64_t>& found = scratch_pairs_;  // (row << 32) | partner
-    found.clear();
-    for (std::uint32_t i = 0; i < n; ++i) {
-      const Sphere si = spheres[i];
-      // The reach is padded by a relative 1e-9 so that rounding in the box corners cannot drop
-      // a pair that the test below (listed()'s expression) accepts: that test alone decides.
-      const double reach = (2.0 * si.radius + skin_) * (1.0 + 1e-9);
-      const drumix::Vec3& x = p_.position[i];
-      const auto lo = grid.coordinates(x - drumix::Vec3::Constant(reach));
-      const auto hi = grid.coordinates(x + drumix::Vec3::Constant(reach));
-      for (int z = lo[2]; z <= hi[2]; ++z) {
-        for (int y = lo[1]; y <= hi[1]; ++y) {
-          const std::uint32_t first = grid.index({lo[0], y, z});
-          const std::uint32_t last = grid.index({hi[0], y, z});
-          for (std::uint32_t m = cell_start[first]; m < cell_start[last + 1]; ++m) {
-            const std::uint32_t j = members[m];
-            const Sphere& sj = spheres[j];
-            if (sj.radius > si.radius || (sj.radius == si.radius && j <= i)) continue;
-            const drumix::Vec3 d(si.x - sj.x, si.y - sj.y, si.z - sj.z);
-            const double cutoff = si.radius + sj.radius + skin_;
-            if (d.squaredNorm() > cutoff * cutoff) continue;
-            const std::uint32_t a = std::min(i, j);
-            const std::uint32_t b = std::max(i, j);
-            found.push_back((static_cast<std::uint64_t>(a) << 32) | b);
+    // (row << 32) | partner, per thread; the rows are sorted below, so the order found does not
+    // matter.
+    scratch_pairs_.resize(static_cast<std::size_t>(threads_));
+    DRUMIX_OMP(omp parallel num_threads(threads_) if (threads_ > 1)) {
+      std::vector<std::uint64_t>& found =
+          scratch_pairs_[static_cast<std::size_t>(drumix::thread_index())];
+      found.clear();
+      DRUMIX_OMP(omp for schedule(static))
+      for (std::uint32_t i = 0; i < n; ++i) {
+        const Sphere si = spheres[i];
+        // The reach is padded by a relative 1e-9 so that rounding in the box corners cannot drop
+        // a pair that the test below (listed()'s expression) accepts: that test alone decides.
+        const double reach = (2.0 * si.radius + skin_) * (1.0 + 1e-9);
+        const drumix::Vec3& x = p_.position[i];
+        const auto lo = grid.coordinates(x - drumix::Vec3::Constant(reach));
+        const auto hi = grid.coordinates(x + drumix::Vec3::Constant(reach));
+        for (int z = lo[2]; z <= hi[2]; ++z) {
+          for (int y = lo[1]; y <= hi[1]; ++y) {
+            const std::uint32_t first = grid.index({lo[0], y, z});
+            const std::uint32_t last = grid.index({hi[0], y, z});
+            for (std::uint32_t m = cell_start[first]; m < cell_start[last + 1]; ++m) {
+              const std::uint32_t j = members[m];
+              const Sphere& sj = spheres[j];
+              if (sj.radius > si.radius || (sj.radius == si.radius && j <= i)) continue;
+              const drumix::Vec3 d(si.x - sj.x, si.y - sj.y, si.z - sj.z);
+              const double cutoff = si.radius + sj.radius + skin_;
+              if (d.squaredNorm() > cutoff * cutoff) continue;
+              const std::uint32_t a = std::min(i, j);
+              const std::uint32_t b = std::max(i, j);
+              found.push_back((static_cast<std::uint64_t>(a) << 32) | b);
+            }
           }
         }
       }
     }
     row_start_.assign(n + 1, 0);
-    for (const std::uint64_t f : found) ++row_start_[(f >> 32) + 1];
+    std::size_t total = 0;
+    for (const auto& found : scratch_pairs_) {
+      for (const std::uint64_t f : found) ++row_start_[(f >> 32) + 1];
+      total += found.size();
+    }
     for (std::uint32_t i = 0; i < n; ++i) row_start_[i + 1] += row_start_[i];
-    partner_.resize(found.size());
+    partner_.resize(total);
     {
       std::vector<std::uint32_t>& fill = scratch_fill_;
       fill.assign(row_start_.begin(), row_start_.end() - 1);
-      for (const std::uint64_t f : found) {
-        partner_[fill[f >> 32]++] = static_cast<std::uint32_t>(f & 0xffffffffu);
+      for (const auto& found : scratch_pairs_) {
+        for (const std::uint64_t f : found) {
+          partner_[fill[f >> 32]++] = static_cast<std::uint32_t>(f & 0xffffffffu);
+        }
       }
     }
+    DRUMIX_OMP(omp parallel for num_threads(threads_) schedule(static) if (threads_ > 1))
     for (std::uint32_t i = 0; i < n; ++i) {
       std::sort(partner_.begin() + row_start_[i], partner_.begin() + row_start_[i + 1]);
     }
@@ -1182,7 +1199,7 @@ class Simulation final : public Engine {
   std::vector<std::uint32_t> scratch_cell_of_;
   std::vector<std::uint32_t> scratch_members_;
   std::vector<std::uint32_t> scratch_fill_;
-  std::vector<std::uint64_t> scratch_pairs_;
+  std::vector<std::vector<std::uint64_t>> scratch_pairs_;
   std::vector<std::uint32_t> scratch_order_;
   std::vector<std::uint64_t> scratch_keys_;
   std::vector<std::uint32_t> scratch_wall_cell_start_;
