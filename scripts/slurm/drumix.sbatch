@@ -4,7 +4,8 @@
 #   sbatch --export=ALL,STUDY=jobs/paper.json scripts/slurm/drumix.sbatch
 #
 # Rank 0 coordinates and writes results/<study>/study.sqlite; every other rank runs one job at a
-# time (so --ntasks = 1 + the number of jobs in flight; one core each). Run it from the project
+# time (so --ntasks = 1 + the number of jobs in flight) on --cpus-per-task threads (passed on as
+# --threads-per-job, each rank bound to that many cores). Run it from the project
 # folder on a filesystem every node sees: job files go to results/<study>/jobs/<id>/.
 #
 # Before the time limit Slurm sends SIGTERM to this script (--signal=B:TERM@120, two minutes
@@ -31,11 +32,17 @@ DRUMIX=${DRUMIX:-build/drumix}
 RANKS=${SLURM_NTASKS:-2}
 MPIRUN_ARGS=${MPIRUN_ARGS:-}     # e.g. --oversubscribe, --bind-to core
 DRUMIX_ARGS=${DRUMIX_ARGS:-}     # e.g. --checkpoint-every 10 --retries 2
+# Threads of each job: Slurm's --cpus-per-task. A rank of several threads is bound to as many
+# cores (Open MPI binds a rank to one core by default, where its threads would share it).
+THREADS=${SLURM_CPUS_PER_TASK:-1}
+if ((THREADS > 1)); then
+  MPIRUN_ARGS="--map-by slot:PE=$THREADS $MPIRUN_ARGS"
+fi
 
 terminated=0
 # The launch line (tests run it as it is): mpirun in the background, so that this shell can
 # take Slurm's SIGTERM and pass it on.
-mpirun -n "$RANKS" $MPIRUN_ARGS "$DRUMIX" run "$STUDY" $DRUMIX_ARGS &
+mpirun -n "$RANKS" $MPIRUN_ARGS "$DRUMIX" run "$STUDY" --threads-per-job "$THREADS" $DRUMIX_ARGS &
 mpirun_pid=$!
 trap 'terminated=1; kill -TERM "$mpirun_pid" 2>/dev/null' TERM INT
 wait "$mpirun_pid"

@@ -7,6 +7,7 @@
 #include <memory>
 #include <numbers>
 
+#include "core/parallel.h"
 #include "dem/engine.h"
 #include "job/csv_scene_output.h"
 #include "job/drum_job_output.h"
@@ -25,6 +26,7 @@ struct SimulateOptions {
   std::string file;
   std::string out;
   bool dry_run = false;
+  int threads = 0;  // 0: every core
 };
 
 // Progress of a drum job on stderr: a line about every ten seconds of wall time.
@@ -67,18 +69,20 @@ void run_drum(const SimulateOptions& options) {
       describe_counts(job), job.time_step, job.total_steps(), job.protocol.fill_time,
       job.protocol.settle_time, job.rotation.duration, job.rotation.rpm);
   if (options.dry_run) {
-    const auto engine = dem::make_engine(job::build_drum_scene(job));
+    const job::DrumJobCheck check = job::check_drum_job(job);
     std::cout << fmt::format("shortest contact {:.4g} s ({:.1f} steps)\n",
-                             engine->shortest_contact_time(),
-                             engine->shortest_contact_time() / engine->time_step());
-    for (const auto& warning : engine->warnings()) {
+                             check.shortest_contact_time,
+                             check.shortest_contact_time / check.time_step);
+    for (const auto& warning : check.warnings) {
       std::cerr << "drumix: warning: " << warning << "\n";
     }
     return;
   }
   const std::string folder = options.out.empty() ? "results/" + job.name : options.out;
   ProgressPrinter output(job, folder);
-  const job::DrumJobSummary summary = job::run_drum_job(job, output);
+  job::RunControl control;
+  control.threads = options.threads > 0 ? options.threads : drumix::hardware_threads();
+  const job::DrumJobSummary summary = job::run_drum_job(job, output, control);
   for (const auto& warning : summary.warnings) std::cerr << "drumix: warning: " << warning << "\n";
   const auto files = output.commit();
   std::cout << fmt::format(
@@ -135,6 +139,10 @@ void add_simulate_command(CLI::App& app) {
       "snapshots, pictures) or a scene (kind \"scene\", schemas/scene.schema.json: CSV records)");
   cmd->add_option("JOB", options->file, "Job or scene file (JSON)")->required();
   cmd->add_option("--out", options->out, "Output folder (default: results/<job name>)");
+  cmd->add_option("--threads", options->threads,
+                  "Engine threads of a drum job (default: every core; results do not depend on "
+                  "it)")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--dry-run", options->dry_run,
                 "Check the job and print bead counts, time step and steps; run nothing");
   cmd->callback([options] { run_simulate(*options); });

@@ -71,6 +71,11 @@ double DrumJobSummary::particle_steps_per_second() const {
                             : 0.0;
 }
 
+DrumJobCheck check_drum_job(const study::DrumJob& job) {
+  const auto engine = dem::make_engine(build_drum_scene(job));
+  return {engine->time_step(), engine->shortest_contact_time(), engine->warnings()};
+}
+
 DrumJobSummary run_drum_job(const study::DrumJob& job, DrumJobSink& sink,
                             const RunControl& control) {
   DrumJobSummary summary;
@@ -81,6 +86,7 @@ DrumJobSummary run_drum_job(const study::DrumJob& job, DrumJobSink& sink,
   const JobResumeState* resume = control.resume;
   try {
     engine = resume ? dem::restore_engine(scene, resume->engine) : dem::make_engine(scene);
+    engine->set_threads(control.threads);
   } catch (const drumix::Error& e) {
     throw drumix::Error(job.file, e.message());
   }

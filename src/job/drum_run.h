@@ -48,6 +48,9 @@ struct RunControl {
   double checkpoint_every = 0.0;
   // Continue from this state instead of starting afresh.
   const JobResumeState* resume = nullptr;
+  // Threads of the engine (>= 1). The results do not depend on it (dem::Engine::set_threads),
+  // so a job checkpointed on one count may resume on another.
+  int threads = 1;
 };
 
 // Where a running drum job reports. The file writer of `drumix simulate` and the study workers
@@ -67,6 +70,15 @@ class DrumJobSink {
   // The job's state every RunControl::checkpoint_every, when stopped, and at its end.
   virtual void checkpoint(const JobResumeState&) {}
 };
+
+// What a drum job's engine makes of it before anything runs (drumix simulate --dry-run): the
+// contact time the time step must resolve, and the engine's remarks.
+struct DrumJobCheck {
+  double time_step = 0.0;              // [s]
+  double shortest_contact_time = 0.0;  // [s]
+  std::vector<std::string> warnings;
+};
+DrumJobCheck check_drum_job(const study::DrumJob& job);
 
 // Thrown when the sink asked to stop.
 struct JobStopped {};

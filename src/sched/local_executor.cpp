@@ -29,6 +29,7 @@ struct Worker {
   const study::StudyJob* job = nullptr;
   pid_t pid = -1;
   int fd = -1;
+  int threads = 1;
 };
 
 class LocalExecutor {
@@ -45,7 +46,7 @@ class LocalExecutor {
     Clock::time_point last_status = Clock::now();
     while (!queue_.empty() || !running_.empty()) {
       if (stop_signal() != 0 || !book_.disk_full().empty()) return stop();
-      while (!queue_.empty() && running_.size() < workers()) {
+      while (!queue_.empty() && running_.size() < workers() && core_free()) {
         start(queue_.front());
         queue_.pop_front();
       }
@@ -65,7 +66,30 @@ class LocalExecutor {
     return std::max(1u, std::thread::hardware_concurrency());
   }
 
+  // Whether the next job may start: in the default mode (no --jobs, no --threads-per-job) only
+  // while a core is free, so that jobs given several threads are not joined by more.
+  bool core_free() const {
+    if (options_.jobs > 0 || options_.threads_per_job > 0 || running_.empty()) return true;
+    int in_use = 0;
+    for (const auto& w : running_) in_use += w.threads;
+    return in_use < static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  }
+
+  // The engine threads of the next job to start: --threads-per-job, or the cores that no
+  // running job uses, shared among the jobs that can start now (those waiting, up to the free
+  // worker slots).
+  int threads_for_next_job() const {
+    if (options_.threads_per_job > 0) return options_.threads_per_job;
+    int in_use = 0;
+    for (const auto& w : running_) in_use += w.threads;
+    const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    const std::size_t slots = workers() > running_.size() ? workers() - running_.size() : 1;
+    const int starting = static_cast<int>(std::max<std::size_t>(1, std::min(queue_.size(), slots)));
+    return std::max(1, (cores - in_use) / starting);
+  }
+
   void start(const study::StudyJob* job) {
+    const int threads = threads_for_next_job();
     const std::string folder = job_folder(study_, *job);
     std::filesystem::create_directories(folder);
     book_.started(*job, fmt::format("local:{}", ::getpid()));
@@ -82,10 +106,10 @@ class LocalExecutor {
       // The worker dies with its coordinator: a killed study leaves no orphan writing files.
       ::prctl(PR_SET_PDEATHSIG, SIGKILL);
       if (::getppid() == 1) _exit(6);  // the coordinator died before prctl took effect
-      run_worker(*job, folder, fds[1], options_.checkpoint_every, options_.job_runner);
+      run_worker(*job, folder, fds[1], options_.checkpoint_every, options_.job_runner, threads);
     }
     ::close(fds[1]);
-    running_.push_back({job, pid, fds[0]});
+    running_.push_back({job, pid, fds[0], threads});
   }
 
   void wait_for_output() {

@@ -19,7 +19,11 @@ struct RunOptions {
   int jobs = 0;                   // concurrent workers; 0: the machine's cores
   int retries = 1;                // extra attempts of a failed job
   double checkpoint_every = 5.0;  // simulated seconds between a job's checkpoints; 0: none
-  JobRunner job_runner;           // empty: the drum job itself (run_job_streaming)
+  // Threads of each job's engine; 0: the local executor shares the machine's cores out (each
+  // job it starts gets the cores free then, split among the jobs that can start with it: one
+  // each while jobs wait, more at a study's tail), the MPI executor gives each rank one.
+  int threads_per_job = 0;
+  JobRunner job_runner;  // empty: the drum job itself (run_job_streaming)
 };
 
 // Runs every job of the study that is not done, `jobs` at a time, each in its own child process

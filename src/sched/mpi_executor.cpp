@@ -56,9 +56,10 @@ int run_worker_rank(const study::Study& study, const RunOptions& options, int ra
       send_text(text, kLines);
     };
     const std::function<bool()> stop = [] { return stop_signal() != 0; };
-    const JobRunner& runner =
-        options.job_runner ? options.job_runner : JobRunner(run_job_streaming);
-    int code = runner(job, folder, options.checkpoint_every, write, stop);
+    const int threads = std::max(1, options.threads_per_job);
+    int code = options.job_runner
+                   ? options.job_runner(job, folder, options.checkpoint_every, write, stop)
+                   : run_job_streaming(job, folder, options.checkpoint_every, write, stop, threads);
     MPI_Send(&code, 1, MPI_INT, 0, kFinished, MPI_COMM_WORLD);
     (void)rank;
     if (code == 4) {

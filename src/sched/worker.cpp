@@ -82,12 +82,13 @@ class StreamingOutput final : public job::DrumJobOutput {
 
 int run_job_streaming(const study::StudyJob& job, const std::string& folder,
                       double checkpoint_every, const std::function<void(const std::string&)>& write,
-                      const std::function<bool()>& stop) {
+                      const std::function<bool()>& stop, int threads) {
   try {
     const ResumePoint resume = find_resume_point(job, folder);
     for (const auto& problem : resume.problems) write(protocol::format(protocol::Remark{problem}));
     job::RunControl control;
     control.checkpoint_every = checkpoint_every;
+    control.threads = std::max(1, threads);
     if (resume.state) control.resume = &*resume.state;
     // Always first: where the samples of this run start (0 for a fresh start).
     write(protocol::format(
@@ -107,7 +108,7 @@ int run_job_streaming(const study::StudyJob& job, const std::string& folder,
 }
 
 void run_worker(const study::StudyJob& job, const std::string& folder, int fd,
-                double checkpoint_every, const JobRunner& runner) {
+                double checkpoint_every, const JobRunner& runner, int threads) {
   struct sigaction action {};
   action.sa_handler = on_term;
   sigaction(SIGTERM, &action, nullptr);
@@ -119,7 +120,7 @@ void run_worker(const study::StudyJob& job, const std::string& folder, int fd,
   int status = 0;
   try {
     status = runner ? runner(job, folder, checkpoint_every, write, stop)
-                    : run_job_streaming(job, folder, checkpoint_every, write, stop);
+                    : run_job_streaming(job, folder, checkpoint_every, write, stop, threads);
   } catch (const std::exception& e) {
     write(protocol::format(protocol::Failed{e.what()}));
     status = 3;

@@ -70,5 +70,30 @@ TEST(SimulateCommand, BadSceneIsExitTwoWithPathAndNoOutput) {
   EXPECT_FALSE(std::filesystem::exists(out));
 }
 
+// Threads inside a job (issue 13): a small drum job (~900 beads poured, settled and turned at
+// 30 rpm, configuration C's paddles) on 1 and on 2 threads writes the same samples, to the
+// last digit.
+TEST(SimulateCommand, ADrumJobGivesTheSameSamplesOnAnyThreadCount) {
+  const std::string job = write_temp_file("threads-job.json", R"({
+    "kind": "drum", "name": "threads",
+    "drum": {"like": "C", "scale": 0.3},
+    "bed": {"dispersity": "mono", "diameter_scale": 0.6, "fill_fraction": 0.5},
+    "protocol": {"fill_time": 0.3, "settle_time": 0.3},
+    "rotation": {"rpm": 30, "duration": 0.4},
+    "sampling": {"every": 0.1},
+    "snapshots": {"every": 0}
+  })");
+  std::string samples[2];
+  for (int threads : {1, 2}) {
+    const auto out = scratch_dir() / ("threads-" + std::to_string(threads));
+    const auto r = run_drumix("simulate " + job + " --threads " + std::to_string(threads) +
+                              " --out " + out.string());
+    ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+    samples[threads - 1] = slurp(out / "samples.csv");
+  }
+  EXPECT_GT(samples[0].size(), 200u);
+  EXPECT_EQ(samples[0], samples[1]);
+}
+
 }  // namespace
 }  // namespace cli
