@@ -17,6 +17,7 @@
 #include "sched/stop_signal.h"
 #include "sched/study_database.h"
 #include "store/results_database.h"
+#include "study/makespan.h"
 #include "study/study_spec.h"
 
 namespace cli {
@@ -33,6 +34,9 @@ struct StudyOptions {
   int jobs = 0;
   int retries = 1;
   double checkpoint_every = 5.0;
+  int threads_per_job = 0;
+  int cores = 0;  // plan --cores
+  int nodes = 1;
   std::string sql;
   std::string out;
   std::string format;
@@ -103,6 +107,18 @@ void run_plan(const StudyOptions& o) {
   }
   std::cout << fmt::format("{} jobs, {:.2f} core-hours estimated at {:.3g} particle-steps/s\n",
                            jobs.size(), total_hours, study::kEstimatedParticleStepsPerSecond);
+  if (o.cores > 0) {
+    std::vector<double> costs;
+    for (const auto& j : s.jobs) costs.push_back(j.estimated_core_hours);
+    const study::ThreadModel model{study::kMeasuredTwoThreadEfficiency};
+    const study::Makespan m = study::projected_makespan(costs, o.cores, o.nodes, model);
+    std::cout << fmt::format(
+        "projected makespan on {} node(s) of {} cores: {:.2f} h (the largest job on {} threads; "
+        "{:.3g} particle-steps/s a core, thread efficiency {:.2f} on 2 threads, measured, and "
+        "1/(1 + {:.3f} (T - 1)) beyond)\n",
+        o.nodes, o.cores, m.hours, m.largest_job_threads, study::kEstimatedParticleStepsPerSecond,
+        model.two_thread_efficiency, 1.0 / model.two_thread_efficiency - 1.0);
+  }
 }
 
 void run_run(const StudyOptions& o) {
@@ -113,6 +129,7 @@ void run_run(const StudyOptions& o) {
   options.jobs = o.jobs;
   options.retries = o.retries;
   options.checkpoint_every = o.checkpoint_every;
+  options.threads_per_job = o.threads_per_job;
   command_exit_code() = sched::launched_with_several_ranks() ? sched::run_study_mpi(s, options)
                                                              : sched::run_study(s, options);
 }
@@ -239,6 +256,11 @@ void add_study_commands(CLI::App& app) {
   plan->add_option("STUDY", o->target, "Study file (JSON)")->required();
   plan->add_option("--db", o->db, "Results database (default results/<study>/study.sqlite)");
   plan->add_flag("--json", o->json_output, "Print JSON");
+  plan->add_option("--cores", o->cores,
+                   "Also print the projected makespan on nodes of this many cores")
+      ->check(CLI::PositiveNumber);
+  plan->add_option("--nodes", o->nodes, "Nodes for --cores (default 1)")
+      ->check(CLI::PositiveNumber);
   plan->callback([o] { run_plan(*o); });
 
   CLI::App* run = app.add_subcommand(
@@ -251,6 +273,11 @@ void add_study_commands(CLI::App& app) {
       ->check(CLI::NonNegativeNumber);
   run->add_option("--checkpoint-every", o->checkpoint_every,
                   "Simulated seconds between a job's checkpoints (default 5; 0: none)")
+      ->check(CLI::NonNegativeNumber);
+  run->add_option("--threads-per-job", o->threads_per_job,
+                  "Engine threads of each job (default: the local executor shares the cores out, "
+                  "one each while jobs wait, more at the study's tail; under mpirun 1 a rank). "
+                  "Results do not depend on it")
       ->check(CLI::NonNegativeNumber);
   run->callback([o] { run_run(*o); });
 

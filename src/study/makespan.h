@@ -1,0 +1,34 @@
+#pragma once
+
+#include <vector>
+
+namespace study {
+
+// How fast one job runs on T threads: T x per-core rate x efficiency(T), with
+// efficiency(T) = 1 / (1 + s (T - 1)) and s = 1 / e2 - 1 from the efficiency e2 measured on two
+// threads (bench/thread_scaling.sh): each extra thread adds the same share of overhead (the
+// serial neighbour builds, the barrier, the crossing contacts). Beyond two threads this is a
+// model, not a measurement.
+struct ThreadModel {
+  double two_thread_efficiency = 1.0;
+  double efficiency(int threads) const;
+};
+
+// The two-thread efficiency that plans assume: bench/thread_scaling.sh on the study's largest
+// bed (full-size drum, configuration C, bi-disperse), 2-core AMD EPYC VM, 2026-12-17
+// (docs/benchmarks.md).
+inline constexpr double kMeasuredTwoThreadEfficiency = 0.84;
+
+struct Makespan {
+  double hours = 0.0;           // until the last job ends
+  int largest_job_threads = 1;  // threads the most costly job got
+};
+
+// The wall time of a study's jobs (their costs in core-hours at one thread) on `nodes` nodes of
+// `cores` cores, as `drumix run` hands out cores: jobs start largest first, each on the node with
+// the most free cores, with threads = the free cores of that node split among the jobs that can
+// start with it (at least one each), and keep them to their end.
+Makespan projected_makespan(std::vector<double> job_core_hours, int cores, int nodes,
+                            const ThreadModel& model);
+
+}  // namespace study

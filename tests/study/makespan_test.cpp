@@ -1,0 +1,59 @@
+// The planner's makespan model (issue 13): jobs on nodes of C cores, each started with the
+// cores free then split among the jobs that can start with it.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "study/makespan.h"
+#include "study/study_spec.h"
+
+namespace study {
+namespace {
+
+TEST(Makespan, ThreadEfficiencyFollowsTheTwoThreadMeasurement) {
+  const ThreadModel model{0.8};
+  EXPECT_DOUBLE_EQ(model.efficiency(1), 1.0);
+  EXPECT_DOUBLE_EQ(model.efficiency(2), 0.8);
+  EXPECT_NEAR(model.efficiency(3), 1.0 / 1.5, 1e-12);  // s = 0.25 per extra thread
+}
+
+TEST(Makespan, MoreJobsThanCoresRunOneThreadEach) {
+  // Four 1-core-hour jobs on 2 cores: two rounds of 1 h.
+  const Makespan m = projected_makespan({1, 1, 1, 1}, 2, 1, ThreadModel{0.8});
+  EXPECT_DOUBLE_EQ(m.hours, 2.0);
+  EXPECT_EQ(m.largest_job_threads, 1);
+}
+
+TEST(Makespan, ALoneJobTakesEveryCore) {
+  const Makespan m = projected_makespan({1.0}, 2, 1, ThreadModel{0.8});
+  EXPECT_EQ(m.largest_job_threads, 2);
+  EXPECT_DOUBLE_EQ(m.hours, 1.0 / (2 * 0.8));
+}
+
+TEST(Makespan, NodesShareTheJobsLargestFirst) {
+  // 3 h, 2 h, 1 h on two 1-core nodes: 3 h on one, 2 h + 1 h on the other.
+  const Makespan m = projected_makespan({1, 3, 2}, 1, 2, ThreadModel{0.8});
+  EXPECT_DOUBLE_EQ(m.hours, 3.0);
+}
+
+// The issue's target: the full-scale study on one 64-core node within an hour, with the
+// measured inputs (per-core rate and two-thread efficiency).
+TEST(Makespan, ThePaperStudyOnOne64CoreNodeTakesAtMostAnHour) {
+  const Study s = load_study(std::string(DRUMIX_SOURCE_DIR) + "/jobs/paper.json");
+  std::vector<double> costs;
+  double largest = 0.0;
+  for (const auto& j : s.jobs) {
+    costs.push_back(j.estimated_core_hours);
+    largest = std::max(largest, j.estimated_core_hours);
+  }
+  const Makespan one_thread = projected_makespan(costs, 64, 1, ThreadModel{1.0});
+  const Makespan m = projected_makespan(costs, 64, 1, ThreadModel{kMeasuredTwoThreadEfficiency});
+  EXPECT_GT(m.largest_job_threads, 1);
+  EXPECT_LT(m.hours, largest);  // faster than its longest job on one core
+  EXPECT_LE(m.hours, 1.0) << "largest job " << largest << " core-hours on " << m.largest_job_threads
+                          << " threads";
+  EXPECT_LE(one_thread.hours, m.hours);  // perfect scaling bounds the model from below
+}
+
+}  // namespace
+}  // namespace study
