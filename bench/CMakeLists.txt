@@ -27,3 +27,9 @@ target_link_libraries(checkpoint_bench PRIVATE drumix_job drumix_store drumix_be
 add_executable(poured_fill_bench poured_fill_bench.cpp)
 target_link_libraries(poured_fill_bench PRIVATE drumix_job drumix_bench_support fmt::fmt
                                                 drumix_build_flags)
+
+# One job's rotation on 1, 2, ... threads from the same settled state: rate, speed-up,
+# efficiency and a hash of the final state (bench/thread_scaling.sh).
+add_executable(thread_scaling_bench thread_scaling_bench.cpp)
+target_link_libraries(thread_scaling_bench PRIVATE drumix_job drumix_bench_support fmt::fmt
+                                                   drumix_build_flags)
