@@ -3,7 +3,7 @@
 # seeded from the shipped files (jobs/, fuzz/seeds/, fuzz/regressions/). Builds the fuzz preset
 # first (clang-14 and libclang-rt-14-dev: `apt-get install clang-14 libclang-rt-14-dev`).
 # A crash, sanitizer report or hang leaves its input as build-fuzz/findings/<target>/crash-*;
-# copy it to fuzz/regressions/<target>/ so that tests/fuzz_regressions replays it forever.
+# copy it to fuzz/regressions/<target>/ so that tests/fuzz (fuzz_replay_tests) replays it forever.
 # Exit code: 0 when no target found anything.
 #   scripts/fuzz.sh [SECONDS] [TARGET...]
 set -euo pipefail

@@ -608,7 +608,7 @@ void ResultsDatabase::Impl::check_identity(std::int64_t version) {
   if (mode == Mode::kReadOnly && version < kResultsSchemaVersion) {
     throw drumix::Error(path, "written by an older drumix (schema version " +
                                   std::to_string(version) +
-                                  "); open it read-write once (drumix status) to upgrade it");
+                                  "); drumix run on its study upgrades it (finished jobs are kept)");
   }
 }
 

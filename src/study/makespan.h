@@ -17,7 +17,7 @@ struct ThreadModel {
 // The two-thread efficiency that plans assume: bench/thread_scaling.sh on the study's largest
 // bed (full-size drum, configuration C, bi-disperse), 2-core AMD EPYC VM, 2026-12-17
 // (docs/benchmarks.md).
-inline constexpr double kMeasuredTwoThreadEfficiency = 0.84;
+inline constexpr double kMeasuredTwoThreadEfficiency = 0.85;
 
 struct Makespan {
   double hours = 0.0;           // until the last job ends
