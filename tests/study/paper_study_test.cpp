@@ -118,5 +118,24 @@ TEST(PaperStudy, FactorPathsAreCheckedAgainstTheJobSchema) {
   EXPECT_FALSE(is_job_setting("colour"));
 }
 
+// jobs/paper-full-mono.json is Table 2's cases 1-4 at full scale on their own, three replicates
+// each: its first replicates are the very jobs of paper.json's cases 1-4 (same ids), so either
+// study reuses what the other ran.
+TEST(PaperStudy, TheFullSizeMonoBlockStudyReusesThePapersJobs) {
+  const Study paper = load_study(kPaper);
+  const Study mono = load_study(std::string(DRUMIX_SOURCE_DIR) + "/jobs/paper-full-mono.json");
+  ASSERT_EQ(mono.jobs.size(), 12u);
+  std::set<std::string> paper_ids;
+  for (const auto& j : paper.jobs) {
+    if (factor(j, "bed.dispersity") == "mono") paper_ids.insert(j.id());
+  }
+  ASSERT_EQ(paper_ids.size(), 4u);
+  std::set<std::string> first_replicates;
+  for (const auto& j : mono.jobs) {
+    if (paper_ids.count(j.id())) first_replicates.insert(j.id());
+  }
+  EXPECT_EQ(first_replicates, paper_ids);
+}
+
 }  // namespace
 }  // namespace study
