@@ -31,6 +31,7 @@
 #include "dem/drum.h"
 #include "dem/engine.h"
 #include "dem/insertion.h"
+#include "fnv_hash.h"
 #include "geometry/stl.h"
 #include "geometry/triangle_mesh.h"
 #include "mixing/particle_file.h"
@@ -131,28 +132,18 @@ dem::Scene drum_scene(const Case& c, const std::string& dump, const std::string&
   return scene;
 }
 
-// FNV-1a over the bytes of every bead's position, velocity and angular velocity, by id.
+// FNV-1a over every bead's position, velocity and angular velocity, by id.
 std::uint64_t state_hash(const dem::Particles& p) {
   std::vector<std::size_t> by_id(p.size());
   for (std::size_t i = 0; i < p.size(); ++i) by_id[p.id[i]] = i;
-  std::uint64_t h = 1469598103934665603ull;
-  const auto add = [&h](const Vec3& v) {
-    for (int d = 0; d < 3; ++d) {
-      std::uint64_t bits = 0;
-      const double x = v[d];
-      std::memcpy(&bits, &x, sizeof bits);
-      for (int b = 0; b < 8; ++b) {
-        h ^= (bits >> (8 * b)) & 0xffu;
-        h *= 1099511628211ull;
-      }
-    }
-  };
+  bench::FnvHash h;
   for (const std::size_t i : by_id) {
-    add(p.position[i]);
-    add(p.velocity[i]);
-    add(p.angular_velocity[i]);
+    for (const Vec3* v : {&p.position[i], &p.velocity[i], &p.angular_velocity[i]}) {
+      const double xyz[3] = {v->x(), v->y(), v->z()};
+      h.add(xyz, sizeof xyz);
+    }
   }
-  return h;
+  return h.value();
 }
 
 // The bed in the LIGGGHTS dump layout that --from-dump reads (id type x y z radius).

@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "core/parallel.h"
+#include "fnv_hash.h"
 #include "job/drum_run.h"
 #include "peak_memory.h"
 #include "study/drum_job.h"
@@ -44,27 +45,8 @@ class StateKeeper : public job::DrumJobSink {
   bool sampled_ = false;
 };
 
-class Hash {
- public:
-  void add(const void* data, std::size_t bytes) {
-    const auto* p = static_cast<const unsigned char*>(data);
-    for (std::size_t k = 0; k < bytes; ++k) {
-      h_ ^= p[k];
-      h_ *= 1099511628211ull;
-    }
-  }
-  template <class T>
-  void add_all(const std::vector<T>& values) {
-    add(values.data(), values.size() * sizeof(T));
-  }
-  std::uint64_t value() const { return h_; }
-
- private:
-  std::uint64_t h_ = 1469598103934665603ull;
-};
-
 std::uint64_t state_hash(const dem::EngineState& s) {
-  Hash h;
+  bench::FnvHash h;
   h.add_all(s.id);
   h.add_all(s.position);
   h.add_all(s.velocity);
