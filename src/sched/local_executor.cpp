@@ -63,16 +63,21 @@ class LocalExecutor {
  private:
   std::size_t workers() const {
     if (options_.jobs > 0) return static_cast<std::size_t>(options_.jobs);
-    return std::max(1u, std::thread::hardware_concurrency());
+    return static_cast<std::size_t>(cores());
+  }
+
+  static int cores() { return static_cast<int>(std::max(1u, std::thread::hardware_concurrency())); }
+  int cores_in_use() const {
+    int in_use = 0;
+    for (const auto& w : running_) in_use += w.threads;
+    return in_use;
   }
 
   // Whether the next job may start: in the default mode (no --jobs, no --threads-per-job) only
   // while a core is free, so that jobs given several threads are not joined by more.
   bool core_free() const {
     if (options_.jobs > 0 || options_.threads_per_job > 0 || running_.empty()) return true;
-    int in_use = 0;
-    for (const auto& w : running_) in_use += w.threads;
-    return in_use < static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    return cores_in_use() < cores();
   }
 
   // The engine threads of the next job to start: --threads-per-job, or the cores that no
@@ -80,12 +85,9 @@ class LocalExecutor {
   // worker slots).
   int threads_for_next_job() const {
     if (options_.threads_per_job > 0) return options_.threads_per_job;
-    int in_use = 0;
-    for (const auto& w : running_) in_use += w.threads;
-    const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     const std::size_t slots = workers() > running_.size() ? workers() - running_.size() : 1;
     const int starting = static_cast<int>(std::max<std::size_t>(1, std::min(queue_.size(), slots)));
-    return std::max(1, (cores - in_use) / starting);
+    return std::max(1, (cores() - cores_in_use()) / starting);
   }
 
   void start(const study::StudyJob* job) {
