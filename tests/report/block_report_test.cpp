@@ -10,6 +10,7 @@
 #include <sstream>
 #include <string>
 
+#include "read_text.h"
 #include "report/study_report.h"
 #include "store/results_database.h"
 
@@ -18,13 +19,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
-
-std::string read(const fs::path& file) {
-  std::ifstream in(file);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 // One block "speeds": rpm 8 (the reference) and rpm 16, three replicates each, whose mean NN
 // indices are 0.9, 1.0, 1.1 and 1.1, 1.2, 1.3 (constant series); and a second block with one

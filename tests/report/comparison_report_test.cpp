@@ -14,6 +14,7 @@
 #include <sstream>
 #include <string>
 
+#include "read_text.h"
 #include "report/published_comparison.h"
 #include "report/study_report.h"
 #include "store/results_database.h"
@@ -24,13 +25,6 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 using ::testing::HasSubstr;
-
-std::string read(const fs::path& file) {
-  std::ifstream in(file);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 class ComparisonReport : public ::testing::Test {
  protected:
