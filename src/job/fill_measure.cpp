@@ -17,6 +17,11 @@ using drumix::Vec3;
 // Depth of the boundary layers left out of the interior, in large bead diameters: the packing
 // next to a wall or the surface is looser over about one diameter, ordered for about two.
 constexpr double kBoundaryDiameters = 2.0;
+// Next to the internals (shaft, paddles) the interior starts after one large diameter, the
+// looser first layer: two would leave too little bed in a drum with eight paddles (in the
+// half-size configuration C drum about 75 bead volumes, a few grid points across, against
+// about 300 with one).
+constexpr double kInternalBoundaryDiameters = 1.0;
 // The dividing surface is found from this far below the estimated top, in large diameters.
 constexpr double kColumnDepthDiameters = 4.0;
 // Central share of the surface chord whose columns find the dividing surface.
@@ -86,7 +91,7 @@ std::optional<FillMeasurement> measure_fill(const study::DrumJob& job,
       for (int k = 0; k < n; ++k) {
         const Vec3 p(coordinate(i), 0.5 * W, coordinate(k));
         near_internal[static_cast<std::size_t>(i) * n + k] =
-            !dem::clear_of_walls(internals, p, 0.0, edge);
+            !dem::clear_of_walls(internals, p, 0.0, kInternalBoundaryDiameters * large);
       }
     }
   }
@@ -155,14 +160,23 @@ std::optional<FillMeasurement> measure_fill(const study::DrumJob& job,
   }
   const double void_volume = static_cast<double>(hole_count) * h * h * h * W / (y_hi - y_lo);
 
-  // 3. The interior: two large diameters from mantle, end walls, internals and the top.
+  // 3. The interior: two large diameters from mantle, end walls, internals and the top. The top
+  // is the lowest of the bed's median top and the top beads of the point's column and the two
+  // beside it (a column's top bead may stand at its edge): a bed whose surface steps down on one
+  // side (beads held up by the paddles on the other) would otherwise count the empty space above
+  // its low side as interior.
   std::size_t valid = 0;
   std::size_t occupied = 0;
   for (int i = 0; i < n; ++i) {
+    const double x = coordinate(i);
+    const int column = std::clamp(static_cast<int>((x + R) / large), 0, columns - 1);
+    double top = top_estimate;
+    for (int c = std::max(0, column - 1); c <= std::min(columns - 1, column + 1); ++c) {
+      top = std::min(top, tops[static_cast<std::size_t>(c)]);
+    }
     for (int k = 0; k < n; ++k) {
-      const double x = coordinate(i);
       const double z = coordinate(k);
-      if (z > top_estimate - edge || std::hypot(x, z) > R - edge || excluded(i, k)) continue;
+      if (z > top - edge || std::hypot(x, z) > R - edge || excluded(i, k)) continue;
       for (int j = 0; j < ny; ++j) {
         if (hole[at(i, j, k)]) continue;
         ++valid;

@@ -12,7 +12,9 @@ namespace job {
 // The fill a settled bed actually got (docs/fill.md), measured on a grid of points a third of the
 // small bead's diameter apart:
 // - interior_solid_fraction: the share of the points inside beads, over the bed's interior: two
-//   large diameters from the mantle, the end walls and every internal, and from the free surface;
+//   large diameters from the mantle and the end walls, one from every internal (shaft, paddle),
+//   and two below the free surface (the lowest of the bed's median top and the top beads of the
+//   point's column and the two beside it, columns one large diameter wide);
 // - the free surface, column by column across the drum (columns a grid step wide, averaged over
 //   the width two large diameters from the end walls), as a Gibbs dividing surface: the height
 //   at which a bed of the interior's solid fraction up to a sharp top would hold the solid the

@@ -1,4 +1,5 @@
 drumix_test(job_tests SOURCES drum_job_spec_test.cpp drum_fill_test.cpp drum_sink_test.cpp
+            fill_measure_test.cpp
             DEPENDS drumix_job)
 drumix_test(job_physics_tests SOURCES drum_physics_test.cpp DEPENDS drumix_job LABELS physics)
 # The poured beds of every set-up: the scaled study's drum in the physics label, the study's own
