@@ -136,8 +136,9 @@ std::string quoted(const std::string& text) {
   std::string out = "'";
   for (const char c : text) {
     if (c == '\'') out += '\'';
-    // A newline would end the command; gnuplot has no escape for it in single quotes.
-    out += c == '\n' ? ' ' : c;
+    // A newline would end the command, and single quotes have no escape for it: the literal is
+    // closed and joined to a double-quoted "\n" (gnuplot's string concatenation, `.`).
+    out += c == '\n' ? std::string("'.\"\\n\".'") : std::string(1, c);
   }
   return out + "'";
 }
@@ -199,10 +200,37 @@ std::string legend_label(const std::string& label) {
 
 }  // namespace
 
-void write_plot(const Figure& figure, const fs::path& output, Format format, Size size) {
+namespace {
+
+// The plot element's style for a series' curve: error bars as gnuplot's yerrorbars (alone) or
+// yerrorlines (joined).
+std::string curve_clause(const Series& series) {
+  if (series.bounds != Bounds::kErrorBars) return with_clause(series.style);
+  return series.style == Style::kPoints ? "yerrorbars pt 7 ps 1.2" : "yerrorlines lw 2 pt 7 ps 1.2";
+}
+
+void check_lengths(const Series& series, const std::string& where) {
+  const auto fail = [&](const std::string& what) {
+    throw drumix::Error(where, fmt::format("series '{}' has {}", series.label, what),
+                        drumix::Error::Kind::kInternal);
+  };
+  if (series.xs.size() != series.ys.size()) {
+    fail(fmt::format("{} x values and {} y values", series.xs.size(), series.ys.size()));
+  }
+  if (series.bounds != Bounds::kNone &&
+      (series.lows.size() != series.xs.size() || series.highs.size() != series.xs.size())) {
+    fail(fmt::format("{} x values but {} lower and {} upper ends", series.xs.size(),
+                     series.lows.size(), series.highs.size()));
+  }
+}
+
+// plot_commands(), its errors naming `where`.
+std::string commands_of(const Figure& figure, const std::string& where) {
   std::string commands;
   auto out = std::back_inserter(commands);
-  std::string plots;
+  // Bands first, so that no band hides another series' curve.
+  std::string bands;
+  std::string curves;
   // A legend beside the plot only when it fits there: a few short labels. Otherwise it goes
   // below the plot in columns, so that the curves keep the plot's whole width.
   std::size_t titled = 0;
@@ -213,36 +241,74 @@ void write_plot(const Figure& figure, const fs::path& output, Format format, Siz
     longest = std::max(longest, std::min(series.label.size(), kMaxLegendLabel));
   }
   const bool beside = titled <= 10 && longest <= 28;
+  bool error_bars = false;
+  // The linetype (colour) of each drawn series, given rather than left to gnuplot, which counts
+  // plot elements: a band is one more, and would shift every colour after it.
+  int linetype = 0;
   for (std::size_t i = 0; i < figure.series.size(); ++i) {
     const Series& series = figure.series[i];
-    if (series.xs.size() != series.ys.size()) {
-      throw drumix::Error(output.string(),
-                          fmt::format("series '{}' has {} x values and {} y values", series.label,
-                                      series.xs.size(), series.ys.size()),
-                          drumix::Error::Kind::kInternal);
-    }
+    check_lengths(series, where);
     if (series.xs.empty()) continue;
+    ++linetype;
+    const bool bounded = series.bounds != Bounds::kNone;
     fmt::format_to(out, "$s{} << EOD\n", i);
     // Shortest round-trip text; "nan" reads back as NaN, a point gnuplot does not draw.
     for (std::size_t k = 0; k < series.xs.size(); ++k) {
-      fmt::format_to(out, "{} {}\n", series.xs[k], series.ys[k]);
+      fmt::format_to(out, "{} {}", series.xs[k], series.ys[k]);
+      if (bounded) fmt::format_to(out, " {} {}", series.lows[k], series.highs[k]);
+      commands += "\n";
     }
     commands += "EOD\n";
-    plots += fmt::format(
-        "{}$s{} using 1:2 with {} {}", plots.empty() ? "" : ", ", i, with_clause(series.style),
+    if (series.bounds == Bounds::kBand) {
+      bands += fmt::format(
+          "{}$s{} using 1:3:4 with filledcurves fillcolor lt {} fillstyle transparent solid 0.25 "
+          "noborder notitle",
+          bands.empty() ? "" : ", ", i, linetype);
+    }
+    error_bars = error_bars || series.bounds == Bounds::kErrorBars;
+    curves += fmt::format(
+        "{}$s{} using {} with {} lt {} {}", curves.empty() ? "" : ", ", i,
+        series.bounds == Bounds::kErrorBars ? "1:2:3:4" : "1:2", curve_clause(series), linetype,
         series.label.empty() ? "notitle" : "title " + quoted(legend_label(series.label)));
   }
   fmt::format_to(out, "set title {}\nset xlabel {}\nset ylabel {}\n", quoted(figure.title),
                  quoted(figure.xlabel), quoted(figure.ylabel));
   commands += "set grid\n";
   commands += beside ? "set key outside right top\n" : "set key below maxrows 4\n";
-  if (plots.empty()) {
+  if (!figure.xtics.empty()) {
+    std::string tics;
+    double low = figure.xtics.front().x;
+    double high = low;
+    for (const auto& tick : figure.xtics) {
+      tics += fmt::format("{}{} {}", tics.empty() ? "" : ", ", quoted(tick.label), tick.x);
+      low = std::min(low, tick.x);
+      high = std::max(high, tick.x);
+    }
+    fmt::format_to(out, "set xtics ({})\nset xrange [{}:{}]\n", tics, low - 0.5, high + 0.5);
+  }
+  if (error_bars) {
+    // Error bars at the first and last level, or at the highest and lowest value, would sit on
+    // the frame (labelled ticks have their room already).
+    fmt::format_to(out, "set offsets {0}, {0}, graph 0.05, graph 0.05\n",
+                   figure.xtics.empty() ? "graph 0.05" : "0");
+  }
+  if (curves.empty()) {
     // gnuplot refuses to autoscale nothing; fixed ranges still draw the titled, empty axes.
     commands += "set xrange [0:1]\nset yrange [0:1]\nplot NaN notitle\n";
   } else {
-    commands += "plot " + plots + "\n";
+    commands += "plot " + (bands.empty() ? "" : bands + ", ") + curves + "\n";
   }
-  render(commands, output, format, size);
+  return commands;
+}
+
+}  // namespace
+
+std::string plot_commands(const Figure& figure) {
+  return commands_of(figure, "plot '" + figure.title + "'");
+}
+
+void write_plot(const Figure& figure, const fs::path& output, Format format, Size size) {
+  render(commands_of(figure, output.string()), output, format, size);
 }
 
 }  // namespace plot

@@ -30,13 +30,30 @@ void render(const std::string& commands, const std::filesystem::path& output, Fo
 
 enum class Style { kLines, kPoints, kLinesPoints };
 
+// How a series' per-point lower and upper ends (Series::lows, Series::highs) are drawn: not at
+// all, as a shaded band under its curve (e.g. the replicates' range at each time), or as error
+// bars (e.g. a mean's 95 % interval). Error bars with kPoints stand alone, with kLines or
+// kLinesPoints their points are joined.
+enum class Bounds { kNone, kBand, kErrorBars };
+
 // One curve: points (xs[i], ys[i]); a point with a NaN is not drawn. Series without points are left
-// out.
+// out. A band is drawn in its curve's colour, under every curve.
 struct Series {
   std::string label;  // legend text; empty: no legend entry
   std::vector<double> xs;
   std::vector<double> ys;
   Style style = Style::kLines;
+  // With bounds other than kNone, one each per point (xs' length). The `= {}` lets a brace list
+  // that stops at `style` leave them out without -Wmissing-field-initializers.
+  std::vector<double> lows = {};
+  std::vector<double> highs = {};
+  Bounds bounds = Bounds::kNone;
+};
+
+// A labelled x tick, for levels that are not numbers (drum configurations): the category at `x`.
+struct Tick {
+  double x = 0.0;
+  std::string label;
 };
 
 // An x–y chart, e.g. a mixing index against time, or a mean against factor levels.
@@ -45,14 +62,24 @@ struct Figure {
   std::string xlabel;
   std::string ylabel;
   std::vector<Series> series;
+  // Labelled x ticks in place of gnuplot's numbers (empty: numbers); the x axis then spans the
+  // ticks with half a category to spare on either side.
+  std::vector<Tick> xtics = {};
 };
 
-// Series whose xs and ys differ in length are drumix::Error::Kind::kInternal errors; a figure
+// The gnuplot commands that draw `figure` (for render(): data inline, no terminal or output).
+// Series whose xs and ys differ in length, or whose lows and highs differ from xs in length
+// while they have bounds, are drumix::Error::Kind::kInternal errors naming the series; a figure
 // with no points at all is drawn as empty axes.
+std::string plot_commands(const Figure& figure);
+
+// render(plot_commands(figure), ...); errors of plot_commands() name `output`.
 void write_plot(const Figure& figure, const std::filesystem::path& output, Format format,
                 Size size = {});
 
-// `text` as a gnuplot string literal (single-quoted: no escape sequences but the doubled quote).
+// `text` as a gnuplot string (single-quoted: no escape sequences but the doubled quote), where a
+// newline breaks the line: 'a'."\n".'b', a string expression, which every title, label and tick
+// label takes.
 std::string quoted(const std::string& text);
 
 }  // namespace plot
