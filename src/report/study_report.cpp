@@ -471,13 +471,7 @@ class StudyReport {
       for (const auto& label : order) {
         const auto& rows = runs[label];
         std::vector<std::string> row{label};
-        for (const auto& f : block.factors) {
-          const std::string job = block_job_of(block, label);
-          const auto it = by_job.find(job);
-          row.push_back(it != by_job.end() && it->second->factors.count(f.factor)
-                            ? it->second->factors.at(f.factor)
-                            : "");
-        }
+        for (const auto& f : block.factors) row.push_back(level_of(block, label, f.factor, by_job));
         row.push_back(std::to_string(rows.size()));
         row.push_back(with_interval(mean_of(rows), 4));
         row.push_back(with_interval(
@@ -523,6 +517,46 @@ class StudyReport {
     return "";
   }
 
+  // The level of `factor` at case `label` of the block, as text (empty when it has none).
+  static std::string level_of(const store::BlockRecord& block, const std::string& label,
+                              const std::string& factor,
+                              const std::map<std::string, const CaseRow*>& by_job) {
+    const auto it = by_job.find(block_job_of(block, label));
+    if (it == by_job.end() || !it->second->factors.count(factor)) return std::string();
+    return it->second->factors.at(factor);
+  }
+
+  // Cases of a block equal in its other factors (those with two levels or more): `with` spells
+  // those levels ("bed.dispersity=mono"), `others` holds them, `cases` in case order.
+  struct FactorGroup {
+    std::string with;
+    std::vector<std::pair<std::string, std::string>> others;  // factor, level text
+    std::vector<std::string> cases;
+  };
+  static std::vector<FactorGroup> factor_groups(
+      const store::BlockRecord& block, const std::vector<std::string>& order,
+      const std::string& factor, const std::map<std::string, const CaseRow*>& by_job) {
+    std::vector<FactorGroup> groups;
+    for (const auto& label : order) {
+      FactorGroup group;
+      for (const auto& f : block.factors) {
+        if (f.factor == factor || f.levels.size() < 2) continue;
+        const std::string level = level_of(block, label, f.factor, by_job);
+        group.with += (group.with.empty() ? "" : ", ") + f.factor + "=" + level;
+        group.others.emplace_back(f.factor, level);
+      }
+      const auto same = std::find_if(groups.begin(), groups.end(),
+                                     [&](const FactorGroup& g) { return g.with == group.with; });
+      if (same != groups.end()) {
+        same->cases.push_back(label);
+      } else {
+        group.cases.push_back(label);
+        groups.push_back(std::move(group));
+      }
+    }
+    return groups;
+  }
+
   // Each factor of the block with two levels or more: every level against the reference level,
   // among cases equal in the block's other factors ("with"). The change's interval comes from
   // both cases' replicates by the delta method with Welch's degrees of freedom.
@@ -534,9 +568,7 @@ class StudyReport {
         "factor", "level", "with", "runs", "mean " + index_, "reference", "change vs reference [%]",
         "verdict"};
     const auto value_of = [&](const std::string& label, const std::string& factor) {
-      const auto it = by_job.find(block_job_of(block, label));
-      if (it == by_job.end() || !it->second->factors.count(factor)) return std::string();
-      return it->second->factors.at(factor);
+      return level_of(block, label, factor, by_job);
     };
     for (const auto& factor : block.factors) {
       if (factor.levels.size() < 2) continue;
@@ -546,28 +578,16 @@ class StudyReport {
           if (level.text == references_.at(factor.factor)) reference = level.text;
         }
       }
-      // Groups of cases equal in the other factors, in case order.
-      std::vector<std::string> group_order;
-      std::map<std::string, std::vector<std::string>> groups;
-      for (const auto& label : order) {
-        std::string others;
-        for (const auto& f : block.factors) {
-          if (f.factor != factor.factor && f.levels.size() > 1) {
-            others += (others.empty() ? "" : ", ") + f.factor + "=" + value_of(label, f.factor);
-          }
-        }
-        if (!groups.count(others)) group_order.push_back(others);
-        groups[others].push_back(label);
-      }
-      for (const auto& others : group_order) {
+      for (const auto& group : factor_groups(block, order, factor.factor, by_job)) {
+        const std::string& others = group.with;
         std::string reference_case;
-        for (const auto& label : groups[others]) {
+        for (const auto& label : group.cases) {
           if (value_of(label, factor.factor) == reference) reference_case = label;
         }
         if (reference_case.empty()) continue;
         const Estimate ref = mean_estimate(runs[reference_case]);
         std::vector<Estimate> level_means;
-        for (const auto& label : groups[others]) {
+        for (const auto& label : group.cases) {
           const Estimate level = mean_estimate(runs[label]);
           if (level.n > 0) level_means.push_back(level);
           const bool is_reference = label == reference_case;
@@ -622,9 +642,7 @@ class StudyReport {
     }
     const auto cases = block_cases(block, by_job);
     const auto value_of = [&](const std::string& label, const std::string& factor) {
-      const auto it = by_job.find(block_job_of(block, label));
-      if (it == by_job.end() || !it->second->factors.count(factor)) return std::string();
-      return it->second->factors.at(factor);
+      return level_of(block, label, factor, by_job);
     };
     const auto& means = means_of(finding.index_name);
     for (const auto& factor : block.factors) {
