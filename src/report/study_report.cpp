@@ -13,6 +13,7 @@
 #include "core/safe_file.h"
 #include "plot/gnuplot.h"
 #include "report/averaging_window.h"
+#include "report/block_figures.h"
 #include "report/published_comparison.h"
 #include "report/replicate_stats.h"
 #include "report/spread_interval.h"
@@ -346,11 +347,37 @@ class StudyReport {
     return t;
   }
 
+  // A job's report index (its region) over rotation time.
+  TimeSeries samples_of(const std::string& job) const {
+    const auto rows = db_.query(fmt::format(
+        "SELECT t, value FROM samples WHERE job = {} AND index_name = {} AND region = {} "
+        "ORDER BY t",
+        quote_sql(job), quote_sql(index_), quote_sql(region_)));
+    TimeSeries samples;
+    for (const auto& row : rows.rows) samples.emplace_back(number(row[0]), number(row[1]));
+    return samples;
+  }
+
+  // `figure` as <stem>.png and <stem>.svg.
+  static void write_figure(const plot::Figure& figure, const fs::path& stem,
+                           std::vector<std::string>& files) {
+    for (const auto format : {plot::Format::kPng, plot::Format::kSvg}) {
+      const fs::path file = stem.string() + (format == plot::Format::kPng ? ".png" : ".svg");
+      plot::write_plot(figure, file, format);
+      files.push_back(file.string());
+    }
+  }
+
+  static std::string file_name_of(const std::string& factor) {
+    std::string safe = factor;
+    std::replace(safe.begin(), safe.end(), '.', '_');
+    return safe;
+  }
+
   void write_plots(const fs::path& out, const std::vector<LevelRow>& levels,
                    std::vector<std::string>& files) const {
     for (const auto& factor : factors_) {
-      std::string safe = factor;
-      std::replace(safe.begin(), safe.end(), '.', '_');
+      const std::string safe = file_name_of(factor);
       // The index against time of every job, one line per level of the factor.
       plot::Figure series;
       series.title = fmt::format("{}: {} ({}) by {}", study_.name, index_, region_, factor);
@@ -358,10 +385,6 @@ class StudyReport {
       series.ylabel = index_label();
       for (const auto& c : cases_) {
         if (!c.measured || !c.factors.count(factor)) continue;
-        const auto samples = db_.query(fmt::format(
-            "SELECT t, value FROM samples WHERE job = {} AND index_name = {} AND region = {} "
-            "ORDER BY t",
-            quote_sql(c.job), quote_sql(index_), quote_sql(region_)));
         plot::Series s;
         // The case's label, with the level when it is short (a drum given as a JSON object is
         // not: the label names it).
@@ -369,9 +392,9 @@ class StudyReport {
         const bool add_level = level.size() <= 12 && level.find('{') == std::string::npos &&
                                c.label.find(level) == std::string::npos;
         s.label = add_level ? c.label + " (" + level + ")" : c.label;
-        for (const auto& row : samples.rows) {
-          s.xs.push_back(number(row[0]));
-          s.ys.push_back(number(row[1]));
+        for (const auto& [t, value] : samples_of(c.job)) {
+          s.xs.push_back(t);
+          s.ys.push_back(value);
         }
         series.series.push_back(s);
       }
@@ -397,15 +420,8 @@ class StudyReport {
         for (std::size_t k = 0; k < m.xs.size(); ++k) m.xs[k] = static_cast<double>(k + 1);
       }
       means.series.push_back(m);
-      for (const auto format : {plot::Format::kPng, plot::Format::kSvg}) {
-        const std::string ext = format == plot::Format::kPng ? ".png" : ".svg";
-        const fs::path a = out / ("index_vs_time_" + safe + ext);
-        plot::write_plot(series, a, format);
-        files.push_back(a.string());
-        const fs::path b = out / ("mean_vs_" + safe + ext);
-        plot::write_plot(means, b, format);
-        files.push_back(b.string());
-      }
+      write_figure(series, out / ("index_vs_time_" + safe), files);
+      write_figure(means, out / ("mean_vs_" + safe), files);
     }
   }
 
@@ -442,7 +458,8 @@ class StudyReport {
   }
 
   // Per design block: its cases over their replicates, and each factor's effect within the
-  // block against the reference level, with 95 % intervals (report/replicate_stats.h).
+  // block against the reference level, with 95 % intervals (report/replicate_stats.h); then the
+  // block's figures.
   void write_blocks(const fs::path& out, const std::string& format,
                     std::vector<std::string>& files) const {
     const auto by_job = cases_by_job();
@@ -491,6 +508,95 @@ class StudyReport {
                               "reference level, 95 % interval{}",
                               study_.name, b + 1, block.label, index_, region_, averaging()),
                   format, files);
+      write_block_figures(out / stem, b, block, cases_of_block, by_job, files);
+    }
+  }
+
+  // How the block's figures name each level of `factor` (in the block's order), never as JSON:
+  // level_name(), else the label of the one case at that level, else "level k".
+  static std::vector<std::string> level_names(const store::BlockRecord& block,
+                                              const store::BlockFactor& factor,
+                                              const std::vector<std::string>& order,
+                                              const std::map<std::string, const CaseRow*>& by_job) {
+    std::vector<std::string> names;
+    for (std::size_t k = 0; k < factor.levels.size(); ++k) {
+      std::vector<std::string> holders;
+      for (const auto& label : order) {
+        if (level_of(block, label, factor.factor, by_job) == factor.levels[k].text) {
+          holders.push_back(label);
+        }
+      }
+      const bool by_case = holders.size() == 1 && holders[0].find('{') == std::string::npos;
+      names.push_back(
+          level_name(factor.levels[k].text, by_case ? holders[0] : fmt::format("level {}", k + 1)));
+    }
+    return names;
+  }
+
+  // Every level of the block's factors with its figure name (level_names()).
+  static std::vector<std::pair<std::string, std::string>> block_level_names(
+      const store::BlockRecord& block, const std::vector<std::string>& order,
+      const std::map<std::string, const CaseRow*>& by_job) {
+    std::vector<std::pair<std::string, std::string>> names;
+    for (const auto& factor : block.factors) {
+      const auto spelled = level_names(block, factor, order, by_job);
+      for (std::size_t k = 0; k < spelled.size(); ++k) {
+        names.emplace_back(factor.levels[k].text, spelled[k]);
+      }
+    }
+    return names;
+  }
+
+  // block_<N>_index_vs_time: each case's index over rotation time, the mean of its replicates with
+  // their range (min to max) as a band (report/block_figures.h). block_<N>_mean_vs_<factor>, for
+  // each factor of two levels or more: each case's mean index over the rotation (as in
+  // block_<N>_cases) with its 95 % interval, one series per group of cases equal in the block's
+  // other factors (as in block_<N>_factors).
+  void write_block_figures(const fs::path& stem, std::size_t b, const store::BlockRecord& block,
+                           const BlockCases& cases,
+                           const std::map<std::string, const CaseRow*>& by_job,
+                           std::vector<std::string>& files) const {
+    const std::string name = fmt::format("{}, block {} \"{}\"", study_.name, b + 1, block.label);
+    const auto names = block_level_names(block, cases.order, by_job);
+    plot::Figure curves;
+    curves.xlabel = "rotation time [s]";
+    curves.ylabel = index_label();
+    bool banded = false;
+    for (const auto& label : cases.order) {
+      std::vector<TimeSeries> runs;
+      for (const auto* run : cases.runs.at(label)) runs.push_back(samples_of(run->job));
+      curves.series.push_back(replicate_curve(with_level_names(label, names), runs));
+      banded = banded || curves.series.back().bounds == plot::Bounds::kBand;
+    }
+    curves.title = name + (banded ? "\nmean of each case's replicates, band: their min to max"
+                                  : "\none run per case");
+    write_figure(curves, stem.string() + "_index_vs_time", files);
+
+    for (const auto& factor : block.factors) {
+      if (factor.levels.size() < 2) continue;
+      std::vector<LevelGroup> groups;
+      for (const auto& group : factor_groups(block, cases.order, factor.factor, by_job)) {
+        LevelGroup level_group;
+        for (const auto& [other, level] : group.others) {
+          level_group.label += (level_group.label.empty() ? "" : ", ") + other + "=" + level;
+        }
+        level_group.label = level_group.label.empty() ? "mean of the replicates"
+                                                      : with_level_names(level_group.label, names);
+        for (const auto& label : group.cases) {
+          level_group.points.push_back(
+              {level_of(block, label, factor.factor, by_job), mean_estimate(cases.runs.at(label))});
+        }
+        groups.push_back(std::move(level_group));
+      }
+      plot::Figure means =
+          level_means_figure(factor, level_names(block, factor, cases.order, by_job), groups);
+      // Lines of 60 characters at most: a legend beside the plot leaves the title little more.
+      means.title = fmt::format(
+          "{}\nmean {} over the rotation{}\nbars: 95 % interval of the mean (Student t)", name,
+          index_, averaging());
+      means.xlabel = factor_axis(factor.factor);
+      means.ylabel = "mean " + index_label() + " over the rotation";
+      write_figure(means, stem.string() + "_mean_vs_" + file_name_of(factor.factor), files);
     }
   }
 

@@ -27,7 +27,13 @@ namespace report {
 //   comparison.{md,csv,json}  each published finding of the study file (the database's
 //                          published_findings) beside ours (report/published_comparison.h); says
 //                          so when there are none
-//   index_vs_time_<factor>.{png,svg}, mean_vs_<factor>.{png,svg}   the study's figures
+//   index_vs_time_<factor>.{png,svg}, mean_vs_<factor>.{png,svg}   the study's figures, every
+//                          job pooled
+//   block_<N>_index_vs_time.{png,svg}   per case of block N its index over time: the mean of its
+//                          replicates, their range (min to max) shaded (report/block_figures.h)
+//   block_<N>_mean_vs_<factor>.{png,svg}   per factor of block N with two levels or more: each
+//                          case's mean (as block_<N>_cases) against its level with 95 % error
+//                          bars, a series per group of cases equal in the block's other factors
 // With report.average_every the mean index over the rotation is the mean at its multiples
 // (report/averaging_window.h), in every table but cases_all_indices.csv.
 // `format` "md", "csv" or "json" writes tables in that format only; empty writes all three.
