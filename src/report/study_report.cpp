@@ -562,14 +562,17 @@ class StudyReport {
     curves.xlabel = "rotation time [s]";
     curves.ylabel = index_label();
     bool banded = false;
+    bool measured = false;
     for (const auto& label : cases.order) {
       std::vector<TimeSeries> runs;
       for (const auto* run : cases.runs.at(label)) runs.push_back(samples_of(run->job));
       curves.series.push_back(replicate_curve(with_level_names(label, names), runs));
       banded = banded || curves.series.back().bounds == plot::Bounds::kBand;
+      measured = measured || !curves.series.back().xs.empty();
     }
-    curves.title = name + (banded ? "\nmean of each case's replicates, band: their min to max"
-                                  : "\none run per case");
+    curves.title = name + (banded     ? "\nmean of each case's replicates, band: their min to max"
+                           : measured ? "\none run per case"
+                                      : "\nno case measured yet");
     write_figure(curves, stem.string() + "_index_vs_time", files);
 
     for (const auto& factor : block.factors) {

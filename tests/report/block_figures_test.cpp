@@ -144,7 +144,7 @@ std::size_t moves(const std::string& element) {
 
 // Block "speeds and beds": rpm 16, 48 x mono, bi; mono cases with three runs, "bi 16" with two,
 // "bi 48" with one. Block "drums": one run each on an ordinary drum, a JSON drum with a name and
-// one without (whose default label spells its JSON).
+// one without (whose default label spells its JSON). Block "not yet": one case never run.
 class BlockFiguresReport : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -191,6 +191,13 @@ class BlockFiguresReport : public ::testing::Test {
       add(1, "ordinary drum", drum("ordinary"), 1, 0.3);
       add(1, "named drum", drum(kNamed), 1, 0.35);
       add(1, std::string("drums (drum=") + kNameless + ")", drum(kNameless), 1, 0.33);
+      store::JobRecord pending;  // registered, never run
+      pending.id = pending.label = "pending";
+      pending.spec_json = "{}";
+      pending.sample_times = 3;
+      pending.factors = drum("ordinary");
+      db.upsert_job("s", pending);
+      members.push_back({2, "pending", "pending", members.size(), "pending", 0});
       db.register_blocks(
           "s",
           {{"speeds and beds",
@@ -202,7 +209,8 @@ class BlockFiguresReport : public ::testing::Test {
             "cases",
             {{"drum",
               {{"ordinary", std::nullopt}, {kNamed, std::nullopt}, {kNameless, std::nullopt}}}},
-            {}}},
+            {}},
+           {"not yet", "cases", {{"drum", {{"ordinary", std::nullopt}}}}, {}}},
           members);
     }
     store::ResultsDatabase db((dir_ / "study.sqlite").string(),
@@ -231,7 +239,9 @@ TEST_F(BlockFiguresReport, EveryBlockFigureInPngAndSvg) {
     EXPECT_TRUE(written(std::string(stem) + ".svg")) << stem;
   }
   // A factor of one level in its block has no figure of its own.
-  EXPECT_FALSE(fs::exists(dir_ / "report/block_2_mean_vs_rotation_rpm.svg"));
+  EXPECT_FALSE(fs::exists(dir_ / "report/block_3_mean_vs_drum.svg"));
+  // A block not run yet: empty axes that say so.
+  EXPECT_THAT(missing(svg("block_3_index_vs_time.svg"), {"no case measured yet"}), IsEmpty());
 }
 
 // Each case a curve in the legend by its label; the three replicated cases a translucent band
