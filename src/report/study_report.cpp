@@ -13,6 +13,7 @@
 #include "core/safe_file.h"
 #include "plot/gnuplot.h"
 #include "report/averaging_window.h"
+#include "report/block_figures.h"
 #include "report/published_comparison.h"
 #include "report/replicate_stats.h"
 #include "report/spread_interval.h"
@@ -346,11 +347,37 @@ class StudyReport {
     return t;
   }
 
+  // A job's report index (its region) over rotation time.
+  TimeSeries samples_of(const std::string& job) const {
+    const auto rows = db_.query(fmt::format(
+        "SELECT t, value FROM samples WHERE job = {} AND index_name = {} AND region = {} "
+        "ORDER BY t",
+        quote_sql(job), quote_sql(index_), quote_sql(region_)));
+    TimeSeries samples;
+    for (const auto& row : rows.rows) samples.emplace_back(number(row[0]), number(row[1]));
+    return samples;
+  }
+
+  // `figure` as <stem>.png and <stem>.svg.
+  static void write_figure(const plot::Figure& figure, const fs::path& stem,
+                           std::vector<std::string>& files) {
+    for (const auto format : {plot::Format::kPng, plot::Format::kSvg}) {
+      const fs::path file = stem.string() + (format == plot::Format::kPng ? ".png" : ".svg");
+      plot::write_plot(figure, file, format);
+      files.push_back(file.string());
+    }
+  }
+
+  static std::string file_name_of(const std::string& factor) {
+    std::string safe = factor;
+    std::replace(safe.begin(), safe.end(), '.', '_');
+    return safe;
+  }
+
   void write_plots(const fs::path& out, const std::vector<LevelRow>& levels,
                    std::vector<std::string>& files) const {
     for (const auto& factor : factors_) {
-      std::string safe = factor;
-      std::replace(safe.begin(), safe.end(), '.', '_');
+      const std::string safe = file_name_of(factor);
       // The index against time of every job, one line per level of the factor.
       plot::Figure series;
       series.title = fmt::format("{}: {} ({}) by {}", study_.name, index_, region_, factor);
@@ -358,10 +385,6 @@ class StudyReport {
       series.ylabel = index_label();
       for (const auto& c : cases_) {
         if (!c.measured || !c.factors.count(factor)) continue;
-        const auto samples = db_.query(fmt::format(
-            "SELECT t, value FROM samples WHERE job = {} AND index_name = {} AND region = {} "
-            "ORDER BY t",
-            quote_sql(c.job), quote_sql(index_), quote_sql(region_)));
         plot::Series s;
         // The case's label, with the level when it is short (a drum given as a JSON object is
         // not: the label names it).
@@ -369,9 +392,9 @@ class StudyReport {
         const bool add_level = level.size() <= 12 && level.find('{') == std::string::npos &&
                                c.label.find(level) == std::string::npos;
         s.label = add_level ? c.label + " (" + level + ")" : c.label;
-        for (const auto& row : samples.rows) {
-          s.xs.push_back(number(row[0]));
-          s.ys.push_back(number(row[1]));
+        for (const auto& [t, value] : samples_of(c.job)) {
+          s.xs.push_back(t);
+          s.ys.push_back(value);
         }
         series.series.push_back(s);
       }
@@ -397,15 +420,8 @@ class StudyReport {
         for (std::size_t k = 0; k < m.xs.size(); ++k) m.xs[k] = static_cast<double>(k + 1);
       }
       means.series.push_back(m);
-      for (const auto format : {plot::Format::kPng, plot::Format::kSvg}) {
-        const std::string ext = format == plot::Format::kPng ? ".png" : ".svg";
-        const fs::path a = out / ("index_vs_time_" + safe + ext);
-        plot::write_plot(series, a, format);
-        files.push_back(a.string());
-        const fs::path b = out / ("mean_vs_" + safe + ext);
-        plot::write_plot(means, b, format);
-        files.push_back(b.string());
-      }
+      write_figure(series, out / ("index_vs_time_" + safe), files);
+      write_figure(means, out / ("mean_vs_" + safe), files);
     }
   }
 
@@ -442,7 +458,8 @@ class StudyReport {
   }
 
   // Per design block: its cases over their replicates, and each factor's effect within the
-  // block against the reference level, with 95 % intervals (report/replicate_stats.h).
+  // block against the reference level, with 95 % intervals (report/replicate_stats.h); then the
+  // block's figures.
   void write_blocks(const fs::path& out, const std::string& format,
                     std::vector<std::string>& files) const {
     const auto by_job = cases_by_job();
@@ -471,13 +488,7 @@ class StudyReport {
       for (const auto& label : order) {
         const auto& rows = runs[label];
         std::vector<std::string> row{label};
-        for (const auto& f : block.factors) {
-          const std::string job = block_job_of(block, label);
-          const auto it = by_job.find(job);
-          row.push_back(it != by_job.end() && it->second->factors.count(f.factor)
-                            ? it->second->factors.at(f.factor)
-                            : "");
-        }
+        for (const auto& f : block.factors) row.push_back(level_of(block, label, f.factor, by_job));
         row.push_back(std::to_string(rows.size()));
         row.push_back(with_interval(mean_of(rows), 4));
         row.push_back(with_interval(
@@ -497,6 +508,98 @@ class StudyReport {
                               "reference level, 95 % interval{}",
                               study_.name, b + 1, block.label, index_, region_, averaging()),
                   format, files);
+      write_block_figures(out / stem, b, block, cases_of_block, by_job, files);
+    }
+  }
+
+  // How the block's figures name each level of `factor` (in the block's order), never as JSON:
+  // level_name(), else the label of the one case at that level, else "level k".
+  static std::vector<std::string> level_names(const store::BlockRecord& block,
+                                              const store::BlockFactor& factor,
+                                              const std::vector<std::string>& order,
+                                              const std::map<std::string, const CaseRow*>& by_job) {
+    std::vector<std::string> names;
+    for (std::size_t k = 0; k < factor.levels.size(); ++k) {
+      std::vector<std::string> holders;
+      for (const auto& label : order) {
+        if (level_of(block, label, factor.factor, by_job) == factor.levels[k].text) {
+          holders.push_back(label);
+        }
+      }
+      const bool by_case = holders.size() == 1 && holders[0].find('{') == std::string::npos;
+      names.push_back(
+          level_name(factor.levels[k].text, by_case ? holders[0] : fmt::format("level {}", k + 1)));
+    }
+    return names;
+  }
+
+  // Every level of the block's factors with its figure name (level_names()).
+  static std::vector<std::pair<std::string, std::string>> block_level_names(
+      const store::BlockRecord& block, const std::vector<std::string>& order,
+      const std::map<std::string, const CaseRow*>& by_job) {
+    std::vector<std::pair<std::string, std::string>> names;
+    for (const auto& factor : block.factors) {
+      const auto spelled = level_names(block, factor, order, by_job);
+      for (std::size_t k = 0; k < spelled.size(); ++k) {
+        names.emplace_back(factor.levels[k].text, spelled[k]);
+      }
+    }
+    return names;
+  }
+
+  // block_<N>_index_vs_time: each case's index over rotation time, the mean of its replicates with
+  // their range (min to max) as a band (report/block_figures.h). block_<N>_mean_vs_<factor>, for
+  // each factor of two levels or more: each case's mean index over the rotation (as in
+  // block_<N>_cases) with its 95 % interval, one series per group of cases equal in the block's
+  // other factors (as in block_<N>_factors).
+  void write_block_figures(const fs::path& stem, std::size_t b, const store::BlockRecord& block,
+                           const BlockCases& cases,
+                           const std::map<std::string, const CaseRow*>& by_job,
+                           std::vector<std::string>& files) const {
+    const std::string name = fmt::format("{}, block {} \"{}\"", study_.name, b + 1, block.label);
+    const auto names = block_level_names(block, cases.order, by_job);
+    plot::Figure curves;
+    curves.xlabel = "rotation time [s]";
+    curves.ylabel = index_label();
+    bool banded = false;
+    bool measured = false;
+    for (const auto& label : cases.order) {
+      std::vector<TimeSeries> runs;
+      for (const auto* run : cases.runs.at(label)) runs.push_back(samples_of(run->job));
+      curves.series.push_back(replicate_curve(with_level_names(label, names), runs));
+      banded = banded || curves.series.back().bounds == plot::Bounds::kBand;
+      measured = measured || !curves.series.back().xs.empty();
+    }
+    curves.title = name + (banded     ? "\nmean of each case's replicates, band: their min to max"
+                           : measured ? "\none run per case"
+                                      : "\nno case measured yet");
+    write_figure(curves, stem.string() + "_index_vs_time", files);
+
+    for (const auto& factor : block.factors) {
+      if (factor.levels.size() < 2) continue;
+      std::vector<LevelGroup> groups;
+      for (const auto& group : factor_groups(block, cases.order, factor.factor, by_job)) {
+        LevelGroup level_group;
+        for (const auto& [other, level] : group.others) {
+          level_group.label += (level_group.label.empty() ? "" : ", ") + other + "=" + level;
+        }
+        level_group.label = level_group.label.empty() ? "mean of the replicates"
+                                                      : with_level_names(level_group.label, names);
+        for (const auto& label : group.cases) {
+          level_group.points.push_back(
+              {level_of(block, label, factor.factor, by_job), mean_estimate(cases.runs.at(label))});
+        }
+        groups.push_back(std::move(level_group));
+      }
+      plot::Figure means =
+          level_means_figure(factor, level_names(block, factor, cases.order, by_job), groups);
+      // Lines of 60 characters at most: a legend beside the plot leaves the title little more.
+      means.title = fmt::format(
+          "{}\nmean {} over the rotation{}\nbars: 95 % interval of the mean (Student t)", name,
+          index_, averaging());
+      means.xlabel = factor_axis(factor.factor);
+      means.ylabel = "mean " + index_label() + " over the rotation";
+      write_figure(means, stem.string() + "_mean_vs_" + file_name_of(factor.factor), files);
     }
   }
 
@@ -523,6 +626,46 @@ class StudyReport {
     return "";
   }
 
+  // The level of `factor` at case `label` of the block, as text (empty when it has none).
+  static std::string level_of(const store::BlockRecord& block, const std::string& label,
+                              const std::string& factor,
+                              const std::map<std::string, const CaseRow*>& by_job) {
+    const auto it = by_job.find(block_job_of(block, label));
+    if (it == by_job.end() || !it->second->factors.count(factor)) return std::string();
+    return it->second->factors.at(factor);
+  }
+
+  // Cases of a block equal in its other factors (those with two levels or more): `with` spells
+  // those levels ("bed.dispersity=mono"), `others` holds them, `cases` in case order.
+  struct FactorGroup {
+    std::string with;
+    std::vector<std::pair<std::string, std::string>> others;  // factor, level text
+    std::vector<std::string> cases;
+  };
+  static std::vector<FactorGroup> factor_groups(
+      const store::BlockRecord& block, const std::vector<std::string>& order,
+      const std::string& factor, const std::map<std::string, const CaseRow*>& by_job) {
+    std::vector<FactorGroup> groups;
+    for (const auto& label : order) {
+      FactorGroup group;
+      for (const auto& f : block.factors) {
+        if (f.factor == factor || f.levels.size() < 2) continue;
+        const std::string level = level_of(block, label, f.factor, by_job);
+        group.with += (group.with.empty() ? "" : ", ") + f.factor + "=" + level;
+        group.others.emplace_back(f.factor, level);
+      }
+      const auto same = std::find_if(groups.begin(), groups.end(),
+                                     [&](const FactorGroup& g) { return g.with == group.with; });
+      if (same != groups.end()) {
+        same->cases.push_back(label);
+      } else {
+        group.cases.push_back(label);
+        groups.push_back(std::move(group));
+      }
+    }
+    return groups;
+  }
+
   // Each factor of the block with two levels or more: every level against the reference level,
   // among cases equal in the block's other factors ("with"). The change's interval comes from
   // both cases' replicates by the delta method with Welch's degrees of freedom.
@@ -534,9 +677,7 @@ class StudyReport {
         "factor", "level", "with", "runs", "mean " + index_, "reference", "change vs reference [%]",
         "verdict"};
     const auto value_of = [&](const std::string& label, const std::string& factor) {
-      const auto it = by_job.find(block_job_of(block, label));
-      if (it == by_job.end() || !it->second->factors.count(factor)) return std::string();
-      return it->second->factors.at(factor);
+      return level_of(block, label, factor, by_job);
     };
     for (const auto& factor : block.factors) {
       if (factor.levels.size() < 2) continue;
@@ -546,28 +687,16 @@ class StudyReport {
           if (level.text == references_.at(factor.factor)) reference = level.text;
         }
       }
-      // Groups of cases equal in the other factors, in case order.
-      std::vector<std::string> group_order;
-      std::map<std::string, std::vector<std::string>> groups;
-      for (const auto& label : order) {
-        std::string others;
-        for (const auto& f : block.factors) {
-          if (f.factor != factor.factor && f.levels.size() > 1) {
-            others += (others.empty() ? "" : ", ") + f.factor + "=" + value_of(label, f.factor);
-          }
-        }
-        if (!groups.count(others)) group_order.push_back(others);
-        groups[others].push_back(label);
-      }
-      for (const auto& others : group_order) {
+      for (const auto& group : factor_groups(block, order, factor.factor, by_job)) {
+        const std::string& others = group.with;
         std::string reference_case;
-        for (const auto& label : groups[others]) {
+        for (const auto& label : group.cases) {
           if (value_of(label, factor.factor) == reference) reference_case = label;
         }
         if (reference_case.empty()) continue;
         const Estimate ref = mean_estimate(runs[reference_case]);
         std::vector<Estimate> level_means;
-        for (const auto& label : groups[others]) {
+        for (const auto& label : group.cases) {
           const Estimate level = mean_estimate(runs[label]);
           if (level.n > 0) level_means.push_back(level);
           const bool is_reference = label == reference_case;
@@ -622,9 +751,7 @@ class StudyReport {
     }
     const auto cases = block_cases(block, by_job);
     const auto value_of = [&](const std::string& label, const std::string& factor) {
-      const auto it = by_job.find(block_job_of(block, label));
-      if (it == by_job.end() || !it->second->factors.count(factor)) return std::string();
-      return it->second->factors.at(factor);
+      return level_of(block, label, factor, by_job);
     };
     const auto& means = means_of(finding.index_name);
     for (const auto& factor : block.factors) {
