@@ -20,6 +20,8 @@
 #include "dem/cell_grid.h"
 #include "dem/contact_tables.h"
 #include "dem/engine.h"
+#include "dem/pair_list.h"
+#include "dem/sphere.h"
 #include "geometry/element.h"
 
 namespace dem {
@@ -171,7 +173,7 @@ class Simulation final : public Engine {
   const Particles& particles() const override { return p_; }
   std::size_t index_of(std::uint32_t id) const override { return index_of_id_.at(id); }
   std::uint64_t neighbour_builds() const override { return builds_; }
-  std::size_t neighbour_pairs() const override { return partner_.size(); }
+  std::size_t neighbour_pairs() const override { return pairs_.size(); }
   const std::vector<std::string>& warnings() const override { return warnings_; }
   double shortest_contact_time() const override { return tables_.shortest_contact_time(); }
 
@@ -182,18 +184,17 @@ class Simulation final : public Engine {
                         bytes(p_.inverse_inertia) + bytes(p_.position) + bytes(p_.velocity) +
                         bytes(p_.angular_velocity) + bytes(p_.force) + bytes(p_.torque) +
                         bytes(p_.position_at_build) + bytes(index_of_id_);
-    total += bytes(row_start_) + bytes(partner_) + bytes(history_) + bytes(touching_);
+    total += bytes(pairs_.row_start) + bytes(pairs_.partner) + bytes(history_) + bytes(touching_);
     total += bytes(candidate_start_) + bytes(candidate_element_) + bytes(candidate_slot_) +
              bytes(slot_start_) + bytes(slot_group_) + bytes(wall_history_) +
              bytes(slot_touching_) + bytes(slot_now_);
     total += bytes(spheres_) + bytes(contact_q_) + bytes(contact_rows_);
-    total += bytes(previous_row_start_) + bytes(previous_partner_) + bytes(previous_touching_);
-    total += bytes(scratch_cell_start_) + bytes(scratch_cell_of_) + bytes(scratch_members_) +
-             bytes(scratch_fill_) + bytes(scratch_order_) + bytes(scratch_keys_) +
+    total += bytes(previous_pairs_.row_start) + bytes(previous_pairs_.partner) +
+             bytes(previous_touching_);
+    total += pair_list_builder_.memory_bytes() + bytes(scratch_order_) + bytes(scratch_keys_) +
              bytes(scratch_wall_cell_start_);
     total += bytes(chunk_power_) + bytes(block_start_);
     for (const auto& c : crossing_) total += bytes(c);
-    for (const auto& f : scratch_pairs_) total += bytes(f);
     return total;
   }
 
@@ -211,10 +212,10 @@ class Simulation final : public Engine {
     s.torque = p_.torque;
     s.position_at_build = p_.position_at_build;
     for (std::uint32_t i = 0; i < p_.size(); ++i) {
-      for (std::uint32_t q = row_start_[i]; q < row_start_[i + 1]; ++q) {
+      for (std::uint32_t q = pairs_.row_start[i]; q < pairs_.row_start[i + 1]; ++q) {
         if (detail::is_zero(history_[q])) continue;
         const std::uint32_t a = p_.id[i];
-        const std::uint32_t b = p_.id[partner_[q]];
+        const std::uint32_t b = p_.id[pairs_.partner[q]];
         s.pair_histories.push_back(
             {std::min(a, b), std::max(a, b), detail::pack_history(history_[q])});
       }
@@ -440,13 +441,13 @@ class Simulation final : public Engine {
       const std::uint32_t j = index(h.id_b);
       const std::uint32_t a = std::min(i, j);
       const std::uint32_t b = std::max(i, j);
-      const auto first = partner_.begin() + row_start_[a];
-      const auto last = partner_.begin() + row_start_[a + 1];
+      const auto first = pairs_.partner.begin() + pairs_.row_start[a];
+      const auto last = pairs_.partner.begin() + pairs_.row_start[a + 1];
       const auto it = std::lower_bound(first, last, b);
       if (it == last || *it != b) {
         throw drumix::Error("engine state", "a pair history has no neighbour-list entry");
       }
-      const auto q = static_cast<std::size_t>(it - partner_.begin());
+      const auto q = static_cast<std::size_t>(it - pairs_.partner.begin());
       history_[q] = detail::unpack_history<History>(h.values);
       touching_[q] = 1;
     }
@@ -561,12 +562,11 @@ class Simulation final : public Engine {
     // and their buffers (with the capacity the last build gave them) take the new ones, so a
     // build does not allocate and page-fault megabytes afresh. The histories (24 bytes a list
     // entry) are moved instead, to keep the engine's memory per bead low.
-    std::swap(row_start_, previous_row_start_);
-    std::swap(partner_, previous_partner_);
+    std::swap(pairs_, previous_pairs_);
     std::swap(touching_, previous_touching_);
     const std::vector<History> old_history = std::move(history_);
-    const std::vector<std::uint32_t>& old_row = previous_row_start_;
-    const std::vector<std::uint32_t>& old_partner = previous_partner_;
+    const std::vector<std::uint32_t>& old_row = previous_pairs_.row_start;
+    const std::vector<std::uint32_t>& old_partner = previous_pairs_.partner;
     const std::vector<std::uint8_t>& old_touching = previous_touching_;
     std::vector<std::uint32_t> old_slot_start = std::move(slot_start_);
     std::vector<std::uint32_t> old_slot_group = std::move(slot_group_);
@@ -574,12 +574,12 @@ class Simulation final : public Engine {
     std::vector<std::uint8_t> old_slot_touching = std::move(slot_touching_);
 
     if (scene_.neighbours.reference_search) {
-      build_pairs_reference();
+      build_pair_list_by_brute_force(spheres_, skin_, pairs_);
     } else {
-      build_pairs_grid(grid);
+      pair_list_builder_.build(grid, spheres_, skin_, threads_, pairs_);
     }
-    history_.assign(partner_.size(), History{});
-    touching_.assign(partner_.size(), 0);
+    history_.assign(pairs_.size(), History{});
+    touching_.assign(pairs_.size(), 0);
     const bool keep_only_overlapping =
         scene_.neighbours.separated_history == SeparatedHistory::kKeepUntilRebuild;
     const std::size_t old_count = old_row.empty() ? 0 : old_row.size() - 1;
@@ -587,8 +587,8 @@ class Simulation final : public Engine {
       // Row by row, each writing only its own entries.
       DRUMIX_OMP(omp parallel for num_threads(threads_) schedule(static) if (threads_ > 1))
       for (std::uint32_t i = 0; i < n; ++i) {
-        for (std::uint32_t q = row_start_[i]; q < row_start_[i + 1]; ++q) {
-          const std::uint32_t j = partner_[q];
+        for (std::uint32_t q = pairs_.row_start[i]; q < pairs_.row_start[i + 1]; ++q) {
+          const std::uint32_t j = pairs_.partner[q];
           std::uint32_t a = order[i];
           std::uint32_t b = order[j];
           if (a > b) std::swap(a, b);
@@ -629,110 +629,6 @@ class Simulation final : public Engine {
     time_at_build_ = time_;
     ++builds_;
     sync_spheres();
-  }
-
-  bool listed(std::uint32_t i, std::uint32_t j) const {
-    const double cutoff = p_.radius[i] + p_.radius[j] + skin_;
-    return (p_.position[i] - p_.position[j]).squaredNorm() <= cutoff * cutoff;
-  }
-
-  // Half list, rows sorted by partner: pairs (i, j > i) within R_i + R_j + skin.
-  //
-  // Each pair is searched for by its larger bead (the one of higher index when both are equal):
-  // R_i + R_j + skin <= 2 R_i + skin when R_j <= R_i, so a bead need only scan the box of reach
-  // 2 R_i + skin. A small bead of a bi-disperse bed (most of the beads) then scans about a third
-  // of the cells that a reach of R_i + R_max + skin needed, and the list is the same set of pairs
-  // in the same order, so the stepping does not change. The pairs are binned into their rows
-  // (by the smaller index) by a counting sort, then each row is sorted by partner.
-  void build_pairs_grid(const CellGrid& grid) {
-    const std::uint32_t n = static_cast<std::uint32_t>(p_.size());
-    const std::size_t cells = grid.cell_count();
-    std::vector<std::uint32_t>& cell_start = scratch_cell_start_;
-    std::vector<std::uint32_t>& cell_of = scratch_cell_of_;
-    std::vector<std::uint32_t>& members = scratch_members_;
-    cell_start.assign(cells + 1, 0);
-    cell_of.resize(n);
-    for (std::uint32_t i = 0; i < n; ++i) {
-      cell_of[i] = grid.cell_of(p_.position[i]);
-      ++cell_start[cell_of[i] + 1];
-    }
-    for (std::size_t c = 0; c < cells; ++c) cell_start[c + 1] += cell_start[c];
-    members.resize(n);
-    {
-      std::vector<std::uint32_t>& fill = scratch_fill_;
-      fill.assign(cell_start.begin(), cell_start.end() - 1);
-      for (std::uint32_t i = 0; i < n; ++i) members[fill[cell_of[i]]++] = i;
-    }
-    const Sphere* spheres = spheres_.data();
-    // (row << 32) | partner, per thread; the rows are sorted below, so the order found does not
-    // matter.
-    scratch_pairs_.resize(static_cast<std::size_t>(threads_));
-    DRUMIX_OMP(omp parallel num_threads(threads_) if (threads_ > 1)) {
-      std::vector<std::uint64_t>& found =
-          scratch_pairs_[static_cast<std::size_t>(drumix::thread_index())];
-      found.clear();
-      DRUMIX_OMP(omp for schedule(static))
-      for (std::uint32_t i = 0; i < n; ++i) {
-        const Sphere si = spheres[i];
-        // The reach is padded by a relative 1e-9 so that rounding in the box corners cannot drop
-        // a pair that the test below (listed()'s expression) accepts: that test alone decides.
-        const double reach = (2.0 * si.radius + skin_) * (1.0 + 1e-9);
-        const drumix::Vec3& x = p_.position[i];
-        const auto lo = grid.coordinates(x - drumix::Vec3::Constant(reach));
-        const auto hi = grid.coordinates(x + drumix::Vec3::Constant(reach));
-        for (int z = lo[2]; z <= hi[2]; ++z) {
-          for (int y = lo[1]; y <= hi[1]; ++y) {
-            const std::uint32_t first = grid.index({lo[0], y, z});
-            const std::uint32_t last = grid.index({hi[0], y, z});
-            for (std::uint32_t m = cell_start[first]; m < cell_start[last + 1]; ++m) {
-              const std::uint32_t j = members[m];
-              const Sphere& sj = spheres[j];
-              if (sj.radius > si.radius || (sj.radius == si.radius && j <= i)) continue;
-              const drumix::Vec3 d(si.x - sj.x, si.y - sj.y, si.z - sj.z);
-              const double cutoff = si.radius + sj.radius + skin_;
-              if (d.squaredNorm() > cutoff * cutoff) continue;
-              const std::uint32_t a = std::min(i, j);
-              const std::uint32_t b = std::max(i, j);
-              found.push_back((static_cast<std::uint64_t>(a) << 32) | b);
-            }
-          }
-        }
-      }
-    }
-    row_start_.assign(n + 1, 0);
-    std::size_t total = 0;
-    for (const auto& found : scratch_pairs_) {
-      for (const std::uint64_t f : found) ++row_start_[(f >> 32) + 1];
-      total += found.size();
-    }
-    for (std::uint32_t i = 0; i < n; ++i) row_start_[i + 1] += row_start_[i];
-    partner_.resize(total);
-    {
-      std::vector<std::uint32_t>& fill = scratch_fill_;
-      fill.assign(row_start_.begin(), row_start_.end() - 1);
-      for (const auto& found : scratch_pairs_) {
-        for (const std::uint64_t f : found) {
-          partner_[fill[f >> 32]++] = static_cast<std::uint32_t>(f & 0xffffffffu);
-        }
-      }
-    }
-    DRUMIX_OMP(omp parallel for num_threads(threads_) schedule(static) if (threads_ > 1))
-    for (std::uint32_t i = 0; i < n; ++i) {
-      std::sort(partner_.begin() + row_start_[i], partner_.begin() + row_start_[i + 1]);
-    }
-  }
-
-  // The oracle: every pair checked.
-  void build_pairs_reference() {
-    const std::uint32_t n = static_cast<std::uint32_t>(p_.size());
-    row_start_.assign(n + 1, 0);
-    partner_.clear();
-    for (std::uint32_t i = 0; i < n; ++i) {
-      for (std::uint32_t j = i + 1; j < n; ++j) {
-        if (listed(i, j)) partner_.push_back(j);
-      }
-      row_start_[i + 1] = static_cast<std::uint32_t>(partner_.size());
-    }
   }
 
   drumix::Vec3 to_body(const ElementRef& e, const drumix::Vec3& x) const {
@@ -906,11 +802,11 @@ class Simulation final : public Engine {
   // bead thus sums in the serial order, and every contact is computed once.
   void parallel_pair_forces(bool update_history) {
     const std::uint32_t n = static_cast<std::uint32_t>(p_.size());
-    const std::size_t entries = partner_.size();
+    const std::size_t entries = pairs_.size();
     if (contact_q_.size() < entries) contact_q_.resize(entries);
     if (contact_rows_.size() < n) contact_rows_.resize(n);
-    const std::uint32_t* row_start = row_start_.data();
-    const std::uint32_t* partner = partner_.data();
+    const std::uint32_t* row_start = pairs_.row_start.data();
+    const std::uint32_t* partner = pairs_.partner.data();
     drumix::Vec3* force = p_.force.data();
     drumix::Vec3* torque = p_.torque.data();
 
@@ -921,11 +817,11 @@ class Simulation final : public Engine {
         block_start_[0] = 0;
         for (int b = 1; b < team; ++b) {
           const std::size_t target = entries * static_cast<std::size_t>(b) / team;
-          const auto at = std::lower_bound(row_start_.begin(), row_start_.end() - 1,
+          const auto at = std::lower_bound(pairs_.row_start.begin(), pairs_.row_start.end() - 1,
                                            static_cast<std::uint32_t>(target));
           block_start_[static_cast<std::size_t>(b)] =
               std::max(block_start_[static_cast<std::size_t>(b) - 1],
-                       static_cast<std::uint32_t>(at - row_start_.begin()));
+                       static_cast<std::uint32_t>(at - pairs_.row_start.begin()));
         }
         crossing_.resize(static_cast<std::size_t>(team));
       }  // (an implicit barrier)
@@ -976,7 +872,7 @@ class Simulation final : public Engine {
   void detect_pair_contacts() {
     const std::uint32_t n = static_cast<std::uint32_t>(p_.size());
     // At most one contact per list entry, and one row per particle.
-    if (contact_q_.size() < partner_.size()) contact_q_.resize(partner_.size());
+    if (contact_q_.size() < pairs_.size()) contact_q_.resize(pairs_.size());
     if (contact_rows_.size() < n) contact_rows_.resize(n);
     contact_row_count_ = detect_rows(0, n, contact_q_.data(), contact_rows_.data()).rows;
   }
@@ -1003,8 +899,8 @@ class Simulation final : public Engine {
   DetectedRows detect_rows(std::uint32_t first_bead, std::uint32_t end_bead, std::uint32_t* q_out,
                            ContactRow* rows_out) {
     const bool clear_separated = scene_.neighbours.separated_history == SeparatedHistory::kClear;
-    const std::uint32_t* row_start = row_start_.data();
-    const std::uint32_t* partner = partner_.data();
+    const std::uint32_t* row_start = pairs_.row_start.data();
+    const std::uint32_t* partner = pairs_.partner.data();
     const Sphere* spheres = spheres_.data();
     std::uint8_t* touching = touching_.data();
     std::uint32_t contacts = 0;
@@ -1044,7 +940,7 @@ class Simulation final : public Engine {
   DRUMIX_ALWAYS_INLINE contact::ContactForces pair_force(std::uint32_t i,
                                                          const contact::ParticleState& pi,
                                                          std::uint32_t q, bool update_history) {
-    const std::uint32_t j = partner_[q];
+    const std::uint32_t j = pairs_.partner[q];
     const contact::ParticleState pj{p_.position[j], p_.velocity[j], p_.angular_velocity[j],
                                     p_.radius[j]};
     const drumix::Vec3 d = pi.position - pj.position;
@@ -1062,7 +958,7 @@ class Simulation final : public Engine {
   DRUMIX_ALWAYS_INLINE void run_rows(const ContactRow* rows, std::uint32_t row_count,
                                      const std::uint32_t* q_list, bool update_history,
                                      std::uint32_t end_bead, const CrossingForce* kept) {
-    const std::uint32_t* partner = partner_.data();
+    const std::uint32_t* partner = pairs_.partner.data();
     drumix::Vec3* force = p_.force.data();
     drumix::Vec3* torque = p_.torque.data();
     std::uint32_t k = 0;
@@ -1132,8 +1028,8 @@ class Simulation final : public Engine {
     for (std::uint32_t i = 0; i < p_.size(); ++i) {
       const contact::ParticleState pi{p_.position[i], p_.velocity[i], p_.angular_velocity[i],
                                       p_.radius[i]};
-      for (std::uint32_t q = row_start_[i]; q < row_start_[i + 1]; ++q) {
-        const std::uint32_t j = partner_[q];
+      for (std::uint32_t q = pairs_.row_start[i]; q < pairs_.row_start[i + 1]; ++q) {
+        const std::uint32_t j = pairs_.partner[q];
         const contact::ParticleState pj{p_.position[j], p_.velocity[j], p_.angular_velocity[j],
                                         p_.radius[j]};
         if (const auto k = contact::pair_kinematics(pi, pj)) visit(i, j, q, *k);
@@ -1178,28 +1074,18 @@ class Simulation final : public Engine {
   std::vector<std::size_t> index_of_id_;
   std::vector<std::string> warnings_;
 
-  // Pair neighbour list (CSR half list) with the contact history stored beside it.
-  std::vector<std::uint32_t> row_start_;
-  std::vector<std::uint32_t> partner_;
+  // Pair neighbour list with the contact history stored beside it.
+  PairList pairs_;
   std::vector<History> history_;
   std::vector<std::uint8_t> touching_;
 
-  // Position and radius of each particle in one 32-byte record, the only per-particle data the
-  // contact detection reads; kept equal to p_.position and p_.radius by the drift and sync_spheres.
-  struct alignas(32) Sphere {
-    double x, y, z, radius;
-  };
+  // Kept equal to p_.position and p_.radius by the drift and sync_spheres.
   std::vector<Sphere> spheres_;
   // The previous build's pair lists (see build_lists).
-  std::vector<std::uint32_t> previous_row_start_;
-  std::vector<std::uint32_t> previous_partner_;
+  PairList previous_pairs_;
   std::vector<std::uint8_t> previous_touching_;
   // Reused by every neighbour build, so a build allocates (and page-faults) nothing new.
-  std::vector<std::uint32_t> scratch_cell_start_;
-  std::vector<std::uint32_t> scratch_cell_of_;
-  std::vector<std::uint32_t> scratch_members_;
-  std::vector<std::uint32_t> scratch_fill_;
-  std::vector<std::vector<std::uint64_t>> scratch_pairs_;
+  PairListBuilder pair_list_builder_;
   std::vector<std::uint32_t> scratch_order_;
   std::vector<std::uint64_t> scratch_keys_;
   std::vector<std::uint32_t> scratch_wall_cell_start_;

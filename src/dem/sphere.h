@@ -1,0 +1,12 @@
+#pragma once
+
+namespace dem {
+
+// Position and radius of a particle in one 32-byte record: the only per-particle data that the
+// pair search and the contact detection read, so that each neighbour costs one cache line half
+// instead of a position and a radius in two arrays.
+struct alignas(32) Sphere {
+  double x, y, z, radius;
+};
+
+}  // namespace dem
