@@ -22,6 +22,8 @@
 #include "dem/engine.h"
 #include "dem/pair_list.h"
 #include "dem/sphere.h"
+#include "dem/wall_candidates.h"
+#include "dem/wall_elements.h"
 #include "geometry/element.h"
 
 namespace dem {
@@ -185,14 +187,15 @@ class Simulation final : public Engine {
                         bytes(p_.angular_velocity) + bytes(p_.force) + bytes(p_.torque) +
                         bytes(p_.position_at_build) + bytes(index_of_id_);
     total += bytes(pairs_.row_start) + bytes(pairs_.partner) + bytes(history_) + bytes(touching_);
-    total += bytes(candidate_start_) + bytes(candidate_element_) + bytes(candidate_slot_) +
-             bytes(slot_start_) + bytes(slot_group_) + bytes(wall_history_) +
-             bytes(slot_touching_) + bytes(slot_now_);
+    total += bytes(wall_candidates_.candidate_start) + bytes(wall_candidates_.candidate_element) +
+             bytes(wall_candidates_.candidate_slot) + bytes(wall_candidates_.slot_start) +
+             bytes(wall_candidates_.slot_group) + bytes(wall_history_) + bytes(slot_touching_) +
+             bytes(slot_now_);
     total += bytes(spheres_) + bytes(contact_q_) + bytes(contact_rows_);
     total += bytes(previous_pairs_.row_start) + bytes(previous_pairs_.partner) +
              bytes(previous_touching_);
     total += pair_list_builder_.memory_bytes() + bytes(scratch_order_) + bytes(scratch_keys_) +
-             bytes(scratch_wall_cell_start_);
+             wall_candidate_builder_.memory_bytes();
     total += bytes(chunk_power_) + bytes(block_start_);
     for (const auto& c : crossing_) total += bytes(c);
     return total;
@@ -219,9 +222,10 @@ class Simulation final : public Engine {
         s.pair_histories.push_back(
             {std::min(a, b), std::max(a, b), detail::pack_history(history_[q])});
       }
-      for (std::uint32_t q = slot_start_[i]; q < slot_start_[i + 1]; ++q) {
+      for (std::uint32_t q = wall_candidates_.slot_start[i]; q < wall_candidates_.slot_start[i + 1];
+           ++q) {
         if (detail::is_zero(wall_history_[q])) continue;
-        const auto& g = groups_[slot_group_[q]];
+        const auto& g = wall_elements_.groups[wall_candidates_.slot_group[q]];
         s.wall_histories.push_back(
             {p_.id[i], g.first, g.second, detail::pack_history(wall_history_[q])});
       }
@@ -246,7 +250,7 @@ class Simulation final : public Engine {
           e.elastic += detail::contact_energy<Model>(
               tables_.pair(p_.particle_class[i], p_.particle_class[j]), k, history_[q]);
         });
-    for_each_wall_contact([&](std::uint32_t i, std::uint32_t slot, const ElementRef& element,
+    for_each_wall_contact([&](std::uint32_t i, std::uint32_t slot, const WallElementRef& element,
                               const contact::PairKinematics& k, const drumix::Vec3&) {
       e.elastic += detail::contact_energy<Model>(
           tables_.wall(p_.particle_class[i], scene_.walls[element.wall].material), k,
@@ -269,28 +273,12 @@ class Simulation final : public Engine {
 
   std::size_t wall_contact_count() const override {
     std::size_t n = 0;
-    for_each_wall_contact([&](std::uint32_t, std::uint32_t, const ElementRef&,
+    for_each_wall_contact([&](std::uint32_t, std::uint32_t, const WallElementRef&,
                               const contact::PairKinematics&, const drumix::Vec3&) { ++n; });
     return n;
   }
 
  private:
-  // A wall element with what the loops need to find its wall and its history key.
-  struct ElementRef {
-    geometry::WallElement element;
-    std::uint32_t wall = 0;
-    std::uint32_t group = 0;  // index into groups_
-    geometry::Aabb body_bounds;
-    bool invariant = false;  // the wall's motion leaves its surface in place
-  };
-  // Where each wall is at the current time.
-  struct WallPose {
-    Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
-    double angular_speed = 0.0;
-    bool active = true;
-    bool moving = false;
-  };
-
   // ---- setup ----
 
   static void check_finite(const ParticleInit& init, std::size_t index) {
@@ -379,32 +367,8 @@ class Simulation final : public Engine {
       warnings_.push_back(text);
     }
 
-    elements_.clear();
-    groups_.clear();
-    for (std::uint32_t w = 0; w < scene_.walls.size(); ++w) {
-      const Wall& wall = scene_.walls[w];
-      if (!wall.history_groups.empty() && wall.history_groups.size() != wall.elements.size()) {
-        throw drumix::Error("wall '" + wall.name + "'", "one history group per element needed");
-      }
-      std::vector<std::pair<std::uint32_t, std::uint32_t>> local_groups;
-      for (std::uint32_t e = 0; e < wall.elements.size(); ++e) {
-        const std::uint32_t local = wall.history_groups.empty() ? e : wall.history_groups[e];
-        ElementRef ref{wall.elements[e], w, 0, geometry::body_bounds(wall.elements[e]),
-                       geometry::invariant_under(wall.elements[e], wall.motion)};
-        const auto key = std::make_pair(w, local);
-        const auto it = std::find(groups_.begin(), groups_.end(), key);
-        ref.group = static_cast<std::uint32_t>(it - groups_.begin());
-        if (it == groups_.end()) groups_.push_back(key);
-        elements_.push_back(ref);
-      }
-    }
+    wall_elements_ = collect_wall_elements(scene_.walls);
     poses_.assign(scene_.walls.size(), WallPose{});
-    // Per wall, the bounds of the elements its rotation moves: one displacement bound per wall
-    // and step instead of one per element (an STL drum has thousands).
-    moving_bounds_.assign(scene_.walls.size(), geometry::Aabb::empty());
-    for (const auto& e : elements_) {
-      if (!e.invariant) moving_bounds_[e.wall].expand(e.body_bounds);
-    }
     update_wall_poses();
   }
 
@@ -454,8 +418,10 @@ class Simulation final : public Engine {
     for (const auto& h : s.wall_histories) {
       const std::size_t i = index(h.id);
       bool found = false;
-      for (std::uint32_t q = slot_start_[i]; q < slot_start_[i + 1]; ++q) {
-        if (groups_[slot_group_[q]] == std::make_pair(h.wall, h.group)) {
+      for (std::uint32_t q = wall_candidates_.slot_start[i]; q < wall_candidates_.slot_start[i + 1];
+           ++q) {
+        if (wall_elements_.groups[wall_candidates_.slot_group[q]] ==
+            std::make_pair(h.wall, h.group)) {
           wall_history_[q] = detail::unpack_history<History>(h.values);
           slot_touching_[q] = 1;
           found = true;
@@ -502,18 +468,7 @@ class Simulation final : public Engine {
     }
   }
 
-  void update_wall_poses() {
-    for (std::size_t w = 0; w < scene_.walls.size(); ++w) {
-      const auto& wall = scene_.walls[w];
-      WallPose& pose = poses_[w];
-      pose.active = time_ < wall.removal_time;
-      pose.moving = !wall.motion.is_static();
-      if (pose.moving) {
-        pose.rotation = wall.motion.rotation(time_);
-        pose.angular_speed = wall.motion.spin.angular_speed(time_);
-      }
-    }
-  }
+  void update_wall_poses() { dem::update_wall_poses(scene_.walls, time_, poses_); }
 
   // `max_sq`: the largest squared particle displacement since the last build [m2].
   bool needs_rebuild(double max_sq) const {
@@ -525,9 +480,10 @@ class Simulation final : public Engine {
     }
     double wall_shift = 0.0;
     for (std::size_t w = 0; w < scene_.walls.size(); ++w) {
-      if (moving_bounds_[w].is_empty() || !poses_[w].active) continue;
-      wall_shift = std::max(wall_shift, scene_.walls[w].motion.max_displacement(
-                                            moving_bounds_[w], time_at_build_, time_));
+      if (wall_elements_.moving_bounds[w].is_empty() || !poses_[w].active) continue;
+      wall_shift =
+          std::max(wall_shift, scene_.walls[w].motion.max_displacement(
+                                   wall_elements_.moving_bounds[w], time_at_build_, time_));
     }
     return std::sqrt(max_sq) + wall_shift > 0.5 * skin_;
   }
@@ -568,8 +524,8 @@ class Simulation final : public Engine {
     const std::vector<std::uint32_t>& old_row = previous_pairs_.row_start;
     const std::vector<std::uint32_t>& old_partner = previous_pairs_.partner;
     const std::vector<std::uint8_t>& old_touching = previous_touching_;
-    std::vector<std::uint32_t> old_slot_start = std::move(slot_start_);
-    std::vector<std::uint32_t> old_slot_group = std::move(slot_group_);
+    std::vector<std::uint32_t> old_slot_start = std::move(wall_candidates_.slot_start);
+    std::vector<std::uint32_t> old_slot_group = std::move(wall_candidates_.slot_group);
     std::vector<History> old_wall_history = std::move(wall_history_);
     std::vector<std::uint8_t> old_slot_touching = std::move(slot_touching_);
 
@@ -614,9 +570,10 @@ class Simulation final : public Engine {
       for (std::uint32_t i = 0; i < n; ++i) {
         const std::uint32_t a = order[i];
         if (a + 1 >= old_slot_start.size()) continue;
-        for (std::uint32_t q = slot_start_[i]; q < slot_start_[i + 1]; ++q) {
+        for (std::uint32_t q = wall_candidates_.slot_start[i];
+             q < wall_candidates_.slot_start[i + 1]; ++q) {
           for (std::uint32_t r = old_slot_start[a]; r < old_slot_start[a + 1]; ++r) {
-            if (old_slot_group[r] != slot_group_[q]) continue;
+            if (old_slot_group[r] != wall_candidates_.slot_group[q]) continue;
             wall_history_[q] = old_wall_history[r];
             slot_touching_[q] = old_slot_touching[r];
             break;
@@ -631,92 +588,14 @@ class Simulation final : public Engine {
     sync_spheres();
   }
 
-  drumix::Vec3 to_body(const ElementRef& e, const drumix::Vec3& x) const {
-    const auto& motion = scene_.walls[e.wall].motion;
-    if (!poses_[e.wall].moving) return x;
-    return motion.origin + poses_[e.wall].rotation.transpose() * (x - motion.origin);
-  }
-
-  // Per particle, the wall elements within R_i + skin; elements are binned into the particle
-  // grid by their inflated world bounds, so each particle looks only at its own cell's list.
+  // The wall candidates of the current positions, with fresh (zero) histories.
   void build_wall_candidates(const CellGrid& grid) {
-    const std::size_t n = p_.size();
-    const std::size_t cells = grid.cell_count();
-    const double inflate = max_radius_ + skin_;
-    const auto& dims = grid.dims();
-    const drumix::Vec3 grid_lower = grid.lower();
-    const drumix::Vec3 grid_upper =
-        grid_lower + grid.cell_size() * drumix::Vec3(dims[0], dims[1], dims[2]);
-    std::vector<std::pair<std::array<int, 3>, std::array<int, 3>>> ranges(elements_.size());
-    std::vector<std::uint8_t> binned(elements_.size(), 0);
-    std::vector<std::uint32_t>& cell_start = scratch_wall_cell_start_;
-    cell_start.assign(cells + 1, 0);
-    for (std::size_t e = 0; e < elements_.size(); ++e) {
-      const auto& ref = elements_[e];
-      if (!poses_[ref.wall].active) continue;
-      geometry::Aabb box =
-          geometry::transformed(ref.body_bounds, scene_.walls[ref.wall].motion, time_);
-      box.lower -= drumix::Vec3::Constant(inflate);
-      box.upper += drumix::Vec3::Constant(inflate);
-      if ((box.upper.array() < grid_lower.array()).any() ||
-          (box.lower.array() > grid_upper.array()).any()) {
-        continue;
-      }
-      ranges[e] = {grid.coordinates(box.lower.cwiseMax(grid_lower)),
-                   grid.coordinates(box.upper.cwiseMin(grid_upper))};
-      binned[e] = 1;
-      const auto& [lo, hi] = ranges[e];
-      for (int z = lo[2]; z <= hi[2]; ++z)
-        for (int y = lo[1]; y <= hi[1]; ++y)
-          for (int x = lo[0]; x <= hi[0]; ++x) ++cell_start[grid.index({x, y, z}) + 1];
-    }
-    for (std::size_t c = 0; c < cells; ++c) cell_start[c + 1] += cell_start[c];
-    std::vector<std::uint32_t> cell_elements(cell_start[cells]);
-    {
-      std::vector<std::uint32_t> fill(cell_start.begin(), cell_start.end() - 1);
-      for (std::uint32_t e = 0; e < elements_.size(); ++e) {
-        if (!binned[e]) continue;
-        const auto& [lo, hi] = ranges[e];
-        for (int z = lo[2]; z <= hi[2]; ++z)
-          for (int y = lo[1]; y <= hi[1]; ++y)
-            for (int x = lo[0]; x <= hi[0]; ++x) cell_elements[fill[grid.index({x, y, z})]++] = e;
-      }
-    }
-
-    candidate_start_.assign(n + 1, 0);
-    candidate_element_.clear();
-    candidate_slot_.clear();
-    slot_start_.assign(n + 1, 0);
-    slot_group_.clear();
-    std::vector<std::uint32_t> found;
-    for (std::uint32_t i = 0; i < n; ++i) {
-      found.clear();
-      const std::uint32_t c = grid.cell_of(p_.position[i]);
-      for (std::uint32_t m = cell_start[c]; m < cell_start[c + 1]; ++m) {
-        const std::uint32_t e = cell_elements[m];
-        const auto& ref = elements_[e];
-        if (geometry::within_reach(ref.element, to_body(ref, p_.position[i]),
-                                   p_.radius[i] + skin_)) {
-          found.push_back(e);
-        }
-      }
-      // Group order, then element order: one history slot per group.
-      std::sort(found.begin(), found.end(), [&](std::uint32_t a, std::uint32_t b) {
-        return std::make_pair(elements_[a].group, a) < std::make_pair(elements_[b].group, b);
-      });
-      for (const std::uint32_t e : found) {
-        if (slot_group_.size() == slot_start_[i] || slot_group_.back() != elements_[e].group) {
-          slot_group_.push_back(elements_[e].group);
-        }
-        candidate_element_.push_back(e);
-        candidate_slot_.push_back(static_cast<std::uint32_t>(slot_group_.size() - 1));
-      }
-      candidate_start_[i + 1] = static_cast<std::uint32_t>(candidate_element_.size());
-      slot_start_[i + 1] = static_cast<std::uint32_t>(slot_group_.size());
-    }
-    wall_history_.assign(slot_group_.size(), History{});
-    slot_touching_.assign(slot_group_.size(), 0);
-    slot_now_.assign(slot_group_.size(), 0);
+    wall_candidate_builder_.build(grid, scene_.walls, wall_elements_, poses_, time_, p_.position,
+                                  p_.radius, max_radius_, skin_, wall_candidates_);
+    const std::size_t slots = wall_candidates_.slot_group.size();
+    wall_history_.assign(slots, History{});
+    slot_touching_.assign(slots, 0);
+    slot_now_.assign(slots, 0);
   }
 
   // ---- forces ----
@@ -758,14 +637,15 @@ class Simulation final : public Engine {
 
   // The wall contacts of bead i, added to its force and torque; returns their power [W].
   double wall_forces(std::uint32_t i, bool update_history) {
-    if (candidate_start_[i] == candidate_start_[i + 1]) return 0.0;
+    if (wall_candidates_.candidate_start[i] == wall_candidates_.candidate_start[i + 1]) return 0.0;
     double power = 0.0;
     const contact::ParticleState pi{p_.position[i], p_.velocity[i], p_.angular_velocity[i],
                                     p_.radius[i]};
-    for (std::uint32_t c = candidate_start_[i]; c < candidate_start_[i + 1]; ++c) {
-      const ElementRef& ref = elements_[candidate_element_[c]];
+    for (std::uint32_t c = wall_candidates_.candidate_start[i];
+         c < wall_candidates_.candidate_start[i + 1]; ++c) {
+      const WallElementRef& ref = wall_elements_.elements[wall_candidates_.candidate_element[c]];
       const WallPose& pose = poses_[ref.wall];
-      const std::uint32_t slot = candidate_slot_[c];
+      const std::uint32_t slot = wall_candidates_.candidate_slot[c];
       // One contact per flat surface: where a bead sits exactly over a seam of a triangulated
       // plane, both triangles may claim it; the first one of the group acts.
       if (!pose.active || slot_now_[slot]) continue;
@@ -782,7 +662,8 @@ class Simulation final : public Engine {
       power += f.force_i.dot(wall_velocity);
     }
     // Primitive and mesh wall histories end as soon as the contact does (spec §6).
-    for (std::uint32_t s = slot_start_[i]; s < slot_start_[i + 1]; ++s) {
+    for (std::uint32_t s = wall_candidates_.slot_start[i]; s < wall_candidates_.slot_start[i + 1];
+         ++s) {
       if (slot_touching_[s] && !slot_now_[s]) wall_history_[s] = History{};
       slot_touching_[s] = slot_now_[s];
       slot_now_[s] = 0;
@@ -999,9 +880,9 @@ class Simulation final : public Engine {
 
   // The contact of particle i with a wall element, if they overlap: its kinematics, the contact
   // point and the wall's velocity there, all in the world frame.
-  bool wall_contact(const ElementRef& ref, const WallPose& pose, const contact::ParticleState& pi,
-                    contact::PairKinematics& k, drumix::Vec3& point,
-                    drumix::Vec3& wall_velocity) const {
+  bool wall_contact(const WallElementRef& ref, const WallPose& pose,
+                    const contact::ParticleState& pi, contact::PairKinematics& k,
+                    drumix::Vec3& point, drumix::Vec3& wall_velocity) const {
     const auto& motion = scene_.walls[ref.wall].motion;
     const drumix::Vec3 body = pose.moving
                                   ? drumix::Vec3(motion.origin + pose.rotation.transpose() *
@@ -1045,10 +926,11 @@ class Simulation final : public Engine {
       // Candidates come sorted by group: a slot that already gave a contact gives no second one,
       // as in compute_forces.
       std::uint32_t last_slot = std::numeric_limits<std::uint32_t>::max();
-      for (std::uint32_t c = candidate_start_[i]; c < candidate_start_[i + 1]; ++c) {
-        const ElementRef& ref = elements_[candidate_element_[c]];
+      for (std::uint32_t c = wall_candidates_.candidate_start[i];
+           c < wall_candidates_.candidate_start[i + 1]; ++c) {
+        const WallElementRef& ref = wall_elements_.elements[wall_candidates_.candidate_element[c]];
         const WallPose& pose = poses_[ref.wall];
-        const std::uint32_t slot = candidate_slot_[c];
+        const std::uint32_t slot = wall_candidates_.candidate_slot[c];
         if (slot == last_slot) continue;
         drumix::Vec3 point;
         drumix::Vec3 wall_velocity;
@@ -1088,7 +970,6 @@ class Simulation final : public Engine {
   PairListBuilder pair_list_builder_;
   std::vector<std::uint32_t> scratch_order_;
   std::vector<std::uint64_t> scratch_keys_;
-  std::vector<std::uint32_t> scratch_wall_cell_start_;
   // The pairs touching now, from detect_pair_contacts: their list entries q, grouped in rows of
   // particle i (a row ends at contact index `end`). Both arrays are sized for the whole list and
   // all particles; the first contact_row_count_ rows are in use.
@@ -1108,15 +989,10 @@ class Simulation final : public Engine {
 
   // Walls: elements, history groups (wall, local group), current poses, per-particle candidates
   // and history slots (one per group a particle is near).
-  std::vector<ElementRef> elements_;
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> groups_;
+  WallElements wall_elements_;
   std::vector<WallPose> poses_;
-  std::vector<geometry::Aabb> moving_bounds_;
-  std::vector<std::uint32_t> candidate_start_;
-  std::vector<std::uint32_t> candidate_element_;
-  std::vector<std::uint32_t> candidate_slot_;
-  std::vector<std::uint32_t> slot_start_;
-  std::vector<std::uint32_t> slot_group_;
+  WallCandidates wall_candidates_;
+  WallCandidateBuilder wall_candidate_builder_;
   std::vector<History> wall_history_;
   std::vector<std::uint8_t> slot_touching_;
   std::vector<std::uint8_t> slot_now_;

@@ -1,0 +1,110 @@
+#include "dem/wall_candidates.h"
+
+#include <algorithm>
+#include <array>
+#include <utility>
+
+#include "geometry/aabb.h"
+
+namespace dem {
+
+namespace {
+
+// `x` in the body frame of the element's wall as it stands now.
+drumix::Vec3 to_body(const WallElementRef& e, const std::vector<Wall>& walls,
+                     const std::vector<WallPose>& poses, const drumix::Vec3& x) {
+  const auto& motion = walls[e.wall].motion;
+  if (!poses[e.wall].moving) return x;
+  return motion.origin + poses[e.wall].rotation.transpose() * (x - motion.origin);
+}
+
+}  // namespace
+
+void WallCandidateBuilder::build(const CellGrid& grid, const std::vector<Wall>& walls,
+                                 const WallElements& wall_elements,
+                                 const std::vector<WallPose>& poses, double time,
+                                 const std::vector<drumix::Vec3>& positions,
+                                 const std::vector<double>& radius, double max_radius, double skin,
+                                 WallCandidates& out) {
+  const std::vector<WallElementRef>& elements = wall_elements.elements;
+  const std::size_t n = positions.size();
+  const std::size_t cells = grid.cell_count();
+  const double inflate = max_radius + skin;
+  const auto& dims = grid.dims();
+  const drumix::Vec3 grid_lower = grid.lower();
+  const drumix::Vec3 grid_upper =
+      grid_lower + grid.cell_size() * drumix::Vec3(dims[0], dims[1], dims[2]);
+  std::vector<std::pair<std::array<int, 3>, std::array<int, 3>>> ranges(elements.size());
+  std::vector<std::uint8_t> binned(elements.size(), 0);
+  std::vector<std::uint32_t>& cell_start = cell_start_;
+  cell_start.assign(cells + 1, 0);
+  for (std::size_t e = 0; e < elements.size(); ++e) {
+    const auto& ref = elements[e];
+    if (!poses[ref.wall].active) continue;
+    geometry::Aabb box = geometry::transformed(ref.body_bounds, walls[ref.wall].motion, time);
+    box.lower -= drumix::Vec3::Constant(inflate);
+    box.upper += drumix::Vec3::Constant(inflate);
+    if ((box.upper.array() < grid_lower.array()).any() ||
+        (box.lower.array() > grid_upper.array()).any()) {
+      continue;
+    }
+    ranges[e] = {grid.coordinates(box.lower.cwiseMax(grid_lower)),
+                 grid.coordinates(box.upper.cwiseMin(grid_upper))};
+    binned[e] = 1;
+    const auto& [lo, hi] = ranges[e];
+    for (int z = lo[2]; z <= hi[2]; ++z)
+      for (int y = lo[1]; y <= hi[1]; ++y)
+        for (int x = lo[0]; x <= hi[0]; ++x) ++cell_start[grid.index({x, y, z}) + 1];
+  }
+  for (std::size_t c = 0; c < cells; ++c) cell_start[c + 1] += cell_start[c];
+  std::vector<std::uint32_t> cell_elements(cell_start[cells]);
+  {
+    std::vector<std::uint32_t> fill(cell_start.begin(), cell_start.end() - 1);
+    for (std::uint32_t e = 0; e < elements.size(); ++e) {
+      if (!binned[e]) continue;
+      const auto& [lo, hi] = ranges[e];
+      for (int z = lo[2]; z <= hi[2]; ++z)
+        for (int y = lo[1]; y <= hi[1]; ++y)
+          for (int x = lo[0]; x <= hi[0]; ++x) cell_elements[fill[grid.index({x, y, z})]++] = e;
+    }
+  }
+
+  out.candidate_start.assign(n + 1, 0);
+  out.candidate_element.clear();
+  out.candidate_slot.clear();
+  out.slot_start.assign(n + 1, 0);
+  out.slot_group.clear();
+  std::vector<std::uint32_t> found;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    found.clear();
+    const std::uint32_t c = grid.cell_of(positions[i]);
+    for (std::uint32_t m = cell_start[c]; m < cell_start[c + 1]; ++m) {
+      const std::uint32_t e = cell_elements[m];
+      const auto& ref = elements[e];
+      if (geometry::within_reach(ref.element, to_body(ref, walls, poses, positions[i]),
+                                 radius[i] + skin)) {
+        found.push_back(e);
+      }
+    }
+    // Group order, then element order: one history slot per group.
+    std::sort(found.begin(), found.end(), [&](std::uint32_t a, std::uint32_t b) {
+      return std::make_pair(elements[a].group, a) < std::make_pair(elements[b].group, b);
+    });
+    for (const std::uint32_t e : found) {
+      if (out.slot_group.size() == out.slot_start[i] ||
+          out.slot_group.back() != elements[e].group) {
+        out.slot_group.push_back(elements[e].group);
+      }
+      out.candidate_element.push_back(e);
+      out.candidate_slot.push_back(static_cast<std::uint32_t>(out.slot_group.size() - 1));
+    }
+    out.candidate_start[i + 1] = static_cast<std::uint32_t>(out.candidate_element.size());
+    out.slot_start[i + 1] = static_cast<std::uint32_t>(out.slot_group.size());
+  }
+}
+
+std::size_t WallCandidateBuilder::memory_bytes() const {
+  return cell_start_.capacity() * sizeof(cell_start_[0]);
+}
+
+}  // namespace dem

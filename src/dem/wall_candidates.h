@@ -1,0 +1,46 @@
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "core/vec3.h"
+#include "dem/cell_grid.h"
+#include "dem/scene.h"
+#include "dem/wall_elements.h"
+
+namespace dem {
+
+// Per particle, the wall elements it may touch before the next neighbour build, and its
+// contact-history slots among them: one slot per history group. Both in CSR form:
+// particle i's candidates are candidate_start[i] .. candidate_start[i + 1] - 1, sorted by group,
+// then by element; its slots are slot_start[i] .. slot_start[i + 1] - 1. The engine stores each
+// slot's wall-contact history beside it, at the same index.
+struct WallCandidates {
+  std::vector<std::uint32_t> candidate_start;    // one entry per particle, and one more
+  std::vector<std::uint32_t> candidate_element;  // index into WallElements::elements
+  std::vector<std::uint32_t> candidate_slot;     // the candidate's slot
+  std::vector<std::uint32_t> slot_start;         // one entry per particle, and one more
+  std::vector<std::uint32_t> slot_group;         // index into WallElements::groups
+};
+
+// Finds the wall candidates: each element is binned into the cells of the particle grid that
+// its world bounds, inflated by the largest radius and the skin, overlap, so each particle looks
+// only at its own cell's elements, and keeps those within R_i + skin of its centre.
+class WallCandidateBuilder {
+ public:
+  // Candidates of the particles at `positions` (radii `radius`) among the active elements of
+  // `walls` as they stand at `time` (`poses`), into `out`.
+  void build(const CellGrid& grid, const std::vector<Wall>& walls, const WallElements& elements,
+             const std::vector<WallPose>& poses, double time,
+             const std::vector<drumix::Vec3>& positions, const std::vector<double>& radius,
+             double max_radius, double skin, WallCandidates& out);
+
+  // Bytes held by the working arrays.
+  std::size_t memory_bytes() const;
+
+ private:
+  std::vector<std::uint32_t> cell_start_;  // reused, sized for the grid
+};
+
+}  // namespace dem

@@ -1,0 +1,48 @@
+#include "dem/wall_elements.h"
+
+#include <algorithm>
+#include <string>
+
+#include "core/error.h"
+
+namespace dem {
+
+WallElements collect_wall_elements(const std::vector<Wall>& walls) {
+  WallElements out;
+  for (std::uint32_t w = 0; w < walls.size(); ++w) {
+    const Wall& wall = walls[w];
+    if (!wall.history_groups.empty() && wall.history_groups.size() != wall.elements.size()) {
+      throw drumix::Error("wall '" + wall.name + "'", "one history group per element needed");
+    }
+    for (std::uint32_t e = 0; e < wall.elements.size(); ++e) {
+      const std::uint32_t local = wall.history_groups.empty() ? e : wall.history_groups[e];
+      WallElementRef ref{wall.elements[e], w, 0, geometry::body_bounds(wall.elements[e]),
+                         geometry::invariant_under(wall.elements[e], wall.motion)};
+      const auto key = std::make_pair(w, local);
+      const auto it = std::find(out.groups.begin(), out.groups.end(), key);
+      ref.group = static_cast<std::uint32_t>(it - out.groups.begin());
+      if (it == out.groups.end()) out.groups.push_back(key);
+      out.elements.push_back(ref);
+    }
+  }
+  out.moving_bounds.assign(walls.size(), geometry::Aabb::empty());
+  for (const auto& e : out.elements) {
+    if (!e.invariant) out.moving_bounds[e.wall].expand(e.body_bounds);
+  }
+  return out;
+}
+
+void update_wall_poses(const std::vector<Wall>& walls, double time, std::vector<WallPose>& poses) {
+  for (std::size_t w = 0; w < walls.size(); ++w) {
+    const auto& wall = walls[w];
+    WallPose& pose = poses[w];
+    pose.active = time < wall.removal_time;
+    pose.moving = !wall.motion.is_static();
+    if (pose.moving) {
+      pose.rotation = wall.motion.rotation(time);
+      pose.angular_speed = wall.motion.spin.angular_speed(time);
+    }
+  }
+}
+
+}  // namespace dem
