@@ -20,6 +20,7 @@
 #include "dem/cell_grid.h"
 #include "dem/contact_tables.h"
 #include "dem/engine.h"
+#include "dem/history_carry.h"
 #include "dem/pair_list.h"
 #include "dem/sphere.h"
 #include "dem/wall_candidates.h"
@@ -521,9 +522,6 @@ class Simulation final : public Engine {
     std::swap(pairs_, previous_pairs_);
     std::swap(touching_, previous_touching_);
     const std::vector<History> old_history = std::move(history_);
-    const std::vector<std::uint32_t>& old_row = previous_pairs_.row_start;
-    const std::vector<std::uint32_t>& old_partner = previous_pairs_.partner;
-    const std::vector<std::uint8_t>& old_touching = previous_touching_;
     std::vector<std::uint32_t> old_slot_start = std::move(wall_candidates_.slot_start);
     std::vector<std::uint32_t> old_slot_group = std::move(wall_candidates_.slot_group);
     std::vector<History> old_wall_history = std::move(wall_history_);
@@ -534,68 +532,30 @@ class Simulation final : public Engine {
     } else {
       pair_list_builder_.build(grid, spheres_, skin_, threads_, pairs_);
     }
-    history_.assign(pairs_.size(), History{});
-    touching_.assign(pairs_.size(), 0);
+    // Without keep_history (a restore) the histories start from zero: nothing to carry over.
+    const PairList no_old_pairs;
+    const std::vector<std::uint32_t> no_old_slots;
     const bool keep_only_overlapping =
         scene_.neighbours.separated_history == SeparatedHistory::kKeepUntilRebuild;
-    const std::size_t old_count = old_row.empty() ? 0 : old_row.size() - 1;
-    if (keep_history && !old_row.empty()) {
-      // Row by row, each writing only its own entries.
-      DRUMIX_OMP(omp parallel for num_threads(threads_) schedule(static) if (threads_ > 1))
-      for (std::uint32_t i = 0; i < n; ++i) {
-        for (std::uint32_t q = pairs_.row_start[i]; q < pairs_.row_start[i + 1]; ++q) {
-          const std::uint32_t j = pairs_.partner[q];
-          std::uint32_t a = order[i];
-          std::uint32_t b = order[j];
-          if (a > b) std::swap(a, b);
-          if (b >= old_count) continue;  // a bead added since (add_particles) has no history
-          for (std::uint32_t r = old_row[a]; r < old_row[a + 1]; ++r) {
-            if (old_partner[r] != b) continue;
-            // LIGGGHTS keeps a history over a rebuild only for pairs that overlap then (§6).
-            const double sum = p_.radius[i] + p_.radius[j];
-            if (keep_only_overlapping &&
-                (p_.position[i] - p_.position[j]).squaredNorm() >= sum * sum) {
-              break;
-            }
-            history_[q] = old_history[r];
-            touching_[q] = old_touching[r];
-            break;
-          }
-        }
-      }
-    }
+    const auto keep = [&](std::uint32_t i, std::uint32_t j) {
+      const double sum = p_.radius[i] + p_.radius[j];
+      return !(keep_only_overlapping &&
+               (p_.position[i] - p_.position[j]).squaredNorm() >= sum * sum);
+    };
+    carry_pair_histories(pairs_, order, keep_history ? previous_pairs_ : no_old_pairs, old_history,
+                         previous_touching_, keep, threads_, history_, touching_);
 
-    build_wall_candidates(grid);
-    if (keep_history && !old_slot_start.empty()) {
-      for (std::uint32_t i = 0; i < n; ++i) {
-        const std::uint32_t a = order[i];
-        if (a + 1 >= old_slot_start.size()) continue;
-        for (std::uint32_t q = wall_candidates_.slot_start[i];
-             q < wall_candidates_.slot_start[i + 1]; ++q) {
-          for (std::uint32_t r = old_slot_start[a]; r < old_slot_start[a + 1]; ++r) {
-            if (old_slot_group[r] != wall_candidates_.slot_group[q]) continue;
-            wall_history_[q] = old_wall_history[r];
-            slot_touching_[q] = old_slot_touching[r];
-            break;
-          }
-        }
-      }
-    }
+    wall_candidate_builder_.build(grid, scene_.walls, wall_elements_, poses_, time_, p_.position,
+                                  p_.radius, max_radius_, skin_, wall_candidates_);
+    carry_wall_histories(wall_candidates_, order, keep_history ? old_slot_start : no_old_slots,
+                         old_slot_group, old_wall_history, old_slot_touching, wall_history_,
+                         slot_touching_);
+    slot_now_.assign(wall_candidates_.slot_group.size(), 0);
 
     p_.position_at_build = p_.position;
     time_at_build_ = time_;
     ++builds_;
     sync_spheres();
-  }
-
-  // The wall candidates of the current positions, with fresh (zero) histories.
-  void build_wall_candidates(const CellGrid& grid) {
-    wall_candidate_builder_.build(grid, scene_.walls, wall_elements_, poses_, time_, p_.position,
-                                  p_.radius, max_radius_, skin_, wall_candidates_);
-    const std::size_t slots = wall_candidates_.slot_group.size();
-    wall_history_.assign(slots, History{});
-    slot_touching_.assign(slots, 0);
-    slot_now_.assign(slots, 0);
   }
 
   // ---- forces ----
