@@ -8,7 +8,6 @@
 #include <numbers>
 
 #include "core/parallel.h"
-#include "dem/engine.h"
 #include "job/csv_scene_output.h"
 #include "job/drum_job_output.h"
 #include "job/drum_run.h"
@@ -42,6 +41,13 @@ class ProgressPrinter : public job::DrumJobOutput {
  private:
   int calls_ = 0;
 };
+
+// How the job runs: on --threads threads, or on `default_threads`.
+job::RunControl run_control(const SimulateOptions& options, int default_threads) {
+  job::RunControl control;
+  control.threads = options.threads > 0 ? options.threads : default_threads;
+  return control;
+}
 
 std::string describe_counts(const study::DrumJob& job) {
   const double v0 = std::numbers::pi / 6.0 * std::pow(job.bed.diameters[0], 3);
@@ -80,9 +86,8 @@ void run_drum(const SimulateOptions& options) {
   }
   const std::string folder = options.out.empty() ? "results/" + job.name : options.out;
   ProgressPrinter output(job, folder);
-  job::RunControl control;
-  control.threads = options.threads > 0 ? options.threads : drumix::hardware_threads();
-  const job::DrumJobSummary summary = job::run_drum_job(job, output, control);
+  const job::DrumJobSummary summary =
+      job::run_drum_job(job, output, run_control(options, drumix::hardware_threads()));
   for (const auto& warning : summary.warnings) std::cerr << "drumix: warning: " << warning << "\n";
   const auto files = output.commit();
   std::cout << fmt::format(
@@ -102,22 +107,21 @@ void run_simulate(const SimulateOptions& options) {
     return;
   }
   const study::SceneJob job = study::load_scene_job(options.file);
-  const double dt = dem::scene_time_step(job.scene);
-  const auto steps = static_cast<long long>(std::llround(job.duration / dt));
+  const job::SceneJobSteps steps = job::scene_job_steps(job);
   std::cout << fmt::format("{}: {} particles, {} walls, time step {:.4g} s, {} steps for {} s\n",
-                           job.name, job.scene.particles.size(), job.scene.walls.size(), dt, steps,
-                           job.duration);
+                           job.name, job.scene.particles.size(), job.scene.walls.size(),
+                           steps.time_step, steps.steps, job.duration);
   if (options.dry_run) {
-    // Building the engine runs every check the run would (materials, classes, contact setup).
-    const auto engine = job::build_engine(job);
-    for (const auto& warning : engine->warnings()) {
+    for (const auto& warning : job::check_scene_job(job)) {
       std::cerr << "drumix: warning: " << warning << "\n";
     }
     return;
   }
   const std::string folder = options.out.empty() ? "results/" + job.name : options.out;
   job::CsvSceneOutput output(folder);
-  const job::SceneRunSummary summary = job::run_scene(job, output);
+  // One thread unless asked: most scenes are a few beads, for which threads cost more than they
+  // give.
+  const job::SceneRunSummary summary = job::run_scene(job, output, run_control(options, 1));
   for (const auto& warning : summary.warnings) std::cerr << "drumix: warning: " << warning << "\n";
   const auto files = output.commit();
   const double rate = static_cast<double>(summary.particles) * static_cast<double>(summary.steps) /
@@ -139,9 +143,10 @@ void add_simulate_command(CLI::App& app) {
       "snapshots, pictures) or a scene (kind \"scene\", schemas/scene.schema.json: CSV records)");
   cmd->add_option("JOB", options->file, "Job or scene file (JSON)")->required();
   cmd->add_option("--out", options->out, "Output folder (default: results/<job name>)");
-  cmd->add_option("--threads", options->threads,
-                  "Engine threads of a drum job (default: every core; results do not depend on "
-                  "it)")
+  cmd->add_option(
+         "--threads", options->threads,
+         "Engine threads (default: every core for a drum job, 1 for a scene; results do not "
+         "depend on it)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--dry-run", options->dry_run,
                 "Check the job and print bead counts, time step and steps; run nothing");

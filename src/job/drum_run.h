@@ -7,6 +7,7 @@
 
 #include "dem/engine.h"
 #include "job/bed_sample.h"
+#include "job/run_control.h"
 #include "study/drum_job.h"
 
 namespace job {
@@ -39,18 +40,6 @@ struct JobResumeState {
   double resume_sample_time(const study::DrumJob& job) const {
     return static_cast<double>(next_sample) * job.sampling.every;
   }
-};
-
-// How run_drum_job checkpoints and resumes.
-struct RunControl {
-  // Simulated seconds (since the start of filling) between checkpoints; 0: none. Checkpoints are
-  // pinned to steps (multiples of round(every / dt)), so they do not change the run.
-  double checkpoint_every = 0.0;
-  // Continue from this state instead of starting afresh.
-  const JobResumeState* resume = nullptr;
-  // Threads of the engine (>= 1). The results do not depend on it (dem::Engine::set_threads),
-  // so a job checkpointed on one count may resume on another.
-  int threads = 1;
 };
 
 // Where a running drum job reports. The file writer of `drumix simulate` and the study workers

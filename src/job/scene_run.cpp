@@ -9,6 +9,11 @@ namespace job {
 
 namespace {
 
+// Whole steps of `dt` in `duration`.
+std::uint64_t steps_in(double duration, double dt) {
+  return static_cast<std::uint64_t>(std::llround(duration / dt));
+}
+
 // Steps between records: the interval rounded to whole steps, at least one.
 std::uint64_t steps_per(double interval, double duration, double dt) {
   const double wanted = interval > 0.0 ? interval : duration / 100.0;
@@ -25,11 +30,28 @@ std::unique_ptr<dem::Engine> build_engine(const study::SceneJob& job) {
   }
 }
 
-SceneRunSummary run_scene(const study::SceneJob& job, SceneSink& sink,
+SceneJobSteps scene_job_steps(const study::SceneJob& job) {
+  try {
+    const double dt = dem::scene_time_step(job.scene);
+    return {dt, steps_in(job.duration, dt)};
+  } catch (const drumix::Error& e) {
+    throw drumix::Error(job.file, e.what());
+  }
+}
+
+std::vector<std::string> check_scene_job(const study::SceneJob& job) {
+  return build_engine(job)->warnings();
+}
+
+SceneRunSummary run_scene(const study::SceneJob& job, SceneSink& sink, const RunControl& control,
                           const std::function<void(double)>& progress) {
+  if (control.resume || control.checkpoint_every > 0.0) {
+    throw drumix::Error(job.file, "a scene run neither checkpoints nor resumes");
+  }
   const std::unique_ptr<dem::Engine> engine = build_engine(job);
+  engine->set_threads(control.threads);
   const double dt = engine->time_step();
-  const auto total = static_cast<std::uint64_t>(std::llround(job.duration / dt));
+  const std::uint64_t total = steps_in(job.duration, dt);
   const auto& rec = job.recording;
   const std::uint64_t trajectory_every = steps_per(rec.trajectory_every, job.duration, dt);
   const std::uint64_t energy_every = steps_per(rec.energy_every, job.duration, dt);

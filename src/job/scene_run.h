@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "dem/engine.h"
+#include "job/run_control.h"
 #include "study/scene_spec.h"
 
 namespace job {
@@ -35,10 +36,25 @@ struct SceneRunSummary {
 // too many bead classes, ...) are reported against the file. Throws drumix::Error.
 std::unique_ptr<dem::Engine> build_engine(const study::SceneJob& job);
 
-// Runs the scene for its duration, recording at the requested cadence (at t = 0 and every
-// interval after). Errors of the scene that only the engine finds are reported against the
-// file; a run that goes unstable (non-finite positions) throws drumix::Error.
+// The time step of a scene job and the steps its duration takes, as run_scene steps it, without
+// building the engine. Errors are reported against the file.
+struct SceneJobSteps {
+  double time_step = 0.0;  // [s]
+  std::uint64_t steps = 0;
+};
+SceneJobSteps scene_job_steps(const study::SceneJob& job);
+
+// Builds the scene job's engine, which runs every check the run would (materials, classes,
+// contact setup; drumix simulate --dry-run), and returns its warnings. Throws drumix::Error.
+std::vector<std::string> check_scene_job(const study::SceneJob& job);
+
+// Runs the scene for its duration on control.threads threads, recording at the requested
+// cadence (at t = 0 and every interval after). A scene neither checkpoints nor resumes: a
+// control asking for either is an error. Errors of the scene that only the engine finds are
+// reported against the file; a run that goes unstable (non-finite positions) throws
+// drumix::Error.
 SceneRunSummary run_scene(const study::SceneJob& job, SceneSink& sink,
+                          const RunControl& control = {},
                           const std::function<void(double time)>& progress = {});
 
 }  // namespace job

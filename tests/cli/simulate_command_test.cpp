@@ -3,6 +3,8 @@
 #include <filesystem>
 #include <numbers>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "run_drumix.h"
 
@@ -70,6 +72,36 @@ TEST(SimulateCommand, BadSceneIsExitTwoWithPathAndNoOutput) {
   EXPECT_FALSE(std::filesystem::exists(out));
 }
 
+// `drumix simulate FILE --threads T` into a fresh folder; the named output files, one after
+// another (empty when the run fails, which the test then reports).
+std::string simulate_on_threads(const std::string& file, int threads,
+                                const std::vector<std::string>& outputs) {
+  const auto out =
+      scratch_dir() / (std::filesystem::path(file).stem().string() + "-" + std::to_string(threads));
+  const auto r = run_drumix("simulate " + file + " --threads " + std::to_string(threads) +
+                            " --out " + out.string());
+  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+  std::string text;
+  if (r.exit_code == 0) {
+    for (const auto& name : outputs) text += slurp(out / name);
+  }
+  return text;
+}
+
+// A scene goes through the job layer's thread count as a drum job does (issue 13): the rotating
+// pile (528 beads, a turning paddle) for 0.1 s on 1 and on 2 threads writes the same records.
+TEST(SimulateCommand, ASceneGivesTheSameRecordsOnAnyThreadCount) {
+  std::string scene = slurp(kScenes + "pile-in-rotating-drum.json");
+  const auto at = scene.find("\"duration\": 1.0");
+  ASSERT_NE(at, std::string::npos);
+  scene.replace(at, 15, "\"duration\": 0.1");
+  const std::string path = write_temp_file("threads-scene.json", scene);
+  const std::vector<std::string> records{"energy.csv", "trajectories.csv", "final_state.csv"};
+  const std::string serial = simulate_on_threads(path, 1, records);
+  EXPECT_GT(serial.size(), 1000u);
+  EXPECT_EQ(serial, simulate_on_threads(path, 2, records));
+}
+
 // Threads inside a job (issue 13): a small drum job (~900 beads poured, settled and turned at
 // 30 rpm, configuration C's paddles) on 1 and on 2 threads writes the same samples, to the
 // last digit.
@@ -83,16 +115,9 @@ TEST(SimulateCommand, ADrumJobGivesTheSameSamplesOnAnyThreadCount) {
     "sampling": {"every": 0.1},
     "snapshots": {"every": 0}
   })");
-  std::string samples[2];
-  for (int threads : {1, 2}) {
-    const auto out = scratch_dir() / ("threads-" + std::to_string(threads));
-    const auto r = run_drumix("simulate " + job + " --threads " + std::to_string(threads) +
-                              " --out " + out.string());
-    ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
-    samples[threads - 1] = slurp(out / "samples.csv");
-  }
-  EXPECT_GT(samples[0].size(), 200u);
-  EXPECT_EQ(samples[0], samples[1]);
+  const std::string serial = simulate_on_threads(job, 1, {"samples.csv"});
+  EXPECT_GT(serial.size(), 200u);
+  EXPECT_EQ(serial, simulate_on_threads(job, 2, {"samples.csv"}));
 }
 
 }  // namespace
