@@ -18,94 +18,18 @@
 #include "core/parallel.h"
 #include "core/random.h"
 #include "dem/cell_grid.h"
+#include "dem/contact_evaluation.h"
 #include "dem/contact_tables.h"
 #include "dem/engine.h"
+#include "dem/history_carry.h"
+#include "dem/history_packing.h"
+#include "dem/pair_list.h"
+#include "dem/sphere.h"
+#include "dem/wall_candidates.h"
+#include "dem/wall_elements.h"
 #include "geometry/element.h"
 
 namespace dem {
-
-namespace detail {
-
-// One contact of model `Model` with the pair-constant coefficients taken from the tables: the
-// same composition as contact::ContactModel::force, except that hooke's kn, kt, γn, γt come from
-// the cache instead of a pow() per contact and step.
-template <class Model>
-DRUMIX_ALWAYS_INLINE contact::ContactForces contact_forces(
-    const typename Model::Params& params, const ContactCoefficients& c,
-    const contact::PairKinematics& k, double dt, bool update_history,
-    typename Model::History& history) noexcept {
-  using Normal = typename Model::NormalModelType;
-  using Tangential = typename Model::TangentialModelType;
-  using Rolling = typename Model::RollingModelType;
-  contact::NormalForce normal;
-  if constexpr (std::is_same_v<Normal, contact::NormalHooke>) {
-    normal = Normal::force(params.normal, c.hooke_coefficients, k.delta, k.v_n);
-  } else {
-    normal = Normal::force(params.normal, c.material, c.quantities, k.delta, k.v_n);
-  }
-  const contact::TangentialForce tangential = Tangential::force(
-      params.tangential, c.material, normal, k, dt, update_history, history.tangential);
-  const drumix::Vec3 rolling = Rolling::torque(params.rolling, c.material, c.quantities, normal, k,
-                                               dt, update_history, history.rolling);
-  contact::ContactForces f;
-  f.fn = normal.fn;
-  f.force_i = normal.fn * k.n + tangential.force;
-  f.torque_i = tangential.torque_i - rolling;
-  f.torque_j = tangential.torque_j + rolling;
-  return f;
-}
-
-// Elastic energy stored in one contact [J].
-template <class Model>
-inline double contact_energy(const ContactCoefficients& c, const contact::PairKinematics& k,
-                             const typename Model::History& history) noexcept {
-  using Normal = typename Model::NormalModelType;
-  double kn = c.hooke_coefficients.kn;
-  double kt = c.hooke_coefficients.kt;
-  double normal_factor = 0.5;
-  if constexpr (std::is_same_v<Normal, contact::NormalHertz>) {
-    const double s = std::sqrt(c.quantities.r_eff * k.delta);
-    kn = 4.0 / 3.0 * c.material.youngs_modulus * s;
-    kt = 8.0 * c.material.shear_modulus * s;
-    normal_factor = 0.4;  // ∫ (4/3)Y*√R* δ^1.5 dδ = (2/5) kn(δ) δ²
-  }
-  double energy = normal_factor * kn * k.delta * k.delta;
-  if constexpr (requires { history.tangential.xi; }) {
-    energy += 0.5 * kt * history.tangential.xi.squaredNorm();
-  }
-  return energy;
-}
-
-// History <-> six plain numbers (ξ, then the rolling spring torque), for the engine state.
-template <class History>
-std::array<double, 6> pack_history(const History& h) {
-  std::array<double, 6> v{};
-  if constexpr (requires { h.tangential.xi; }) {
-    for (int d = 0; d < 3; ++d) v[d] = h.tangential.xi[d];
-  }
-  if constexpr (requires { h.rolling.torque; }) {
-    for (int d = 0; d < 3; ++d) v[3 + d] = h.rolling.torque[d];
-  }
-  return v;
-}
-template <class History>
-History unpack_history(const std::array<double, 6>& v) {
-  History h{};
-  if constexpr (requires { h.tangential.xi; }) {
-    h.tangential.xi = drumix::Vec3(v[0], v[1], v[2]);
-  }
-  if constexpr (requires { h.rolling.torque; }) {
-    h.rolling.torque = drumix::Vec3(v[3], v[4], v[5]);
-  }
-  return h;
-}
-template <class History>
-bool is_zero(const History& h) {
-  const auto v = pack_history(h);
-  return std::all_of(v.begin(), v.end(), [](double x) { return x == 0.0; });
-}
-
-}  // namespace detail
 
 template <class Model>
 class Simulation final : public Engine {
@@ -171,7 +95,7 @@ class Simulation final : public Engine {
   const Particles& particles() const override { return p_; }
   std::size_t index_of(std::uint32_t id) const override { return index_of_id_.at(id); }
   std::uint64_t neighbour_builds() const override { return builds_; }
-  std::size_t neighbour_pairs() const override { return partner_.size(); }
+  std::size_t neighbour_pairs() const override { return pairs_.size(); }
   const std::vector<std::string>& warnings() const override { return warnings_; }
   double shortest_contact_time() const override { return tables_.shortest_contact_time(); }
 
@@ -182,18 +106,18 @@ class Simulation final : public Engine {
                         bytes(p_.inverse_inertia) + bytes(p_.position) + bytes(p_.velocity) +
                         bytes(p_.angular_velocity) + bytes(p_.force) + bytes(p_.torque) +
                         bytes(p_.position_at_build) + bytes(index_of_id_);
-    total += bytes(row_start_) + bytes(partner_) + bytes(history_) + bytes(touching_);
-    total += bytes(candidate_start_) + bytes(candidate_element_) + bytes(candidate_slot_) +
-             bytes(slot_start_) + bytes(slot_group_) + bytes(wall_history_) +
-             bytes(slot_touching_) + bytes(slot_now_);
+    total += bytes(pairs_.row_start) + bytes(pairs_.partner) + bytes(history_) + bytes(touching_);
+    total += bytes(wall_candidates_.candidate_start) + bytes(wall_candidates_.candidate_element) +
+             bytes(wall_candidates_.candidate_slot) + bytes(wall_candidates_.slot_start) +
+             bytes(wall_candidates_.slot_group) + bytes(wall_history_) + bytes(slot_touching_) +
+             bytes(slot_now_);
     total += bytes(spheres_) + bytes(contact_q_) + bytes(contact_rows_);
-    total += bytes(previous_row_start_) + bytes(previous_partner_) + bytes(previous_touching_);
-    total += bytes(scratch_cell_start_) + bytes(scratch_cell_of_) + bytes(scratch_members_) +
-             bytes(scratch_fill_) + bytes(scratch_order_) + bytes(scratch_keys_) +
-             bytes(scratch_wall_cell_start_);
+    total += bytes(previous_pairs_.row_start) + bytes(previous_pairs_.partner) +
+             bytes(previous_touching_);
+    total += pair_list_builder_.memory_bytes() + bytes(scratch_order_) + bytes(scratch_keys_) +
+             wall_candidate_builder_.memory_bytes();
     total += bytes(chunk_power_) + bytes(block_start_);
     for (const auto& c : crossing_) total += bytes(c);
-    for (const auto& f : scratch_pairs_) total += bytes(f);
     return total;
   }
 
@@ -211,16 +135,17 @@ class Simulation final : public Engine {
     s.torque = p_.torque;
     s.position_at_build = p_.position_at_build;
     for (std::uint32_t i = 0; i < p_.size(); ++i) {
-      for (std::uint32_t q = row_start_[i]; q < row_start_[i + 1]; ++q) {
+      for (std::uint32_t q = pairs_.row_start[i]; q < pairs_.row_start[i + 1]; ++q) {
         if (detail::is_zero(history_[q])) continue;
         const std::uint32_t a = p_.id[i];
-        const std::uint32_t b = p_.id[partner_[q]];
+        const std::uint32_t b = p_.id[pairs_.partner[q]];
         s.pair_histories.push_back(
             {std::min(a, b), std::max(a, b), detail::pack_history(history_[q])});
       }
-      for (std::uint32_t q = slot_start_[i]; q < slot_start_[i + 1]; ++q) {
+      for (std::uint32_t q = wall_candidates_.slot_start[i]; q < wall_candidates_.slot_start[i + 1];
+           ++q) {
         if (detail::is_zero(wall_history_[q])) continue;
-        const auto& g = groups_[slot_group_[q]];
+        const auto& g = wall_elements_.groups[wall_candidates_.slot_group[q]];
         s.wall_histories.push_back(
             {p_.id[i], g.first, g.second, detail::pack_history(wall_history_[q])});
       }
@@ -245,7 +170,7 @@ class Simulation final : public Engine {
           e.elastic += detail::contact_energy<Model>(
               tables_.pair(p_.particle_class[i], p_.particle_class[j]), k, history_[q]);
         });
-    for_each_wall_contact([&](std::uint32_t i, std::uint32_t slot, const ElementRef& element,
+    for_each_wall_contact([&](std::uint32_t i, std::uint32_t slot, const WallElementRef& element,
                               const contact::PairKinematics& k, const drumix::Vec3&) {
       e.elastic += detail::contact_energy<Model>(
           tables_.wall(p_.particle_class[i], scene_.walls[element.wall].material), k,
@@ -268,28 +193,12 @@ class Simulation final : public Engine {
 
   std::size_t wall_contact_count() const override {
     std::size_t n = 0;
-    for_each_wall_contact([&](std::uint32_t, std::uint32_t, const ElementRef&,
+    for_each_wall_contact([&](std::uint32_t, std::uint32_t, const WallElementRef&,
                               const contact::PairKinematics&, const drumix::Vec3&) { ++n; });
     return n;
   }
 
  private:
-  // A wall element with what the loops need to find its wall and its history key.
-  struct ElementRef {
-    geometry::WallElement element;
-    std::uint32_t wall = 0;
-    std::uint32_t group = 0;  // index into groups_
-    geometry::Aabb body_bounds;
-    bool invariant = false;  // the wall's motion leaves its surface in place
-  };
-  // Where each wall is at the current time.
-  struct WallPose {
-    Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
-    double angular_speed = 0.0;
-    bool active = true;
-    bool moving = false;
-  };
-
   // ---- setup ----
 
   static void check_finite(const ParticleInit& init, std::size_t index) {
@@ -378,32 +287,8 @@ class Simulation final : public Engine {
       warnings_.push_back(text);
     }
 
-    elements_.clear();
-    groups_.clear();
-    for (std::uint32_t w = 0; w < scene_.walls.size(); ++w) {
-      const Wall& wall = scene_.walls[w];
-      if (!wall.history_groups.empty() && wall.history_groups.size() != wall.elements.size()) {
-        throw drumix::Error("wall '" + wall.name + "'", "one history group per element needed");
-      }
-      std::vector<std::pair<std::uint32_t, std::uint32_t>> local_groups;
-      for (std::uint32_t e = 0; e < wall.elements.size(); ++e) {
-        const std::uint32_t local = wall.history_groups.empty() ? e : wall.history_groups[e];
-        ElementRef ref{wall.elements[e], w, 0, geometry::body_bounds(wall.elements[e]),
-                       geometry::invariant_under(wall.elements[e], wall.motion)};
-        const auto key = std::make_pair(w, local);
-        const auto it = std::find(groups_.begin(), groups_.end(), key);
-        ref.group = static_cast<std::uint32_t>(it - groups_.begin());
-        if (it == groups_.end()) groups_.push_back(key);
-        elements_.push_back(ref);
-      }
-    }
+    wall_elements_ = collect_wall_elements(scene_.walls);
     poses_.assign(scene_.walls.size(), WallPose{});
-    // Per wall, the bounds of the elements its rotation moves: one displacement bound per wall
-    // and step instead of one per element (an STL drum has thousands).
-    moving_bounds_.assign(scene_.walls.size(), geometry::Aabb::empty());
-    for (const auto& e : elements_) {
-      if (!e.invariant) moving_bounds_[e.wall].expand(e.body_bounds);
-    }
     update_wall_poses();
   }
 
@@ -440,21 +325,23 @@ class Simulation final : public Engine {
       const std::uint32_t j = index(h.id_b);
       const std::uint32_t a = std::min(i, j);
       const std::uint32_t b = std::max(i, j);
-      const auto first = partner_.begin() + row_start_[a];
-      const auto last = partner_.begin() + row_start_[a + 1];
+      const auto first = pairs_.partner.begin() + pairs_.row_start[a];
+      const auto last = pairs_.partner.begin() + pairs_.row_start[a + 1];
       const auto it = std::lower_bound(first, last, b);
       if (it == last || *it != b) {
         throw drumix::Error("engine state", "a pair history has no neighbour-list entry");
       }
-      const auto q = static_cast<std::size_t>(it - partner_.begin());
+      const auto q = static_cast<std::size_t>(it - pairs_.partner.begin());
       history_[q] = detail::unpack_history<History>(h.values);
       touching_[q] = 1;
     }
     for (const auto& h : s.wall_histories) {
       const std::size_t i = index(h.id);
       bool found = false;
-      for (std::uint32_t q = slot_start_[i]; q < slot_start_[i + 1]; ++q) {
-        if (groups_[slot_group_[q]] == std::make_pair(h.wall, h.group)) {
+      for (std::uint32_t q = wall_candidates_.slot_start[i]; q < wall_candidates_.slot_start[i + 1];
+           ++q) {
+        if (wall_elements_.groups[wall_candidates_.slot_group[q]] ==
+            std::make_pair(h.wall, h.group)) {
           wall_history_[q] = detail::unpack_history<History>(h.values);
           slot_touching_[q] = 1;
           found = true;
@@ -501,18 +388,7 @@ class Simulation final : public Engine {
     }
   }
 
-  void update_wall_poses() {
-    for (std::size_t w = 0; w < scene_.walls.size(); ++w) {
-      const auto& wall = scene_.walls[w];
-      WallPose& pose = poses_[w];
-      pose.active = time_ < wall.removal_time;
-      pose.moving = !wall.motion.is_static();
-      if (pose.moving) {
-        pose.rotation = wall.motion.rotation(time_);
-        pose.angular_speed = wall.motion.spin.angular_speed(time_);
-      }
-    }
-  }
+  void update_wall_poses() { dem::update_wall_poses(scene_.walls, time_, poses_); }
 
   // `max_sq`: the largest squared particle displacement since the last build [m2].
   bool needs_rebuild(double max_sq) const {
@@ -524,9 +400,10 @@ class Simulation final : public Engine {
     }
     double wall_shift = 0.0;
     for (std::size_t w = 0; w < scene_.walls.size(); ++w) {
-      if (moving_bounds_[w].is_empty() || !poses_[w].active) continue;
-      wall_shift = std::max(wall_shift, scene_.walls[w].motion.max_displacement(
-                                            moving_bounds_[w], time_at_build_, time_));
+      if (wall_elements_.moving_bounds[w].is_empty() || !poses_[w].active) continue;
+      wall_shift =
+          std::max(wall_shift, scene_.walls[w].motion.max_displacement(
+                                   wall_elements_.moving_bounds[w], time_at_build_, time_));
     }
     return std::sqrt(max_sq) + wall_shift > 0.5 * skin_;
   }
@@ -561,266 +438,43 @@ class Simulation final : public Engine {
     // and their buffers (with the capacity the last build gave them) take the new ones, so a
     // build does not allocate and page-fault megabytes afresh. The histories (24 bytes a list
     // entry) are moved instead, to keep the engine's memory per bead low.
-    std::swap(row_start_, previous_row_start_);
-    std::swap(partner_, previous_partner_);
+    std::swap(pairs_, previous_pairs_);
     std::swap(touching_, previous_touching_);
     const std::vector<History> old_history = std::move(history_);
-    const std::vector<std::uint32_t>& old_row = previous_row_start_;
-    const std::vector<std::uint32_t>& old_partner = previous_partner_;
-    const std::vector<std::uint8_t>& old_touching = previous_touching_;
-    std::vector<std::uint32_t> old_slot_start = std::move(slot_start_);
-    std::vector<std::uint32_t> old_slot_group = std::move(slot_group_);
+    std::vector<std::uint32_t> old_slot_start = std::move(wall_candidates_.slot_start);
+    std::vector<std::uint32_t> old_slot_group = std::move(wall_candidates_.slot_group);
     std::vector<History> old_wall_history = std::move(wall_history_);
     std::vector<std::uint8_t> old_slot_touching = std::move(slot_touching_);
 
     if (scene_.neighbours.reference_search) {
-      build_pairs_reference();
+      build_pair_list_by_brute_force(spheres_, skin_, pairs_);
     } else {
-      build_pairs_grid(grid);
+      pair_list_builder_.build(grid, spheres_, skin_, threads_, pairs_);
     }
-    history_.assign(partner_.size(), History{});
-    touching_.assign(partner_.size(), 0);
+    // Without keep_history (a restore) the histories start from zero: nothing to carry over.
+    const PairList no_old_pairs;
+    const std::vector<std::uint32_t> no_old_slots;
     const bool keep_only_overlapping =
         scene_.neighbours.separated_history == SeparatedHistory::kKeepUntilRebuild;
-    const std::size_t old_count = old_row.empty() ? 0 : old_row.size() - 1;
-    if (keep_history && !old_row.empty()) {
-      // Row by row, each writing only its own entries.
-      DRUMIX_OMP(omp parallel for num_threads(threads_) schedule(static) if (threads_ > 1))
-      for (std::uint32_t i = 0; i < n; ++i) {
-        for (std::uint32_t q = row_start_[i]; q < row_start_[i + 1]; ++q) {
-          const std::uint32_t j = partner_[q];
-          std::uint32_t a = order[i];
-          std::uint32_t b = order[j];
-          if (a > b) std::swap(a, b);
-          if (b >= old_count) continue;  // a bead added since (add_particles) has no history
-          for (std::uint32_t r = old_row[a]; r < old_row[a + 1]; ++r) {
-            if (old_partner[r] != b) continue;
-            // LIGGGHTS keeps a history over a rebuild only for pairs that overlap then (§6).
-            const double sum = p_.radius[i] + p_.radius[j];
-            if (keep_only_overlapping &&
-                (p_.position[i] - p_.position[j]).squaredNorm() >= sum * sum) {
-              break;
-            }
-            history_[q] = old_history[r];
-            touching_[q] = old_touching[r];
-            break;
-          }
-        }
-      }
-    }
+    const auto keep = [&](std::uint32_t i, std::uint32_t j) {
+      const double sum = p_.radius[i] + p_.radius[j];
+      return !(keep_only_overlapping &&
+               (p_.position[i] - p_.position[j]).squaredNorm() >= sum * sum);
+    };
+    carry_pair_histories(pairs_, order, keep_history ? previous_pairs_ : no_old_pairs, old_history,
+                         previous_touching_, keep, threads_, history_, touching_);
 
-    build_wall_candidates(grid);
-    if (keep_history && !old_slot_start.empty()) {
-      for (std::uint32_t i = 0; i < n; ++i) {
-        const std::uint32_t a = order[i];
-        if (a + 1 >= old_slot_start.size()) continue;
-        for (std::uint32_t q = slot_start_[i]; q < slot_start_[i + 1]; ++q) {
-          for (std::uint32_t r = old_slot_start[a]; r < old_slot_start[a + 1]; ++r) {
-            if (old_slot_group[r] != slot_group_[q]) continue;
-            wall_history_[q] = old_wall_history[r];
-            slot_touching_[q] = old_slot_touching[r];
-            break;
-          }
-        }
-      }
-    }
+    wall_candidate_builder_.build(grid, scene_.walls, wall_elements_, poses_, time_, p_.position,
+                                  p_.radius, max_radius_, skin_, wall_candidates_);
+    carry_wall_histories(wall_candidates_, order, keep_history ? old_slot_start : no_old_slots,
+                         old_slot_group, old_wall_history, old_slot_touching, wall_history_,
+                         slot_touching_);
+    slot_now_.assign(wall_candidates_.slot_group.size(), 0);
 
     p_.position_at_build = p_.position;
     time_at_build_ = time_;
     ++builds_;
     sync_spheres();
-  }
-
-  bool listed(std::uint32_t i, std::uint32_t j) const {
-    const double cutoff = p_.radius[i] + p_.radius[j] + skin_;
-    return (p_.position[i] - p_.position[j]).squaredNorm() <= cutoff * cutoff;
-  }
-
-  // Half list, rows sorted by partner: pairs (i, j > i) within R_i + R_j + skin.
-  //
-  // Each pair is searched for by its larger bead (the one of higher index when both are equal):
-  // R_i + R_j + skin <= 2 R_i + skin when R_j <= R_i, so a bead need only scan the box of reach
-  // 2 R_i + skin. A small bead of a bi-disperse bed (most of the beads) then scans about a third
-  // of the cells that a reach of R_i + R_max + skin needed, and the list is the same set of pairs
-  // in the same order, so the stepping does not change. The pairs are binned into their rows
-  // (by the smaller index) by a counting sort, then each row is sorted by partner.
-  void build_pairs_grid(const CellGrid& grid) {
-    const std::uint32_t n = static_cast<std::uint32_t>(p_.size());
-    const std::size_t cells = grid.cell_count();
-    std::vector<std::uint32_t>& cell_start = scratch_cell_start_;
-    std::vector<std::uint32_t>& cell_of = scratch_cell_of_;
-    std::vector<std::uint32_t>& members = scratch_members_;
-    cell_start.assign(cells + 1, 0);
-    cell_of.resize(n);
-    for (std::uint32_t i = 0; i < n; ++i) {
-      cell_of[i] = grid.cell_of(p_.position[i]);
-      ++cell_start[cell_of[i] + 1];
-    }
-    for (std::size_t c = 0; c < cells; ++c) cell_start[c + 1] += cell_start[c];
-    members.resize(n);
-    {
-      std::vector<std::uint32_t>& fill = scratch_fill_;
-      fill.assign(cell_start.begin(), cell_start.end() - 1);
-      for (std::uint32_t i = 0; i < n; ++i) members[fill[cell_of[i]]++] = i;
-    }
-    const Sphere* spheres = spheres_.data();
-    // (row << 32) | partner, per thread; the rows are sorted below, so the order found does not
-    // matter.
-    scratch_pairs_.resize(static_cast<std::size_t>(threads_));
-    DRUMIX_OMP(omp parallel num_threads(threads_) if (threads_ > 1)) {
-      std::vector<std::uint64_t>& found =
-          scratch_pairs_[static_cast<std::size_t>(drumix::thread_index())];
-      found.clear();
-      DRUMIX_OMP(omp for schedule(static))
-      for (std::uint32_t i = 0; i < n; ++i) {
-        const Sphere si = spheres[i];
-        // The reach is padded by a relative 1e-9 so that rounding in the box corners cannot drop
-        // a pair that the test below (listed()'s expression) accepts: that test alone decides.
-        const double reach = (2.0 * si.radius + skin_) * (1.0 + 1e-9);
-        const drumix::Vec3& x = p_.position[i];
-        const auto lo = grid.coordinates(x - drumix::Vec3::Constant(reach));
-        const auto hi = grid.coordinates(x + drumix::Vec3::Constant(reach));
-        for (int z = lo[2]; z <= hi[2]; ++z) {
-          for (int y = lo[1]; y <= hi[1]; ++y) {
-            const std::uint32_t first = grid.index({lo[0], y, z});
-            const std::uint32_t last = grid.index({hi[0], y, z});
-            for (std::uint32_t m = cell_start[first]; m < cell_start[last + 1]; ++m) {
-              const std::uint32_t j = members[m];
-              const Sphere& sj = spheres[j];
-              if (sj.radius > si.radius || (sj.radius == si.radius && j <= i)) continue;
-              const drumix::Vec3 d(si.x - sj.x, si.y - sj.y, si.z - sj.z);
-              const double cutoff = si.radius + sj.radius + skin_;
-              if (d.squaredNorm() > cutoff * cutoff) continue;
-              const std::uint32_t a = std::min(i, j);
-              const std::uint32_t b = std::max(i, j);
-              found.push_back((static_cast<std::uint64_t>(a) << 32) | b);
-            }
-          }
-        }
-      }
-    }
-    row_start_.assign(n + 1, 0);
-    std::size_t total = 0;
-    for (const auto& found : scratch_pairs_) {
-      for (const std::uint64_t f : found) ++row_start_[(f >> 32) + 1];
-      total += found.size();
-    }
-    for (std::uint32_t i = 0; i < n; ++i) row_start_[i + 1] += row_start_[i];
-    partner_.resize(total);
-    {
-      std::vector<std::uint32_t>& fill = scratch_fill_;
-      fill.assign(row_start_.begin(), row_start_.end() - 1);
-      for (const auto& found : scratch_pairs_) {
-        for (const std::uint64_t f : found) {
-          partner_[fill[f >> 32]++] = static_cast<std::uint32_t>(f & 0xffffffffu);
-        }
-      }
-    }
-    DRUMIX_OMP(omp parallel for num_threads(threads_) schedule(static) if (threads_ > 1))
-    for (std::uint32_t i = 0; i < n; ++i) {
-      std::sort(partner_.begin() + row_start_[i], partner_.begin() + row_start_[i + 1]);
-    }
-  }
-
-  // The oracle: every pair checked.
-  void build_pairs_reference() {
-    const std::uint32_t n = static_cast<std::uint32_t>(p_.size());
-    row_start_.assign(n + 1, 0);
-    partner_.clear();
-    for (std::uint32_t i = 0; i < n; ++i) {
-      for (std::uint32_t j = i + 1; j < n; ++j) {
-        if (listed(i, j)) partner_.push_back(j);
-      }
-      row_start_[i + 1] = static_cast<std::uint32_t>(partner_.size());
-    }
-  }
-
-  drumix::Vec3 to_body(const ElementRef& e, const drumix::Vec3& x) const {
-    const auto& motion = scene_.walls[e.wall].motion;
-    if (!poses_[e.wall].moving) return x;
-    return motion.origin + poses_[e.wall].rotation.transpose() * (x - motion.origin);
-  }
-
-  // Per particle, the wall elements within R_i + skin; elements are binned into the particle
-  // grid by their inflated world bounds, so each particle looks only at its own cell's list.
-  void build_wall_candidates(const CellGrid& grid) {
-    const std::size_t n = p_.size();
-    const std::size_t cells = grid.cell_count();
-    const double inflate = max_radius_ + skin_;
-    const auto& dims = grid.dims();
-    const drumix::Vec3 grid_lower = grid.lower();
-    const drumix::Vec3 grid_upper =
-        grid_lower + grid.cell_size() * drumix::Vec3(dims[0], dims[1], dims[2]);
-    std::vector<std::pair<std::array<int, 3>, std::array<int, 3>>> ranges(elements_.size());
-    std::vector<std::uint8_t> binned(elements_.size(), 0);
-    std::vector<std::uint32_t>& cell_start = scratch_wall_cell_start_;
-    cell_start.assign(cells + 1, 0);
-    for (std::size_t e = 0; e < elements_.size(); ++e) {
-      const auto& ref = elements_[e];
-      if (!poses_[ref.wall].active) continue;
-      geometry::Aabb box =
-          geometry::transformed(ref.body_bounds, scene_.walls[ref.wall].motion, time_);
-      box.lower -= drumix::Vec3::Constant(inflate);
-      box.upper += drumix::Vec3::Constant(inflate);
-      if ((box.upper.array() < grid_lower.array()).any() ||
-          (box.lower.array() > grid_upper.array()).any()) {
-        continue;
-      }
-      ranges[e] = {grid.coordinates(box.lower.cwiseMax(grid_lower)),
-                   grid.coordinates(box.upper.cwiseMin(grid_upper))};
-      binned[e] = 1;
-      const auto& [lo, hi] = ranges[e];
-      for (int z = lo[2]; z <= hi[2]; ++z)
-        for (int y = lo[1]; y <= hi[1]; ++y)
-          for (int x = lo[0]; x <= hi[0]; ++x) ++cell_start[grid.index({x, y, z}) + 1];
-    }
-    for (std::size_t c = 0; c < cells; ++c) cell_start[c + 1] += cell_start[c];
-    std::vector<std::uint32_t> cell_elements(cell_start[cells]);
-    {
-      std::vector<std::uint32_t> fill(cell_start.begin(), cell_start.end() - 1);
-      for (std::uint32_t e = 0; e < elements_.size(); ++e) {
-        if (!binned[e]) continue;
-        const auto& [lo, hi] = ranges[e];
-        for (int z = lo[2]; z <= hi[2]; ++z)
-          for (int y = lo[1]; y <= hi[1]; ++y)
-            for (int x = lo[0]; x <= hi[0]; ++x) cell_elements[fill[grid.index({x, y, z})]++] = e;
-      }
-    }
-
-    candidate_start_.assign(n + 1, 0);
-    candidate_element_.clear();
-    candidate_slot_.clear();
-    slot_start_.assign(n + 1, 0);
-    slot_group_.clear();
-    std::vector<std::uint32_t> found;
-    for (std::uint32_t i = 0; i < n; ++i) {
-      found.clear();
-      const std::uint32_t c = grid.cell_of(p_.position[i]);
-      for (std::uint32_t m = cell_start[c]; m < cell_start[c + 1]; ++m) {
-        const std::uint32_t e = cell_elements[m];
-        const auto& ref = elements_[e];
-        if (geometry::within_reach(ref.element, to_body(ref, p_.position[i]),
-                                   p_.radius[i] + skin_)) {
-          found.push_back(e);
-        }
-      }
-      // Group order, then element order: one history slot per group.
-      std::sort(found.begin(), found.end(), [&](std::uint32_t a, std::uint32_t b) {
-        return std::make_pair(elements_[a].group, a) < std::make_pair(elements_[b].group, b);
-      });
-      for (const std::uint32_t e : found) {
-        if (slot_group_.size() == slot_start_[i] || slot_group_.back() != elements_[e].group) {
-          slot_group_.push_back(elements_[e].group);
-        }
-        candidate_element_.push_back(e);
-        candidate_slot_.push_back(static_cast<std::uint32_t>(slot_group_.size() - 1));
-      }
-      candidate_start_[i + 1] = static_cast<std::uint32_t>(candidate_element_.size());
-      slot_start_[i + 1] = static_cast<std::uint32_t>(slot_group_.size());
-    }
-    wall_history_.assign(slot_group_.size(), History{});
-    slot_touching_.assign(slot_group_.size(), 0);
-    slot_now_.assign(slot_group_.size(), 0);
   }
 
   // ---- forces ----
@@ -862,14 +516,15 @@ class Simulation final : public Engine {
 
   // The wall contacts of bead i, added to its force and torque; returns their power [W].
   double wall_forces(std::uint32_t i, bool update_history) {
-    if (candidate_start_[i] == candidate_start_[i + 1]) return 0.0;
+    if (wall_candidates_.candidate_start[i] == wall_candidates_.candidate_start[i + 1]) return 0.0;
     double power = 0.0;
     const contact::ParticleState pi{p_.position[i], p_.velocity[i], p_.angular_velocity[i],
                                     p_.radius[i]};
-    for (std::uint32_t c = candidate_start_[i]; c < candidate_start_[i + 1]; ++c) {
-      const ElementRef& ref = elements_[candidate_element_[c]];
+    for (std::uint32_t c = wall_candidates_.candidate_start[i];
+         c < wall_candidates_.candidate_start[i + 1]; ++c) {
+      const WallElementRef& ref = wall_elements_.elements[wall_candidates_.candidate_element[c]];
       const WallPose& pose = poses_[ref.wall];
-      const std::uint32_t slot = candidate_slot_[c];
+      const std::uint32_t slot = wall_candidates_.candidate_slot[c];
       // One contact per flat surface: where a bead sits exactly over a seam of a triangulated
       // plane, both triangles may claim it; the first one of the group acts.
       if (!pose.active || slot_now_[slot]) continue;
@@ -886,7 +541,8 @@ class Simulation final : public Engine {
       power += f.force_i.dot(wall_velocity);
     }
     // Primitive and mesh wall histories end as soon as the contact does (spec §6).
-    for (std::uint32_t s = slot_start_[i]; s < slot_start_[i + 1]; ++s) {
+    for (std::uint32_t s = wall_candidates_.slot_start[i]; s < wall_candidates_.slot_start[i + 1];
+         ++s) {
       if (slot_touching_[s] && !slot_now_[s]) wall_history_[s] = History{};
       slot_touching_[s] = slot_now_[s];
       slot_now_[s] = 0;
@@ -906,11 +562,11 @@ class Simulation final : public Engine {
   // bead thus sums in the serial order, and every contact is computed once.
   void parallel_pair_forces(bool update_history) {
     const std::uint32_t n = static_cast<std::uint32_t>(p_.size());
-    const std::size_t entries = partner_.size();
+    const std::size_t entries = pairs_.size();
     if (contact_q_.size() < entries) contact_q_.resize(entries);
     if (contact_rows_.size() < n) contact_rows_.resize(n);
-    const std::uint32_t* row_start = row_start_.data();
-    const std::uint32_t* partner = partner_.data();
+    const std::uint32_t* row_start = pairs_.row_start.data();
+    const std::uint32_t* partner = pairs_.partner.data();
     drumix::Vec3* force = p_.force.data();
     drumix::Vec3* torque = p_.torque.data();
 
@@ -921,11 +577,11 @@ class Simulation final : public Engine {
         block_start_[0] = 0;
         for (int b = 1; b < team; ++b) {
           const std::size_t target = entries * static_cast<std::size_t>(b) / team;
-          const auto at = std::lower_bound(row_start_.begin(), row_start_.end() - 1,
+          const auto at = std::lower_bound(pairs_.row_start.begin(), pairs_.row_start.end() - 1,
                                            static_cast<std::uint32_t>(target));
           block_start_[static_cast<std::size_t>(b)] =
               std::max(block_start_[static_cast<std::size_t>(b) - 1],
-                       static_cast<std::uint32_t>(at - row_start_.begin()));
+                       static_cast<std::uint32_t>(at - pairs_.row_start.begin()));
         }
         crossing_.resize(static_cast<std::size_t>(team));
       }  // (an implicit barrier)
@@ -976,7 +632,7 @@ class Simulation final : public Engine {
   void detect_pair_contacts() {
     const std::uint32_t n = static_cast<std::uint32_t>(p_.size());
     // At most one contact per list entry, and one row per particle.
-    if (contact_q_.size() < partner_.size()) contact_q_.resize(partner_.size());
+    if (contact_q_.size() < pairs_.size()) contact_q_.resize(pairs_.size());
     if (contact_rows_.size() < n) contact_rows_.resize(n);
     contact_row_count_ = detect_rows(0, n, contact_q_.data(), contact_rows_.data()).rows;
   }
@@ -1003,8 +659,8 @@ class Simulation final : public Engine {
   DetectedRows detect_rows(std::uint32_t first_bead, std::uint32_t end_bead, std::uint32_t* q_out,
                            ContactRow* rows_out) {
     const bool clear_separated = scene_.neighbours.separated_history == SeparatedHistory::kClear;
-    const std::uint32_t* row_start = row_start_.data();
-    const std::uint32_t* partner = partner_.data();
+    const std::uint32_t* row_start = pairs_.row_start.data();
+    const std::uint32_t* partner = pairs_.partner.data();
     const Sphere* spheres = spheres_.data();
     std::uint8_t* touching = touching_.data();
     std::uint32_t contacts = 0;
@@ -1044,7 +700,7 @@ class Simulation final : public Engine {
   DRUMIX_ALWAYS_INLINE contact::ContactForces pair_force(std::uint32_t i,
                                                          const contact::ParticleState& pi,
                                                          std::uint32_t q, bool update_history) {
-    const std::uint32_t j = partner_[q];
+    const std::uint32_t j = pairs_.partner[q];
     const contact::ParticleState pj{p_.position[j], p_.velocity[j], p_.angular_velocity[j],
                                     p_.radius[j]};
     const drumix::Vec3 d = pi.position - pj.position;
@@ -1062,7 +718,7 @@ class Simulation final : public Engine {
   DRUMIX_ALWAYS_INLINE void run_rows(const ContactRow* rows, std::uint32_t row_count,
                                      const std::uint32_t* q_list, bool update_history,
                                      std::uint32_t end_bead, const CrossingForce* kept) {
-    const std::uint32_t* partner = partner_.data();
+    const std::uint32_t* partner = pairs_.partner.data();
     drumix::Vec3* force = p_.force.data();
     drumix::Vec3* torque = p_.torque.data();
     std::uint32_t k = 0;
@@ -1103,9 +759,9 @@ class Simulation final : public Engine {
 
   // The contact of particle i with a wall element, if they overlap: its kinematics, the contact
   // point and the wall's velocity there, all in the world frame.
-  bool wall_contact(const ElementRef& ref, const WallPose& pose, const contact::ParticleState& pi,
-                    contact::PairKinematics& k, drumix::Vec3& point,
-                    drumix::Vec3& wall_velocity) const {
+  bool wall_contact(const WallElementRef& ref, const WallPose& pose,
+                    const contact::ParticleState& pi, contact::PairKinematics& k,
+                    drumix::Vec3& point, drumix::Vec3& wall_velocity) const {
     const auto& motion = scene_.walls[ref.wall].motion;
     const drumix::Vec3 body = pose.moving
                                   ? drumix::Vec3(motion.origin + pose.rotation.transpose() *
@@ -1132,8 +788,8 @@ class Simulation final : public Engine {
     for (std::uint32_t i = 0; i < p_.size(); ++i) {
       const contact::ParticleState pi{p_.position[i], p_.velocity[i], p_.angular_velocity[i],
                                       p_.radius[i]};
-      for (std::uint32_t q = row_start_[i]; q < row_start_[i + 1]; ++q) {
-        const std::uint32_t j = partner_[q];
+      for (std::uint32_t q = pairs_.row_start[i]; q < pairs_.row_start[i + 1]; ++q) {
+        const std::uint32_t j = pairs_.partner[q];
         const contact::ParticleState pj{p_.position[j], p_.velocity[j], p_.angular_velocity[j],
                                         p_.radius[j]};
         if (const auto k = contact::pair_kinematics(pi, pj)) visit(i, j, q, *k);
@@ -1149,10 +805,11 @@ class Simulation final : public Engine {
       // Candidates come sorted by group: a slot that already gave a contact gives no second one,
       // as in compute_forces.
       std::uint32_t last_slot = std::numeric_limits<std::uint32_t>::max();
-      for (std::uint32_t c = candidate_start_[i]; c < candidate_start_[i + 1]; ++c) {
-        const ElementRef& ref = elements_[candidate_element_[c]];
+      for (std::uint32_t c = wall_candidates_.candidate_start[i];
+           c < wall_candidates_.candidate_start[i + 1]; ++c) {
+        const WallElementRef& ref = wall_elements_.elements[wall_candidates_.candidate_element[c]];
         const WallPose& pose = poses_[ref.wall];
-        const std::uint32_t slot = candidate_slot_[c];
+        const std::uint32_t slot = wall_candidates_.candidate_slot[c];
         if (slot == last_slot) continue;
         drumix::Vec3 point;
         drumix::Vec3 wall_velocity;
@@ -1178,31 +835,20 @@ class Simulation final : public Engine {
   std::vector<std::size_t> index_of_id_;
   std::vector<std::string> warnings_;
 
-  // Pair neighbour list (CSR half list) with the contact history stored beside it.
-  std::vector<std::uint32_t> row_start_;
-  std::vector<std::uint32_t> partner_;
+  // Pair neighbour list with the contact history stored beside it.
+  PairList pairs_;
   std::vector<History> history_;
   std::vector<std::uint8_t> touching_;
 
-  // Position and radius of each particle in one 32-byte record, the only per-particle data the
-  // contact detection reads; kept equal to p_.position and p_.radius by the drift and sync_spheres.
-  struct alignas(32) Sphere {
-    double x, y, z, radius;
-  };
+  // Kept equal to p_.position and p_.radius by the drift and sync_spheres.
   std::vector<Sphere> spheres_;
   // The previous build's pair lists (see build_lists).
-  std::vector<std::uint32_t> previous_row_start_;
-  std::vector<std::uint32_t> previous_partner_;
+  PairList previous_pairs_;
   std::vector<std::uint8_t> previous_touching_;
   // Reused by every neighbour build, so a build allocates (and page-faults) nothing new.
-  std::vector<std::uint32_t> scratch_cell_start_;
-  std::vector<std::uint32_t> scratch_cell_of_;
-  std::vector<std::uint32_t> scratch_members_;
-  std::vector<std::uint32_t> scratch_fill_;
-  std::vector<std::vector<std::uint64_t>> scratch_pairs_;
+  PairListBuilder pair_list_builder_;
   std::vector<std::uint32_t> scratch_order_;
   std::vector<std::uint64_t> scratch_keys_;
-  std::vector<std::uint32_t> scratch_wall_cell_start_;
   // The pairs touching now, from detect_pair_contacts: their list entries q, grouped in rows of
   // particle i (a row ends at contact index `end`). Both arrays are sized for the whole list and
   // all particles; the first contact_row_count_ rows are in use.
@@ -1222,15 +868,10 @@ class Simulation final : public Engine {
 
   // Walls: elements, history groups (wall, local group), current poses, per-particle candidates
   // and history slots (one per group a particle is near).
-  std::vector<ElementRef> elements_;
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> groups_;
+  WallElements wall_elements_;
   std::vector<WallPose> poses_;
-  std::vector<geometry::Aabb> moving_bounds_;
-  std::vector<std::uint32_t> candidate_start_;
-  std::vector<std::uint32_t> candidate_element_;
-  std::vector<std::uint32_t> candidate_slot_;
-  std::vector<std::uint32_t> slot_start_;
-  std::vector<std::uint32_t> slot_group_;
+  WallCandidates wall_candidates_;
+  WallCandidateBuilder wall_candidate_builder_;
   std::vector<History> wall_history_;
   std::vector<std::uint8_t> slot_touching_;
   std::vector<std::uint8_t> slot_now_;
