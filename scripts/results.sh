@@ -1,0 +1,91 @@
+#!/usr/bin/env bash
+# Produces the committed results, or goes on with them: runs each study to its end (a study
+# interrupted by a time limit or a kill resumes where it stopped: `drumix run` is exact on
+# resume), writes its report into results/<study>/report/, and records how it was produced:
+# every invocation adds a line to results/<study>/report/runs.tsv (start, end, commit, machine,
+# jobs done before and after), from which results/README.md is rewritten.
+#
+# Usage: scripts/results.sh [STUDY...]   (default: paper-scaled paper-full-mono; names of jobs/*.json)
+# Builds nothing: run scripts/setup.sh first. Extra arguments for `drumix run` go in
+# DRUMIX_RUN_ARGS (e.g. DRUMIX_RUN_ARGS="--jobs 1").
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+drumix=build/drumix
+[[ -x $drumix ]] || { echo "results: $drumix is missing: run scripts/setup.sh" >&2; exit 2; }
+studies=("$@")
+((${#studies[@]})) || studies=(paper-scaled paper-full-mono)
+
+commit=$(git rev-parse --short HEAD 2>/dev/null || echo unknown)
+# Uncommitted changes outside results/ mean the numbers do not come from the commit alone.
+if [[ -n $(git status --porcelain -- . ':!results' 2>/dev/null) ]]; then commit="$commit+changes"; fi
+cpu=$(lscpu 2>/dev/null | sed -n 's/^Model name: *//p' | head -1)
+memory_gib=$(awk '/MemTotal/ {printf "%.0f", $2 / 1048576}' /proc/meminfo)
+machine="$(nproc) cores, ${cpu:-unknown CPU}, ${memory_gib} GiB"
+
+done_jobs() {
+  local db=results/$1/study.sqlite
+  [[ -f $db ]] || { echo 0; return; }
+  $drumix query --csv --db "$db" "SELECT COUNT(*) FROM study_jobs sj JOIN jobs j ON j.id = sj.job WHERE sj.study = '$1' AND j.state = 'done'" | tail -1
+}
+
+for study in "${studies[@]}"; do
+  file=jobs/$study.json
+  [[ -f $file ]] || { echo "results: $file does not exist" >&2; exit 2; }
+  report=results/$study/report
+  mkdir -p "$report"
+  before=$(done_jobs "$study")
+  start=$(date -u +%FT%TZ)
+  started=$(date +%s)
+  status=0
+  # shellcheck disable=SC2086  # DRUMIX_RUN_ARGS is a list of options
+  $drumix run "$file" ${DRUMIX_RUN_ARGS:-} || status=$?
+  end=$(date -u +%FT%TZ)
+  after=$(done_jobs "$study")
+  [[ -f $report/runs.tsv ]] ||
+    printf 'start\tend\twall_s\tcommit\tmachine\tjobs_done_before\tjobs_done_after\texit\n' >"$report/runs.tsv"
+  printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$start" "$end" $(($(date +%s) - started)) "$commit" \
+    "$machine" "$before" "$after" "$status" >>"$report/runs.tsv"
+  $drumix report "$file"
+  if ((status != 0)); then
+    echo "results: drumix run $file stopped with exit code $status; rerun this script to go on" >&2
+    exit "$status"
+  fi
+done
+
+# results/README.md: what each study folder holds and how it was produced.
+{
+  cat <<'EOF'
+# Committed results
+
+Reports of the shipped studies, produced by `scripts/results.sh` (which runs `drumix run` and
+`drumix report` on each study and records every invocation in the study's `report/runs.tsv`).
+The results databases, job folders, checkpoints and snapshots stay out of git: rerun the script
+on a clone to rebuild them (it resumes an interrupted study).
+
+Each `results/<study>/report/` holds the report that `drumix report` writes (docs/formats.md):
+`cases.*` (every job), `block_N_cases.*` and `block_N_factors.*` (per design block: means over
+the replicates with 95 % intervals, each factor's % change against its reference level and
+whether it stands out of the run-to-run noise), `comparison.*` (the published findings beside
+ours), and the figures `block_N_index_vs_time.{png,svg}` and `block_N_mean_vs_<factor>.{png,svg}`.
+The commit and machine of each run are below; a run of the engine after a change that moves the
+numbers (docs/fill.md, docs/contact-models.md) must be followed by a rerun of these studies.
+
+EOF
+  for folder in results/*/report; do
+    [[ -f $folder/runs.tsv ]] || continue
+    study=$(basename "$(dirname "$folder")")
+    total=$($drumix query --csv --db "results/$study/study.sqlite" \
+      "SELECT COUNT(*) || ' jobs, ' || SUM(j.state = 'done') || ' done, ' || printf('%.2f', COALESCE(SUM(j.wall_seconds), 0) / 3600.0) || ' job-hours of wall time' FROM study_jobs sj JOIN jobs j ON j.id = sj.job WHERE sj.study = '$study'" 2>/dev/null | tail -1 | tr -d '"' || echo "database missing")
+    echo "## $study"
+    echo
+    echo "\`jobs/$study.json\`: $total. Command: \`scripts/results.sh $study\`."
+    echo
+    echo "| start (UTC) | end (UTC) | wall [s] | commit | machine | jobs done before | after | exit |"
+    echo "|---|---|---|---|---|---|---|---|"
+    tail -n +2 "$folder/runs.tsv" | awk -F'\t' '{printf "| %s | %s | %s | %s | %s | %s | %s | %s |\n", $1, $2, $3, $4, $5, $6, $7, $8}'
+    echo
+  done
+} >results/README.md.tmp
+mv results/README.md.tmp results/README.md
+echo "results: wrote results/README.md"
