@@ -7,6 +7,7 @@
 #include "contact/pair_material.h"
 #include "contact/pair_quantities.h"
 #include "contact/tangential_force.h"
+#include "core/inline.h"
 #include "core/vec3.h"
 
 namespace contact {
@@ -49,21 +50,50 @@ struct ContactModel {
     Rolling::check(params.rolling, where);
   }
 
+  // Everything about a contact that depends only on which two kinds of bead (or bead and wall
+  // material) touch: an engine computes it once per pair of classes at setup, so that its inner
+  // loop does no pow() or sqrt() for it. Each normal model says what it keeps (hooke: kn, kt, γn,
+  // γt; hertz: the constants its δ-dependent coefficients come from).
+  struct Coefficients {
+    PairMaterial material;
+    PairQuantities quantities;  // R*, m*, I_r
+    typename Normal::Coefficients normal;
+  };
+
+  static Coefficients coefficients(const Params& params, const PairMaterial& material,
+                                   const PairQuantities& pair) noexcept {
+    return {material, pair, Normal::coefficients(params.normal, material, pair)};
+  }
+
   // `dt` [s]; `update_history` false in a setup force pass. No allocation, no exceptions.
-  static ContactForces force(const Params& params, const PairMaterial& material,
-                             const PairQuantities& pair, const PairKinematics& k, double dt,
-                             bool update_history, History& history) noexcept {
-    const NormalForce normal = Normal::force(params.normal, material, pair, k.delta, k.v_n);
-    const TangentialForce tangential = Tangential::force(params.tangential, material, normal, k, dt,
-                                                         update_history, history.tangential);
-    const drumix::Vec3 rolling = Rolling::torque(params.rolling, material, pair, normal, k, dt,
-                                                 update_history, history.rolling);
+  DRUMIX_ALWAYS_INLINE static ContactForces force(const Params& params, const Coefficients& c,
+                                                  const PairKinematics& k, double dt,
+                                                  bool update_history, History& history) noexcept {
+    const NormalForce normal = Normal::force(params.normal, c.normal, k.delta, k.v_n);
+    const TangentialForce tangential = Tangential::force(params.tangential, c.material, normal, k,
+                                                         dt, update_history, history.tangential);
+    const drumix::Vec3 rolling = Rolling::torque(params.rolling, c.material, c.quantities, normal,
+                                                 k, dt, update_history, history.rolling);
     ContactForces f;
     f.fn = normal.fn;
     f.force_i = normal.fn * k.n + tangential.force;
     f.torque_i = tangential.torque_i - rolling;
     f.torque_j = tangential.torque_j + rolling;
     return f;
+  }
+
+  static ContactForces force(const Params& params, const PairMaterial& material,
+                             const PairQuantities& pair, const PairKinematics& k, double dt,
+                             bool update_history, History& history) noexcept {
+    return force(params, coefficients(params, material, pair), k, dt, update_history, history);
+  }
+
+  // Elastic energy stored in one contact [J]: the normal and the tangential spring's.
+  static double elastic_energy(const Coefficients& c, const PairKinematics& k,
+                               const History& history) noexcept {
+    return Normal::elastic_energy(c.normal, k.delta) +
+           Tangential::elastic_energy(Normal::tangential_stiffness(c.normal, k.delta),
+                                      history.tangential);
   }
 };
 

@@ -39,24 +39,54 @@ struct NormalHertz {
     return 8.0 * shear_modulus * std::sqrt(r_eff * delta);
   }
 
-  DRUMIX_ALWAYS_INLINE static NormalForce force(const Params& params, const PairMaterial& material,
-                                                const PairQuantities& pair, double delta,
-                                                double v_n) noexcept {
+  // What the pair alone decides (ContactModel::Coefficients): every coefficient depends on δ,
+  // so these are the material's and the pair's constants they are computed from.
+  struct Coefficients {
+    double youngs_modulus = 0.0;  // Y* [Pa]
+    double shear_modulus = 0.0;   // G* [Pa]
+    double beta = 0.0;            // ln e / √((ln e)² + π²)
+    double r_eff = 0.0;           // R* [m]
+    double m_eff = 0.0;           // m* [kg]
+  };
+
+  static Coefficients coefficients(const Params&, const PairMaterial& material,
+                                   const PairQuantities& pair) noexcept {
+    return {material.youngs_modulus, material.shear_modulus, material.beta, pair.r_eff, pair.m_eff};
+  }
+
+  DRUMIX_ALWAYS_INLINE static NormalForce force(const Params& params, const Coefficients& c,
+                                                double delta, double v_n) noexcept {
     // 2√(5/6)
     constexpr double kDampingFactor = 1.8257418583505538;
-    const double s = std::sqrt(pair.r_eff * delta);
-    const double sn = 2.0 * material.youngs_modulus * s;
-    const double st = 8.0 * material.shear_modulus * s;
+    const double s = std::sqrt(c.r_eff * delta);
+    const double sn = 2.0 * c.youngs_modulus * s;
+    const double st = 8.0 * c.shear_modulus * s;
     NormalForce f;
-    f.kn = 4.0 / 3.0 * material.youngs_modulus * s;
+    f.kn = 4.0 / 3.0 * c.youngs_modulus * s;
     f.kt = st;
-    f.gamma_n = -kDampingFactor * material.beta * std::sqrt(sn * pair.m_eff);
-    f.gamma_t = params.tangential_damping
-                    ? -kDampingFactor * material.beta * std::sqrt(st * pair.m_eff)
-                    : 0.0;
+    f.gamma_n = -kDampingFactor * c.beta * std::sqrt(sn * c.m_eff);
+    f.gamma_t =
+        params.tangential_damping ? -kDampingFactor * c.beta * std::sqrt(st * c.m_eff) : 0.0;
     f.fn = f.kn * delta - f.gamma_n * v_n;
     if (params.limit_force && f.fn < 0.0) f.fn = 0.0;
     return f;
+  }
+
+  DRUMIX_ALWAYS_INLINE static NormalForce force(const Params& params, const PairMaterial& material,
+                                                const PairQuantities& pair, double delta,
+                                                double v_n) noexcept {
+    return force(params, coefficients(params, material, pair), delta, v_n);
+  }
+
+  // Elastic energy at overlap δ [J]: ∫ (4/3) Y* √R* δ^1.5 dδ = (2/5) kn(δ) δ².
+  static double elastic_energy(const Coefficients& c, double delta) noexcept {
+    const double kn = 4.0 / 3.0 * c.youngs_modulus * std::sqrt(c.r_eff * delta);
+    return 0.4 * kn * delta * delta;
+  }
+
+  // kt = 8 G* √(R* δ) [N/m] at overlap δ.
+  static double tangential_stiffness(const Coefficients& c, double delta) noexcept {
+    return 8.0 * c.shear_modulus * std::sqrt(c.r_eff * delta);
   }
 };
 

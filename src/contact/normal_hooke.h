@@ -64,10 +64,13 @@ struct NormalHooke {
     return std::numbers::pi / std::sqrt(kn / m_eff - half_rate * half_rate);
   }
 
+  // What the pair alone decides (ContactModel::Coefficients): kn, kt, γn, γt (fn unused).
+  using Coefficients = NormalForce;
+
   // kn, kt, γn, γt of one contact (fn = 0). They depend on the pair only, so an engine may cache
   // them per contact or per (type, radius) pair.
-  static NormalForce coefficients(const Params& params, const PairMaterial& material,
-                                  const PairQuantities& pair) noexcept {
+  static Coefficients coefficients(const Params& params, const PairMaterial& material,
+                                   const PairQuantities& pair) noexcept {
     NormalForce c;
     c.kn =
         stiffness(params.characteristic_velocity, pair.r_eff, pair.m_eff, material.youngs_modulus);
@@ -79,7 +82,7 @@ struct NormalHooke {
 
   // Fn from cached coefficients, overlap δ [m] and normal velocity v_n [m/s].
   DRUMIX_ALWAYS_INLINE static NormalForce force(const Params& params,
-                                                const NormalForce& coefficients, double delta,
+                                                const Coefficients& coefficients, double delta,
                                                 double v_n) noexcept {
     NormalForce f = coefficients;
     f.fn = f.kn * delta - f.gamma_n * v_n;
@@ -91,6 +94,14 @@ struct NormalHooke {
                            const PairQuantities& pair, double delta, double v_n) noexcept {
     return force(params, coefficients(params, material, pair), delta, v_n);
   }
+
+  // Elastic energy of the normal spring at overlap δ [J]: kn δ² / 2.
+  static double elastic_energy(const Coefficients& c, double delta) noexcept {
+    return 0.5 * c.kn * delta * delta;
+  }
+
+  // kt at overlap δ [N/m]: constant.
+  static double tangential_stiffness(const Coefficients& c, double) noexcept { return c.kt; }
 };
 
 }  // namespace contact

@@ -33,6 +33,11 @@ struct TangentialHistory {
 
   static void check(const Params&, const std::string& = "") {}
 
+  // Elastic energy of the tangential spring [J]: kt |ξ|² / 2.
+  static double elastic_energy(double kt, const History& history) noexcept {
+    return 0.5 * kt * history.xi.squaredNorm();
+  }
+
   // `dt` [s]; `update_history` is false during a setup force pass (history read, not changed).
   DRUMIX_ALWAYS_INLINE static TangentialForce force(const Params&, const PairMaterial& material,
                                                     const NormalForce& normal,

@@ -22,6 +22,9 @@ struct TangentialNoHistory {
 
   static void check(const Params&, const std::string& = "") {}
 
+  // No spring, no stored energy.
+  static double elastic_energy(double, const History&) noexcept { return 0.0; }
+
   DRUMIX_ALWAYS_INLINE static TangentialForce force(const Params&, const PairMaterial& material,
                                                     const NormalForce& normal,
                                                     const PairKinematics& k, double, bool,

@@ -22,11 +22,10 @@ ContactCoefficients make_coefficients(const Scene& scene, const contact::PairMat
   ContactCoefficients c;
   c.material = material;
   c.quantities = quantities;
-  c.hooke_coefficients =
-      contact::NormalHooke::coefficients(scene.contact.hooke, material, quantities);
   if (scene.contact.models.normal == contact::NormalModel::kHooke) {
-    c.contact_time = contact::NormalHooke::contact_time(
-        c.hooke_coefficients.kn, c.hooke_coefficients.gamma_n, quantities.m_eff);
+    const auto hooke =
+        contact::NormalHooke::coefficients(scene.contact.hooke, material, quantities);
+    c.contact_time = contact::NormalHooke::contact_time(hooke.kn, hooke.gamma_n, quantities.m_eff);
   } else {
     c.contact_time = hertz_contact_time(quantities.m_eff, quantities.r_eff, material.youngs_modulus,
                                         scene.contact.hooke.characteristic_velocity);

@@ -11,13 +11,13 @@
 
 namespace dem {
 
-// Everything about a contact that depends only on which two kinds of bead (or bead and wall
-// material) touch, computed once at setup so the inner loop does no pow() or sqrt() for it.
+// The material and masses of a contact between two kinds of bead (or a bead and a wall
+// material), whatever the contact model: the engine derives its model's coefficients from them
+// (contact::ContactModel::coefficients), and the time step from the contact time.
 struct ContactCoefficients {
   contact::PairMaterial material;
-  contact::PairQuantities quantities;       // R*, m*, I_r
-  contact::NormalForce hooke_coefficients;  // kn, kt, γn, γt of hooke (constant per pair)
-  double contact_time = 0.0;                // hooke t_c [s], or the Hertz estimate at V
+  contact::PairQuantities quantities;  // R*, m*, I_r
+  double contact_time = 0.0;           // hooke t_c [s], or the Hertz estimate at V
 };
 
 // A particle class is one (species, radius) combination of the bed; mono- and bi-disperse beds
@@ -40,6 +40,7 @@ class ContactTables {
   }
 
   std::size_t class_count() const { return class_count_; }
+  std::size_t wall_material_count() const { return wall_material_count_; }
   double class_radius(std::uint16_t c) const { return class_radius_[c]; }
   std::uint8_t class_species(std::uint16_t c) const { return class_species_[c]; }
   // The shortest contact time of any pair or wall contact [s].

@@ -36,15 +36,19 @@ double scene_time_step(const Scene& scene) {
 
 namespace {
 
+// Each normal model's parameters, from the scene's.
+void take_normal_params(contact::NormalHooke::Params& params, const Scene& scene) {
+  params = scene.contact.hooke;
+}
+void take_normal_params(contact::NormalHertz::Params& params, const Scene& scene) {
+  params = scene.contact.hertz;
+}
+
 template <class Normal, class Tangential, class Rolling>
 std::unique_ptr<Engine> instantiate(const Scene& scene, const EngineState* state) {
   using Model = contact::ContactModel<Normal, Tangential, Rolling>;
   typename Model::Params params{};
-  if constexpr (std::is_same_v<Normal, contact::NormalHooke>) {
-    params.normal = scene.contact.hooke;
-  } else {
-    params.normal = scene.contact.hertz;
-  }
+  take_normal_params(params.normal, scene);
   if constexpr (requires { params.rolling.torsion_torque; }) {
     params.rolling.torsion_torque = scene.contact.torsion_torque;
   }

@@ -18,7 +18,6 @@
 #include "core/parallel.h"
 #include "core/random.h"
 #include "dem/cell_grid.h"
-#include "dem/contact_evaluation.h"
 #include "dem/contact_tables.h"
 #include "dem/engine.h"
 #include "dem/history_carry.h"
@@ -167,13 +166,13 @@ class Simulation final : public Engine {
     }
     for_each_pair_contact(
         [&](std::uint32_t i, std::uint32_t j, std::uint32_t q, const contact::PairKinematics& k) {
-          e.elastic += detail::contact_energy<Model>(
-              tables_.pair(p_.particle_class[i], p_.particle_class[j]), k, history_[q]);
+          e.elastic += Model::elastic_energy(
+              pair_coefficients(p_.particle_class[i], p_.particle_class[j]), k, history_[q]);
         });
     for_each_wall_contact([&](std::uint32_t i, std::uint32_t slot, const WallElementRef& element,
                               const contact::PairKinematics& k, const drumix::Vec3&) {
-      e.elastic += detail::contact_energy<Model>(
-          tables_.wall(p_.particle_class[i], scene_.walls[element.wall].material), k,
+      e.elastic += Model::elastic_energy(
+          wall_coefficients(p_.particle_class[i], scene_.walls[element.wall].material), k,
           wall_history_[slot]);
     });
     e.work_by_walls = work_by_walls_;
@@ -248,6 +247,21 @@ class Simulation final : public Engine {
   void setup() {
     const std::size_t n = p_.size();
     tables_ = ContactTables(scene_, p_);
+    // The model's coefficients of every pair of classes and every class and wall material.
+    const std::size_t classes = tables_.class_count();
+    const std::size_t wall_materials = tables_.wall_material_count();
+    pair_coefficients_.clear();
+    wall_coefficients_.clear();
+    for (std::size_t a = 0; a < classes; ++a) {
+      for (std::size_t b = 0; b < classes; ++b) {
+        const auto& t = tables_.pair(static_cast<std::uint16_t>(a), static_cast<std::uint16_t>(b));
+        pair_coefficients_.push_back(Model::coefficients(params_, t.material, t.quantities));
+      }
+      for (std::size_t w = 0; w < wall_materials; ++w) {
+        const auto& t = tables_.wall(static_cast<std::uint16_t>(a), w);
+        wall_coefficients_.push_back(Model::coefficients(params_, t.material, t.quantities));
+      }
+    }
     p_.mass.resize(n);
     p_.inverse_mass.resize(n);
     p_.inverse_inertia.resize(n);
@@ -533,8 +547,8 @@ class Simulation final : public Engine {
       contact::PairKinematics k;
       if (!wall_contact(ref, pose, pi, k, point, wall_velocity)) continue;
       slot_now_[slot] = 1;
-      const auto f = detail::contact_forces<Model>(
-          params_, tables_.wall(p_.particle_class[i], scene_.walls[ref.wall].material), k, dt_,
+      const auto f = Model::force(
+          params_, wall_coefficients(p_.particle_class[i], scene_.walls[ref.wall].material), k, dt_,
           update_history, wall_history_[slot]);
       p_.force[i] += f.force_i;
       p_.torque[i] += f.torque_i;
@@ -705,9 +719,8 @@ class Simulation final : public Engine {
                                     p_.radius[j]};
     const drumix::Vec3 d = pi.position - pj.position;
     const contact::PairKinematics kin = contact::pair_kinematics_at(d, d.squaredNorm(), pi, pj);
-    return detail::contact_forces<Model>(params_,
-                                         tables_.pair(p_.particle_class[i], p_.particle_class[j]),
-                                         kin, dt_, update_history, history_[q]);
+    return Model::force(params_, pair_coefficients(p_.particle_class[i], p_.particle_class[j]), kin,
+                        dt_, update_history, history_[q]);
   }
 
   // Rows of touching pairs (rows_[r] ends at contact index rows[r].end of q_list), in list
@@ -746,6 +759,16 @@ class Simulation final : public Engine {
       force[i] += force_i;
       torque[i] += torque_i;
     }
+  }
+
+  const typename Model::Coefficients& pair_coefficients(std::uint16_t class_i,
+                                                        std::uint16_t class_j) const {
+    return pair_coefficients_[static_cast<std::size_t>(class_i) * tables_.class_count() + class_j];
+  }
+  const typename Model::Coefficients& wall_coefficients(std::uint16_t class_i,
+                                                        std::size_t wall_material) const {
+    return wall_coefficients_[static_cast<std::size_t>(class_i) * tables_.wall_material_count() +
+                              wall_material];
   }
 
   // Copies positions and radii into spheres_ (after a load, a restore or a reorder).
@@ -825,6 +848,9 @@ class Simulation final : public Engine {
   Params params_;
   Particles p_;
   ContactTables tables_;
+  // Model::coefficients of tables_' pairs, in the same order (pair_coefficients()).
+  std::vector<typename Model::Coefficients> pair_coefficients_;
+  std::vector<typename Model::Coefficients> wall_coefficients_;
   drumix::Random random_;
   double dt_ = 0.0;
   double time_ = 0.0;
