@@ -3,6 +3,7 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -66,7 +67,8 @@ TEST(PackingTable, OnlyEntriesOfTheSameBedCount) {
 }
 
 TEST(PackingTable, WritesCrashSafelyAndReadsBackWhatItWrote) {
-  const fs::path folder = fs::temp_directory_path() / "drumix-packing-table-test";
+  const fs::path folder =
+      fs::temp_directory_path() / ("drumix-packing-table-test-" + std::to_string(::getpid()));
   fs::remove_all(folder);
   fs::create_directories(folder);
   study::PackingTable table;
@@ -87,7 +89,8 @@ TEST(PackingTable, WritesCrashSafelyAndReadsBackWhatItWrote) {
 }
 
 TEST(PackingTable, BadTableIsAnErrorNamingFileAndPointer) {
-  const fs::path file = fs::temp_directory_path() / "drumix-bad-packing.json";
+  const fs::path file =
+      fs::temp_directory_path() / ("drumix-bad-packing-" + std::to_string(::getpid()) + ".json");
   std::ofstream(file) << R"({"format_version": 1, "entries": [{"material": "glass"}]})";
   try {
     study::read_packing_table(file.string());
@@ -105,7 +108,8 @@ study::DrumJob resolve_in(const fs::path& file, const json& spec) {
 
 TEST(PackingTable, DrumJobsTakeTheirCountsFromTheTableBesideThem) {
   // A job folder with its own calibration/packing.json: its entry wins over the shipped table.
-  const fs::path folder = fs::temp_directory_path() / "drumix-packing-job-test";
+  const fs::path folder =
+      fs::temp_directory_path() / ("drumix-packing-job-test-" + std::to_string(::getpid()));
   fs::remove_all(folder);
   fs::create_directories(folder / "calibration");
   study::PackingTable table;

@@ -1,4 +1,5 @@
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <fstream>
 #include <set>
@@ -45,7 +46,9 @@ TEST(PaperStudy, KeepsItsThreeBlocksWithTheirFactorsAndLevels) {
 }
 
 TEST(PaperStudy, UnlabelledBlocksAndCaseListsGetTheirLevels) {
-  const std::string file = ::testing::TempDir() + "blocks-study.json";
+  // Its own file per process: CTest runs the tests of this file side by side.
+  const std::string file =
+      ::testing::TempDir() + "blocks-study-" + std::to_string(::getpid()) + ".json";
   std::ofstream(file) << R"({"kind": "study", "name": "blocks",
     "base_job": {"kind": "drum", "drum": {"diameter": 0.1, "width": 0.03},
                  "bed": {"diameters": [0.006, 0.006]}, "rotation": {"rpm": 10, "duration": 1}},

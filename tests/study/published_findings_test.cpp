@@ -3,6 +3,7 @@
 #include "study/published_findings.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -30,7 +31,9 @@ json base_study() {
 }
 
 std::string write(const json& study) {
-  const std::string file = ::testing::TempDir() + "published-study.json";
+  // Its own file per process: CTest runs the tests of this file side by side.
+  const std::string file =
+      ::testing::TempDir() + "published-study-" + std::to_string(::getpid()) + ".json";
   std::ofstream(file) << study.dump(2);
   return file;
 }
