@@ -4,9 +4,10 @@
 #   sbatch --export=ALL,STUDY=jobs/paper.json scripts/slurm/drumix.sbatch
 #
 # Rank 0 coordinates and writes results/<study>/study.sqlite; every other rank runs one job at a
-# time (so --ntasks = 1 + the number of jobs in flight) on --cpus-per-task threads (passed on as
-# --threads-per-job, each rank bound to that many cores). Run it from the project
-# folder on a filesystem every node sees: job files go to results/<study>/jobs/<id>/.
+# time (so --ntasks = 1 + the number of jobs in flight): on --cpus-per-task threads when that is
+# above 1, else on one thread, growing onto the cores of finished jobs once no job waits. Run it
+# from the project folder on a filesystem every node sees: job files go to
+# results/<study>/jobs/<id>/.
 #
 # Before the time limit Slurm sends SIGTERM to this script (--signal=B:TERM@120, two minutes
 # ahead: a checkpoint of the study's largest bed takes well under a second, a chunk of steps a few
@@ -32,17 +33,24 @@ DRUMIX=${DRUMIX:-build/drumix}
 RANKS=${SLURM_NTASKS:-2}
 MPIRUN_ARGS=${MPIRUN_ARGS:-}     # e.g. --oversubscribe, --bind-to core
 DRUMIX_ARGS=${DRUMIX_ARGS:-}     # e.g. --checkpoint-every 10 --retries 2
-# Threads of each job: Slurm's --cpus-per-task. A rank of several threads is bound to as many
-# cores (Open MPI binds a rank to one core by default, where its threads would share it).
+# Threads of each job: Slurm's --cpus-per-task. Above 1 it is fixed (--threads-per-job) and each
+# rank is bound to as many cores (Open MPI binds a rank to one core by default, where its
+# threads would share it). At 1 (the default) each job starts on one thread and the ranks are left
+# unbound, so that once no job waits rank 0 can give the cores of finished jobs to the jobs still
+# running on the node (the tail of a study is where its wall time goes).
 THREADS=${SLURM_CPUS_PER_TASK:-1}
 if ((THREADS > 1)); then
   MPIRUN_ARGS="--map-by slot:PE=$THREADS $MPIRUN_ARGS"
+  THREAD_ARGS="--threads-per-job $THREADS"
+else
+  MPIRUN_ARGS="--bind-to none $MPIRUN_ARGS"
+  THREAD_ARGS=""
 fi
 
 terminated=0
 # The launch line (tests run it as it is): mpirun in the background, so that this shell can
 # take Slurm's SIGTERM and pass it on.
-mpirun -n "$RANKS" $MPIRUN_ARGS "$DRUMIX" run "$STUDY" --threads-per-job "$THREADS" $DRUMIX_ARGS &
+mpirun -n "$RANKS" $MPIRUN_ARGS "$DRUMIX" run "$STUDY" $THREAD_ARGS $DRUMIX_ARGS &
 mpirun_pid=$!
 trap 'terminated=1; kill -TERM "$mpirun_pid" 2>/dev/null' TERM INT
 wait "$mpirun_pid"

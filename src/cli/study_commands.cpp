@@ -113,7 +113,8 @@ void run_plan(const StudyOptions& o) {
     const study::ThreadModel model{study::kMeasuredTwoThreadEfficiency};
     const study::Makespan m = study::projected_makespan(costs, o.cores, o.nodes, model);
     std::cout << fmt::format(
-        "projected makespan on {} node(s) of {} cores: {:.2f} h (the largest job on {} threads; "
+        "projected makespan on {} node(s) of {} cores: {:.2f} h (the largest job on up to {} "
+        "threads; "
         "{:.3g} particle-steps/s a core, thread efficiency {:.2f} on 2 threads, measured, and "
         "1/(1 + {:.3f} (T - 1)) beyond)\n",
         o.nodes, o.cores, m.hours, m.largest_job_threads, study::kEstimatedParticleStepsPerSecond,

@@ -239,6 +239,10 @@ DrumJobSummary run_drum_job(const study::DrumJob& job, DrumJobSink& sink,
     }
     summary.step_seconds += seconds_since(t0);
     summary.steps = engine->step_count();
+    if (control.threads_now) {
+      const int threads = std::max(1, control.threads_now());
+      if (threads != engine->threads()) engine->set_threads(threads);
+    }
     if (sink.stop_requested()) {
       // The state before this step's events: a resumed run handles them first.
       sink.checkpoint(state());

@@ -1,5 +1,7 @@
 #pragma once
 
+#include <functional>
+
 namespace job {
 
 struct JobResumeState;
@@ -16,6 +18,9 @@ struct RunControl {
   // Threads of the engine (>= 1). The results do not depend on it (dem::Engine::set_threads),
   // so a job checkpointed on one count may resume on another.
   int threads = 1;
+  // Polled between chunks of steps: the thread count from then on (>= 1), e.g. the cores a study
+  // coordinator frees as its queue drains. Empty: `threads` throughout.
+  std::function<int()> threads_now;
 };
 
 }  // namespace job

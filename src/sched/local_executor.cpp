@@ -3,20 +3,24 @@
 #include <fmt/format.h>
 #include <poll.h>
 #include <sys/prctl.h>
+#include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <deque>
 #include <filesystem>
 #include <iostream>
-#include <thread>
+#include <vector>
 
 #include "core/error.h"
 #include "sched/stop_signal.h"
 #include "sched/study_book.h"
 #include "sched/study_database.h"
+#include "sched/thread_grant.h"
+#include "sched/usable_cores.h"
 #include "sched/worker.h"
 
 namespace sched {
@@ -28,8 +32,8 @@ using Clock = std::chrono::steady_clock;
 struct Worker {
   const study::StudyJob* job = nullptr;
   pid_t pid = -1;
-  int fd = -1;
-  int threads = 1;
+  int fd = -1;              // the worker's protocol lines
+  ThreadGrantSender grant;  // its engine threads; last_sent() is what it runs on
 };
 
 class LocalExecutor {
@@ -50,6 +54,7 @@ class LocalExecutor {
         start(queue_.front());
         queue_.pop_front();
       }
+      if (running_changed_) share_cores();
       wait_for_output();
       if (Clock::now() - last_status > std::chrono::seconds(tty ? 2 : 30)) {
         last_status = Clock::now();
@@ -66,10 +71,10 @@ class LocalExecutor {
     return static_cast<std::size_t>(cores());
   }
 
-  static int cores() { return static_cast<int>(std::max(1u, std::thread::hardware_concurrency())); }
+  int cores() const { return options_.cores > 0 ? options_.cores : usable_cores(); }
   int cores_in_use() const {
     int in_use = 0;
-    for (const auto& w : running_) in_use += w.threads;
+    for (const auto& w : running_) in_use += w.grant.last_sent();
     return in_use;
   }
 
@@ -90,28 +95,69 @@ class LocalExecutor {
     return std::max(1, (cores() - cores_in_use()) / starting);
   }
 
+  // Once no job waits, every core goes to the running jobs: each gets an equal share, and the
+  // jobs with the most work left (their estimated cost times the share still to simulate) one
+  // more each until the cores are used up; of jobs with as much left, those on more threads
+  // already. Done when the set of running jobs changes, not on
+  // every progress line, so that a job's threads do not flap between two counts.
+  void share_cores() {
+    running_changed_ = false;
+    if (options_.threads_per_job > 0 || !queue_.empty() || running_.empty()) return;
+    const int total = cores();
+    const int count = static_cast<int>(running_.size());
+    if (count >= total) return;  // one core each at most: nothing to share
+    std::vector<std::size_t> order(running_.size());
+    std::vector<double> left(running_.size());
+    for (std::size_t k = 0; k < running_.size(); ++k) {
+      order[k] = k;
+      left[k] = running_[k].job->estimated_core_hours * book_.fraction_left(*running_[k].job);
+    }
+    // Equal work left: the one already on more threads keeps them (no change for nothing).
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+      if (left[a] != left[b]) return left[a] > left[b];
+      return running_[a].grant.last_sent() > running_[b].grant.last_sent();
+    });
+    for (int r = 0; r < count; ++r) {
+      Worker& w = running_[order[static_cast<std::size_t>(r)]];
+      const int threads = total / count + (r < total % count ? 1 : 0);
+      const int before = w.grant.last_sent();
+      if (w.grant.send(threads)) book_.threads_granted(*w.job, threads, before, "");
+    }
+  }
+
   void start(const study::StudyJob* job) {
     const int threads = threads_for_next_job();
     const std::string folder = job_folder(study_, *job);
     std::filesystem::create_directories(folder);
     book_.started(*job, fmt::format("local:{}", ::getpid()));
     int fds[2];
+    int grant_fds[2];
     if (::pipe(fds) != 0) throw drumix::Error("drumix run", "cannot create a pipe");
+    if (::socketpair(AF_UNIX, SOCK_STREAM, 0, grant_fds) != 0) {
+      throw drumix::Error("drumix run", "cannot create a socket pair");
+    }
     std::cout.flush();
     std::cerr.flush();
     const pid_t pid = ::fork();
     if (pid < 0) throw drumix::Error("drumix run", "cannot fork a worker");
     if (pid == 0) {
       ::close(fds[0]);
-      for (const auto& w : running_) ::close(w.fd);
+      ::close(grant_fds[1]);
+      for (const auto& w : running_) {
+        ::close(w.fd);
+        ::close(w.grant.fd());
+      }
       for (const int fd : book_.lock_fds()) ::close(fd);  // the study's lock stays the parent's
       // The worker dies with its coordinator: a killed study leaves no orphan writing files.
       ::prctl(PR_SET_PDEATHSIG, SIGKILL);
       if (::getppid() == 1) _exit(6);  // the coordinator died before prctl took effect
-      run_worker(*job, folder, fds[1], options_.checkpoint_every, options_.job_runner, threads);
+      run_worker(*job, folder, fds[1], grant_fds[0], options_.checkpoint_every, options_.job_runner,
+                 threads);
     }
     ::close(fds[1]);
-    running_.push_back({job, pid, fds[0], threads});
+    ::close(grant_fds[0]);
+    running_.push_back({job, pid, fds[0], ThreadGrantSender(grant_fds[1], threads)});
+    running_changed_ = true;
   }
 
   void wait_for_output() {
@@ -136,7 +182,9 @@ class LocalExecutor {
   void finish(std::size_t k) {
     const Worker w = running_[k];
     running_.erase(running_.begin() + static_cast<std::ptrdiff_t>(k));
+    running_changed_ = true;
     ::close(w.fd);
+    ::close(w.grant.fd());
     int status = 0;
     ::waitpid(w.pid, &status, 0);
     const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
@@ -171,6 +219,7 @@ class LocalExecutor {
       int status = 0;
       ::waitpid(w.pid, &status, 0);
       ::close(w.fd);
+      ::close(w.grant.fd());
       book_.interrupted(*w.job, reason);
     }
     running_.clear();
@@ -182,6 +231,7 @@ class LocalExecutor {
   StudyBook book_;
   std::deque<const study::StudyJob*> queue_;
   std::vector<Worker> running_;
+  bool running_changed_ = false;  // a job started or ended since share_cores() last ran
 };
 
 }  // namespace

@@ -2,8 +2,10 @@
 
 #include <fmt/format.h>
 #include <mpi.h>
+#include <sched.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <cstdlib>
@@ -12,6 +14,7 @@
 #include <iostream>
 #include <map>
 #include <thread>
+#include <vector>
 
 #include "core/error.h"
 #include "sched/stop_signal.h"
@@ -31,6 +34,7 @@ constexpr int kLines = 2;     // worker -> 0: protocol text of its current job
 constexpr int kFinished = 3;  // worker -> 0: int exit status of its current job
 constexpr int kJob = 4;       // 0 -> worker: int index of the job in the study
 constexpr int kStop = 5;      // 0 -> worker: no more jobs, finish
+constexpr int kThreads = 6;   // 0 -> worker: int engine threads of its current job from now on
 
 int rank_count() {
   int size = 1;
@@ -38,40 +42,135 @@ int rank_count() {
   return size;
 }
 
+// Where each rank runs: which node (the world rank of the node's first rank) and the CPUs its
+// affinity allows, gathered on rank 0 at the start so that it can share a node's cores among the
+// jobs that node still runs.
+struct RankPlace {
+  int node = 0;
+  cpu_set_t cpus;
+};
+
+std::vector<RankPlace> gather_places() {
+  MPI_Comm node_comm;
+  MPI_Comm_split_type(MPI_COMM_WORLD, MPI_COMM_TYPE_SHARED, 0, MPI_INFO_NULL, &node_comm);
+  int world_rank = 0;
+  MPI_Comm_rank(MPI_COMM_WORLD, &world_rank);
+  RankPlace mine;
+  mine.node = world_rank;
+  MPI_Bcast(&mine.node, 1, MPI_INT, 0, node_comm);  // the node's first rank names it
+  MPI_Comm_free(&node_comm);
+  CPU_ZERO(&mine.cpus);
+  if (::sched_getaffinity(0, sizeof mine.cpus, &mine.cpus) != 0) CPU_SET(0, &mine.cpus);
+  std::vector<RankPlace> places(world_rank == 0 ? static_cast<std::size_t>(rank_count()) : 0);
+  MPI_Gather(&mine, sizeof mine, MPI_BYTE, places.data(), sizeof mine, MPI_BYTE, 0, MPI_COMM_WORLD);
+  return places;
+}
+
+// The newest grant rank 0 sent this rank (kThreads), or `current`.
+int received_threads(int current) {
+  while (true) {
+    int flag = 0;
+    MPI_Iprobe(0, kThreads, MPI_COMM_WORLD, &flag, MPI_STATUS_IGNORE);
+    if (!flag) return current;
+    MPI_Recv(&current, 1, MPI_INT, 0, kThreads, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+  }
+}
+
 void send_text(const std::string& text, int tag) {
   MPI_Send(text.data(), static_cast<int>(text.size()), MPI_CHAR, 0, tag, MPI_COMM_WORLD);
 }
 
-int run_worker_rank(const study::Study& study, const RunOptions& options, int rank) {
+// The next kJob or kStop from rank 0; a grant for a job that has already ended is dropped.
+int receive_order(int& index) {
+  while (true) {
+    MPI_Status status;
+    MPI_Recv(&index, 1, MPI_INT, 0, MPI_ANY_TAG, MPI_COMM_WORLD, &status);
+    if (status.MPI_TAG != kThreads) return status.MPI_TAG;
+  }
+}
+
+int run_worker_rank(const study::Study& study, const RunOptions& options) {
   while (true) {
     MPI_Send(nullptr, 0, MPI_CHAR, 0, kReady, MPI_COMM_WORLD);
-    MPI_Status status;
     int index = -1;
-    MPI_Recv(&index, 1, MPI_INT, 0, MPI_ANY_TAG, MPI_COMM_WORLD, &status);
-    if (status.MPI_TAG == kStop) return 0;
+    if (receive_order(index) == kStop) return 0;
     const study::StudyJob& job = study.jobs.at(static_cast<std::size_t>(index));
     const std::string folder = job_folder(study, job);
     std::filesystem::create_directories(folder);
-    const std::function<void(const std::string&)> write = [](const std::string& text) {
-      send_text(text, kLines);
-    };
-    const std::function<bool()> stop = [] { return stop_signal() != 0; };
-    const int threads = std::max(1, options.threads_per_job);
+    int threads = std::max(1, options.threads_per_job);
+    JobChannel channel;
+    channel.write = [](const std::string& text) { send_text(text, kLines); };
+    channel.stop = [] { return stop_signal() != 0; };
+    channel.threads = [&threads] { return threads = received_threads(threads); };
     int code = options.job_runner
-                   ? options.job_runner(job, folder, options.checkpoint_every, write, stop)
-                   : run_job_streaming(job, folder, options.checkpoint_every, write, stop, threads);
+                   ? options.job_runner(job, folder, options.checkpoint_every, channel)
+                   : run_job_streaming(job, folder, options.checkpoint_every, channel);
     MPI_Send(&code, 1, MPI_INT, 0, kFinished, MPI_COMM_WORLD);
-    (void)rank;
     if (code == 4) {
       // Stopped by a signal: wait for rank 0's stop, take no new job.
-      MPI_Recv(&index, 1, MPI_INT, 0, kStop, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+      while (receive_order(index) != kStop) {
+      }
       return 0;
     }
   }
 }
 
-int run_coordinator(const study::Study& study, const RunOptions& options) {
+// Once no job waits, rank 0 shares each node's CPUs among the ranks of that node that still run
+// a job, as the local executor shares a machine's: an equal share each, one more for those with
+// the most work left, never more than a rank's own affinity allows (a rank bound to one core
+// stays on one thread: launch with --bind-to none, or Slurm's --cpus-per-task, to let it grow).
+class NodeCoreSharing {
+ public:
+  explicit NodeCoreSharing(std::vector<RankPlace> places) : places_(std::move(places)) {
+    for (const RankPlace& p : places_) CPU_OR(&node_cpus_[p.node], &node_cpus_[p.node], &p.cpus);
+  }
+
+  void share(const std::map<int, const study::StudyJob*>& busy, StudyBook& book) {
+    std::map<int, std::vector<int>> busy_on_node;
+    for (const auto& [rank, job] : busy) {
+      busy_on_node[places_[static_cast<std::size_t>(rank)].node].push_back(rank);
+    }
+    for (auto& [node, ranks] : busy_on_node) {
+      const int total = CPU_COUNT(&node_cpus_[node]);
+      const int count = static_cast<int>(ranks.size());
+      if (count >= total) continue;
+      std::stable_sort(ranks.begin(), ranks.end(), [&](int a, int b) {
+        const auto left = [&](int r) {
+          const study::StudyJob& job = *busy.at(r);
+          return job.estimated_core_hours * book.fraction_left(job);
+        };
+        if (left(a) != left(b)) return left(a) > left(b);
+        return granted_[a] > granted_[b];  // as much left: no change for nothing
+      });
+      for (int k = 0; k < count; ++k) {
+        const int rank = ranks[static_cast<std::size_t>(k)];
+        const int own = CPU_COUNT(&places_[static_cast<std::size_t>(rank)].cpus);
+        int threads = std::min(own, total / count + (k < total % count ? 1 : 0));
+        threads = std::max(1, threads);
+        int& granted = granted_[rank];
+        if (granted == 0) granted = 1;
+        if (threads == granted) continue;
+        book.threads_granted(*busy.at(rank), threads, granted,
+                             fmt::format(" on MPI rank {}", rank));
+        granted = threads;
+        MPI_Send(&threads, 1, MPI_INT, rank, kThreads, MPI_COMM_WORLD);
+      }
+    }
+  }
+  // A rank took a new job: it starts on one thread again.
+  void started(int rank) { granted_[rank] = 1; }
+
+ private:
+  std::vector<RankPlace> places_;
+  std::map<int, cpu_set_t> node_cpus_;
+  std::map<int, int> granted_;  // rank -> the threads its current job runs on
+};
+
+int run_coordinator(const study::Study& study, const RunOptions& options,
+                    std::vector<RankPlace> places) {
   const int ranks = rank_count();
+  NodeCoreSharing sharing(std::move(places));
+  const bool share_cores = options.threads_per_job <= 0;
   RunOptions o = options;
   StudyBook book(study, o.database, o.retries);
   const auto queued = book.open(static_cast<std::size_t>(ranks - 1));
@@ -118,12 +217,15 @@ int run_coordinator(const study::Study& study, const RunOptions& options) {
       MPI_Recv(nullptr, 0, MPI_CHAR, source, kReady, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
       if (stopping || queue.empty()) {
         stop_rank(source);
+        // This rank's CPUs are free now: the node's running jobs may take them.
+        if (share_cores && !stopping) sharing.share(busy, book);
         continue;
       }
       const study::StudyJob* job = queue.front();
       queue.pop_front();
       book.started(*job, fmt::format("mpi rank {} pid {}", source, ::getpid()));
       busy[source] = job;
+      sharing.started(source);
       int index = static_cast<int>(index_of[job]);
       MPI_Send(&index, 1, MPI_INT, source, kJob, MPI_COMM_WORLD);
     } else if (status.MPI_TAG == kLines) {
@@ -170,9 +272,13 @@ int run_study_mpi(const study::Study& study, const RunOptions& options) {
   int code = 0;
   if (rank_count() < 2) {
     code = run_study(study, options);
-  } else if (rank == 0) {
+    MPI_Finalize();
+    return code;
+  }
+  std::vector<RankPlace> places = gather_places();
+  if (rank == 0) {
     try {
-      code = run_coordinator(study, options);
+      code = run_coordinator(study, options, std::move(places));
     } catch (const drumix::Error& e) {
       // The other ranks wait for jobs that will never come (a study locked by another run, a
       // damaged database): end them all, with the exit code a one-process run would give.
@@ -180,7 +286,7 @@ int run_study_mpi(const study::Study& study, const RunOptions& options) {
       MPI_Abort(MPI_COMM_WORLD, e.kind() == drumix::Error::Kind::kInput ? 2 : 1);
     }
   } else {
-    code = run_worker_rank(study, options, rank);
+    code = run_worker_rank(study, options);
   }
   MPI_Finalize();
   return code;

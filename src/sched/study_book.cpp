@@ -229,6 +229,22 @@ void StudyBook::handle(const study::StudyJob& job, Live& live, const protocol::M
   }
 }
 
+void StudyBook::threads_granted(const study::StudyJob& job, int threads, int before,
+                                const std::string& where) {
+  const std::string detail =
+      fmt::format("{} engine threads instead of {}{}, as no job waits", threads, before, where);
+  store::ResultsDatabase::Transaction transaction(database_);
+  database_.log_event(job.id(), "threads", detail);
+  transaction.commit();
+  log(fmt::format("{} ({}): {}", job.expanded.label, job.id(), detail));
+}
+
+double StudyBook::fraction_left(const study::StudyJob& job) const {
+  const auto found = live_.find(job.id());
+  if (found == live_.end() || found->second.end_time <= 0.0) return 1.0;
+  return std::clamp(1.0 - found->second.time / found->second.end_time, 0.0, 1.0);
+}
+
 bool StudyBook::finished(const study::StudyJob& job, int status, const std::string& failure) {
   Live& live = live_[job.id()];
   const std::string id = job.id();

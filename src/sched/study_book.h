@@ -47,6 +47,13 @@ class StudyBook {
   // The job was stopped by a signal; it resumes from its checkpoint next time.
   void interrupted(const study::StudyJob& job, const std::string& reason);
 
+  // The coordinator gave a running job `threads` engine threads instead of `before`: logged, and
+  // recorded in job_events as "threads".
+  void threads_granted(const study::StudyJob& job, int threads, int before,
+                       const std::string& where);
+  // The share of a running job still to simulate, from its last progress line (1 before any).
+  double fraction_left(const study::StudyJob& job) const;
+
   void print_status(std::size_t queued) const;
   void summary() const;
   void log(const std::string& line) const;

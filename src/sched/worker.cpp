@@ -8,12 +8,14 @@
 #include <csignal>
 #include <cstdio>
 #include <exception>
+#include <optional>
 #include <string>
 
 #include "core/error.h"
 #include "job/drum_job_output.h"
 #include "sched/job_checkpoint.h"
 #include "sched/protocol.h"
+#include "sched/thread_grant.h"
 
 namespace sched {
 
@@ -41,14 +43,12 @@ void write_line(int fd, const std::string& line) {
 class StreamingOutput final : public job::DrumJobOutput {
  public:
   StreamingOutput(const study::StudyJob& job, const std::string& folder,
-                  const job::JobResumeState* resume,
-                  const std::function<void(const std::string&)>& write,
-                  const std::function<bool()>& stop)
+                  const job::JobResumeState* resume, const JobChannel& channel)
       : DrumJobOutput(job.job, folder, resume),
         study_job_(job),
         folder_(folder),
-        write_(write),
-        stop_(stop) {}
+        write_(channel.write),
+        stop_(channel.stop) {}
 
   void samples(double rotation_time, const std::vector<job::Sample>& samples) override {
     DrumJobOutput::samples(rotation_time, samples);
@@ -81,19 +81,20 @@ class StreamingOutput final : public job::DrumJobOutput {
 }  // namespace
 
 int run_job_streaming(const study::StudyJob& job, const std::string& folder,
-                      double checkpoint_every, const std::function<void(const std::string&)>& write,
-                      const std::function<bool()>& stop, int threads) {
+                      double checkpoint_every, const JobChannel& channel) {
+  const auto& write = channel.write;
   try {
     const ResumePoint resume = find_resume_point(job, folder);
     for (const auto& problem : resume.problems) write(protocol::format(protocol::Remark{problem}));
     job::RunControl control;
     control.checkpoint_every = checkpoint_every;
-    control.threads = std::max(1, threads);
+    control.threads = channel.threads ? std::max(1, channel.threads()) : 1;
+    if (channel.threads) control.threads_now = [&channel] { return channel.threads(); };
     if (resume.state) control.resume = &*resume.state;
     // Always first: where the samples of this run start (0 for a fresh start).
     write(protocol::format(
         protocol::Resumed{resume.state ? resume.state->resume_sample_time(job.job) : 0.0}));
-    StreamingOutput output(job, folder, control.resume, write, stop);
+    StreamingOutput output(job, folder, control.resume, channel);
     const auto summary = job::run_drum_job(job.job, output, control);
     output.commit();
     write(protocol::format(protocol::Done{summary.counts[0] + summary.counts[1], summary.steps,
@@ -107,22 +108,24 @@ int run_job_streaming(const study::StudyJob& job, const std::string& folder,
   }
 }
 
-void run_worker(const study::StudyJob& job, const std::string& folder, int fd,
+void run_worker(const study::StudyJob& job, const std::string& folder, int fd, int grant_fd,
                 double checkpoint_every, const JobRunner& runner, int threads) {
   struct sigaction action {};
   action.sa_handler = on_term;
   sigaction(SIGTERM, &action, nullptr);
   signal(SIGINT, SIG_IGN);  // Ctrl-C reaches the coordinator, which stops us with SIGTERM
-  const std::function<void(const std::string&)> write = [fd](const std::string& line) {
-    write_line(fd, line);
-  };
-  const std::function<bool()> stop = [] { return g_stop != 0; };
+  std::optional<ThreadGrantReceiver> grants;
+  if (grant_fd >= 0) grants.emplace(grant_fd, std::max(1, threads));
+  JobChannel channel;
+  channel.write = [fd](const std::string& line) { write_line(fd, line); };
+  channel.stop = [] { return g_stop != 0; };
+  channel.threads = [&grants, threads] { return grants ? grants->latest() : std::max(1, threads); };
   int status = 0;
   try {
-    status = runner ? runner(job, folder, checkpoint_every, write, stop)
-                    : run_job_streaming(job, folder, checkpoint_every, write, stop, threads);
+    status = runner ? runner(job, folder, checkpoint_every, channel)
+                    : run_job_streaming(job, folder, checkpoint_every, channel);
   } catch (const std::exception& e) {
-    write(protocol::format(protocol::Failed{e.what()}));
+    channel.write(protocol::format(protocol::Failed{e.what()}));
     status = 3;
   }
   ::close(fd);

@@ -14,15 +14,17 @@ namespace sched {
 // remarks, checkpoints). The job continues from its newest valid checkpoint.h5 (or
 // checkpoint.prev.h5) in `folder` and writes one every `checkpoint_every` simulated seconds (0:
 // never) and when stopped. A SIGTERM stops the job between chunks of steps after a checkpoint
-// (exit status 4, no "done" line). `runner` replaces the drum job (tests); empty: the drum job,
-// on `threads` threads.
+// (exit status 4, no "done" line). The job starts on `threads` engine threads and takes the
+// grants that come on `grant_fd` (sched/thread_grant.h; -1: none). `runner` replaces the drum job
+// (tests); empty: the drum job.
 [[noreturn]] void run_worker(const study::StudyJob& job, const std::string& folder, int fd,
-                             double checkpoint_every, const JobRunner& runner, int threads);
+                             int grant_fd, double checkpoint_every, const JobRunner& runner,
+                             int threads);
 
-// The same, in this process (an MPI rank): returns the exit status instead of exiting; `write`
-// receives each protocol line; `stop` is polled between chunks of steps.
+// The drum job, in this process (an MPI rank, or run_worker's child): returns the exit status
+// (0 done, 3 failed, 4 stopped). The channel's `write` receives each protocol line; `stop` and
+// `threads` are polled between chunks of steps.
 int run_job_streaming(const study::StudyJob& job, const std::string& folder,
-                      double checkpoint_every, const std::function<void(const std::string&)>& write,
-                      const std::function<bool()>& stop, int threads = 1);
+                      double checkpoint_every, const JobChannel& channel);
 
 }  // namespace sched

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <functional>
-#include <queue>
 
 namespace study {
 
@@ -17,13 +16,14 @@ Makespan projected_makespan(std::vector<double> job_core_hours, int cores, int n
   nodes = std::max(1, nodes);
   std::sort(job_core_hours.begin(), job_core_hours.end(), std::greater<>());
   struct Running {
-    double end;
+    std::size_t job;  // index into job_core_hours (0: the most costly)
+    double left;      // core-hours at one thread still to run
     int node;
     int threads;
-    bool operator>(const Running& o) const { return end > o.end; }
   };
-  std::priority_queue<Running, std::vector<Running>, std::greater<>> running;
+  std::vector<Running> running;
   std::vector<int> free(static_cast<std::size_t>(nodes), cores);
+  const auto rate = [&model](int threads) { return threads * model.efficiency(threads); };
   Makespan result;
   double now = 0.0;
   std::size_t next = 0;
@@ -38,16 +38,44 @@ Makespan projected_makespan(std::vector<double> job_core_hours, int cores, int n
       const int starting =
           static_cast<int>(std::min<std::size_t>(waiting, static_cast<std::size_t>(free[node])));
       const int threads = std::max(1, free[node] / std::max(1, starting));
-      const double hours = job_core_hours[next] / (threads * model.efficiency(threads));
-      if (next == 0) result.largest_job_threads = threads;
-      running.push({now + hours, static_cast<int>(node), threads});
+      running.push_back({next, job_core_hours[next], static_cast<int>(node), threads});
       free[node] -= threads;
       ++next;
     }
-    const Running done = running.top();
-    running.pop();
-    now = done.end;
-    free[static_cast<std::size_t>(done.node)] += done.threads;
+    // No job waits: each node's cores go to the jobs it runs, an equal share each and one more
+    // for those with the most left (as the executors share them).
+    if (next == job_core_hours.size()) {
+      std::vector<std::vector<Running*>> on_node(static_cast<std::size_t>(nodes));
+      for (Running& r : running) on_node[static_cast<std::size_t>(r.node)].push_back(&r);
+      for (std::size_t node = 0; node < on_node.size(); ++node) {
+        auto& jobs = on_node[node];
+        if (jobs.empty()) continue;
+        std::stable_sort(jobs.begin(), jobs.end(),
+                         [](const Running* a, const Running* b) { return a->left > b->left; });
+        const int count = static_cast<int>(jobs.size());
+        for (int k = 0; k < count; ++k) {
+          jobs[static_cast<std::size_t>(k)]->threads =
+              std::max(1, cores / count + (k < cores % count ? 1 : 0));
+        }
+        free[node] = 0;  // (a node runs at most one job per core)
+      }
+    }
+    for (const Running& r : running) {
+      if (r.job == 0) result.largest_job_threads = std::max(result.largest_job_threads, r.threads);
+    }
+    // On to the next job's end.
+    std::size_t first = 0;
+    for (std::size_t k = 1; k < running.size(); ++k) {
+      if (running[k].left / rate(running[k].threads) <
+          running[first].left / rate(running[first].threads)) {
+        first = k;
+      }
+    }
+    const double step = running[first].left / rate(running[first].threads);
+    now += step;
+    for (Running& r : running) r.left -= step * rate(r.threads);
+    free[static_cast<std::size_t>(running[first].node)] += running[first].threads;
+    running.erase(running.begin() + static_cast<std::ptrdiff_t>(first));
   }
   result.hours = now;
   return result;

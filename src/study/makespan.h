@@ -21,13 +21,15 @@ inline constexpr double kMeasuredTwoThreadEfficiency = 0.85;
 
 struct Makespan {
   double hours = 0.0;           // until the last job ends
-  int largest_job_threads = 1;  // threads the most costly job got
+  int largest_job_threads = 1;  // the most threads the most costly job ran on
 };
 
 // The wall time of a study's jobs (their costs in core-hours at one thread) on `nodes` nodes of
 // `cores` cores, as `drumix run` hands out cores: jobs start largest first, each on the node with
 // the most free cores, with threads = the free cores of that node split among the jobs that can
-// start with it (at least one each), and keep them to their end.
+// start with it (at least one each); once no job waits, each node's cores are shared among the
+// jobs it still runs (an equal share, one more for those with the most work left), so the jobs
+// of a study's tail grow as others end.
 Makespan projected_makespan(std::vector<double> job_core_hours, int cores, int nodes,
                             const ThreadModel& model);
 

@@ -1,3 +1,4 @@
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -22,17 +23,23 @@ namespace {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
-// Two small jobs (a 100 mm x 30 mm drum, ~850 beads of 6 mm, 2 s of rotation at 10 and 20 rpm)
-// checkpointed every 0.3 simulated seconds: a few seconds each, many checkpoints to resume from.
-constexpr const char* kStudy = R"({
-  "kind": "study", "name": "resume",
+// A study of two small jobs in a 100 mm x 30 mm drum (~850 beads of 6 mm, rotation at 10 rpm
+// for 2 s unless the design says otherwise), named `name`.
+std::string small_study(const std::string& name, const std::string& design, double snapshots) {
+  return R"({"kind": "study", "name": ")" + name + R"(",
   "base_job": {"kind": "drum", "drum": {"diameter": 0.1, "width": 0.03},
                "bed": {"diameters": [0.006, 0.006]},
                "protocol": {"fill_time": 0.5, "settle_time": 0.5},
                "rotation": {"rpm": 10, "duration": 2}, "sampling": {"every": 0.25},
-               "snapshots": {"every": 1}},
-  "design": [{"factors": {"rotation.rpm": [10, 20]}}]
-})";
+               "snapshots": {"every": )" +
+         std::to_string(snapshots) + R"(}},
+  "design": [)" +
+         design + "]}";
+}
+
+// The resume tests' study: 10 and 20 rpm, checkpointed every 0.3 simulated seconds: a few seconds
+// each, many checkpoints to resume from.
+const std::string kStudy = small_study("resume", R"({"factors": {"rotation.rpm": [10, 20]}})", 1);
 
 using integration::spawn;
 using integration::wait_exit;
@@ -51,9 +58,9 @@ const std::string kMpiRun =
     "env OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 mpirun -n 3 --oversubscribe " +
     std::string(DRUMIX_BINARY) + " run study.json --checkpoint-every 0.3";
 
-// Every sample of the study as exact text, ordered.
-std::vector<std::string> samples(const Folder& f) {
-  store::ResultsDatabase db(f.db().string(), store::ResultsDatabase::Mode::kReadOnly);
+// Every sample of a study's database as exact text, ordered.
+std::vector<std::string> samples(const fs::path& database) {
+  store::ResultsDatabase db(database.string(), store::ResultsDatabase::Mode::kReadOnly);
   const auto rows = db.query(
       "SELECT job || ' ' || quote(t) || ' ' || index_name || ' ' || region || ' ' || quote(value) "
       "FROM samples ORDER BY job, t, index_name, region");
@@ -61,6 +68,7 @@ std::vector<std::string> samples(const Folder& f) {
   for (const auto& r : rows.rows) out.push_back(r[0].text);
   return out;
 }
+std::vector<std::string> samples(const Folder& f) { return samples(f.db()); }
 
 void expect_all_done(const Folder& f) {
   store::ResultsDatabase db(f.db().string(), store::ResultsDatabase::Mode::kReadOnly);
@@ -379,6 +387,43 @@ TEST_F(Resume, MpiRunMatchesTheLocalExecutorAndResumesAfterSigterm) {
   expect_all_done(f);
   EXPECT_EQ(samples(f), samples(*straight_));
   expect_same_final_states(*straight_, f);
+}
+
+}  // namespace
+
+namespace {
+
+// A short and a long job, for the tail of a study.
+const std::string kTailStudy =
+    small_study("tail", R"({"factors": {"rotation.duration": [0.5, 2]}})", 0);
+
+// The tail of a study under mpirun (issue 13), ranks unbound as scripts/slurm/drumix.sbatch
+// launches them: once the short job has ended and no job waits, rank 0 gives the long job the
+// node's free core (a "threads" event in job_events), and the long job still ends with the
+// samples of a run on one thread throughout, to the last bit.
+TEST(MpiTail, TheLastJobRunningGrowsOntoTheNodesFreeCoresWithTheSameSamples) {
+  integration::Folder grown("tail-grown", kTailStudy);
+  integration::Folder fixed("tail-fixed", kTailStudy);
+  const std::string mpirun =
+      "env OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 mpirun -n 3 --oversubscribe "
+      "--bind-to none " +
+      std::string(DRUMIX_BINARY) + " run study.json";
+  ASSERT_EQ(wait_exit(spawn(grown.dir, mpirun)), 0) << "see " << grown.dir / "run.log";
+  ASSERT_EQ(wait_exit(spawn(fixed.dir, std::string(DRUMIX_BINARY) +
+                                           " run study.json --jobs 1 --threads-per-job 1")),
+            0)
+      << "see " << fixed.dir / "run.log";
+  {
+    store::ResultsDatabase db(grown.db("tail").string(), store::ResultsDatabase::Mode::kReadOnly);
+    const auto rows = db.query(
+        "SELECT e.detail FROM job_events e JOIN study_jobs sj ON sj.job = e.job "
+        "WHERE e.event = 'threads' AND sj.label = 'rotation.duration=2'");
+    ASSERT_EQ(rows.rows.size(), 1u) << "the long job was given the short one's core once";
+    EXPECT_THAT(rows.rows[0][0].text, ::testing::HasSubstr("2 engine threads instead of 1"));
+  }
+  EXPECT_EQ(samples(grown.db("tail")), samples(fixed.db("tail")));
+  fs::remove_all(grown.dir);
+  fs::remove_all(fixed.dir);
 }
 
 }  // namespace

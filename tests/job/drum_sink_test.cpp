@@ -123,9 +123,8 @@ TEST_F(DrumJobOutputTest, SamplesCsvIsLongFormAtEverySamplingTime) {
   for (const auto& [t, names] : keys) {
     // Printed with 6 significant digits: exact for these multiples of 1/8.
     EXPECT_DOUBLE_EQ(t, 0.125 * static_cast<double>(k)) << k;
-    for (const char* want :
-         {"nn/all", "nn/near_wall", "nn/middle", "nn_normalised/all", "kinetic_energy/all",
-          "froude/all", "lacey_3x2x3/all"}) {
+    for (const char* want : {"nn/all", "nn/near_wall", "nn/middle", "nn_normalised/all",
+                             "kinetic_energy/all", "froude/all", "lacey_3x2x3/all"}) {
       EXPECT_TRUE(names.count(want)) << want << " missing at t = " << t;
     }
     // The regime from the first revolution on: at t = 0 the bed has not felt the drum's speed.
@@ -305,6 +304,38 @@ TEST(DrumJobStop, StopDuringFillingStopsBeforeAnySample) {
   EXPECT_EQ(sink.polls, 1);
   EXPECT_TRUE(sink.all.empty());
   EXPECT_TRUE(sink.frames.empty());
+}
+
+// A study coordinator grows a running job's threads as its queue drains (RunControl::
+// threads_now, polled between chunks of steps): a job whose thread count changes every chunk,
+// 1 -> 2 -> 3 -> 1 ..., gives the samples and beds of one that ran on one thread throughout.
+TEST(DrumJobDeterminism, ChangingTheThreadsMidRunChangesNoBit) {
+  json j = tiny_job();
+  j["rotation"]["duration"] = 0.2;
+  j["sampling"]["every"] = 0.1;
+  j["snapshots"] = {{"every", 0.1}, {"pictures", false}};
+  const auto job = resolve(j);
+  jobtest::MemorySink serial;
+  job::run_drum_job(job, serial);
+  jobtest::MemorySink changing;
+  job::RunControl control;
+  int polls = 0;
+  control.threads_now = [&polls] { return 1 + (++polls % 3); };
+  job::run_drum_job(job, changing, control);
+  EXPECT_GT(polls, 10) << "polled between chunks";
+  ASSERT_FALSE(serial.all.empty());
+  ASSERT_EQ(serial.all.size(), changing.all.size());
+  for (std::size_t i = 0; i < serial.all.size(); ++i) {
+    EXPECT_EQ(std::memcmp(&serial.all[i].value, &changing.all[i].value, sizeof(double)), 0)
+        << serial.all[i].index << " " << serial.all[i].region;
+  }
+  ASSERT_EQ(serial.frames.size(), changing.frames.size());
+  for (std::size_t k = 0; k < serial.frames.size(); ++k) {
+    ASSERT_EQ(serial.frames[k].positions.size(), changing.frames[k].positions.size());
+    EXPECT_EQ(std::memcmp(serial.frames[k].positions.data(), changing.frames[k].positions.data(),
+                          serial.frames[k].positions.size() * sizeof(jobtest::Vec3)),
+              0);
+  }
 }
 
 TEST(DrumJobDeterminism, TwoRunsGiveBitIdenticalSamplesAndBeds) {

@@ -9,11 +9,13 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <string>
 #include <thread>
 
 #include "sched/local_executor.h"
 #include "sched/protocol.h"
+#include "sched/study_database.h"
 #include "store/results_database.h"
 #include "study/study_spec.h"
 
@@ -74,10 +76,9 @@ class Executor : public ::testing::Test {
   // A runner that writes the series up to `last` and says it is done.
   static JobRunner series_then_done(double last) {
     return
-        [last](const study::StudyJob& job, const std::string&, double,
-               const std::function<void(const std::string&)>& write, const std::function<bool()>&) {
-          write_series(job, write, last);
-          write(p::format(p::Done{1000, 5000, 1e-5, 0.25}));
+        [last](const study::StudyJob& job, const std::string&, double, const JobChannel& channel) {
+          write_series(job, channel.write, last);
+          channel.write(p::format(p::Done{1000, 5000, 1e-5, 0.25}));
           return 0;
         };
   }
@@ -126,12 +127,11 @@ TEST_F(Executor, AMalformedLineFailsTheJobNamingTheLine) {
     SCOPED_TRACE(bad);
     fs::remove_all("results");
     options_.job_runner = [bad](const study::StudyJob& job, const std::string&, double,
-                                const std::function<void(const std::string&)>& write,
-                                const std::function<bool()>&) {
-      write_series(job, write, 0.0);
-      write(p::format(p::Sample{0.5, "nn", "all", 0.25}) + bad + "\n");
-      write(p::format(p::SampleTimeDone{0.5}));
-      write(p::format(p::Done{1000, 5000, 1e-5, 0.25}));
+                                const JobChannel& channel) {
+      write_series(job, channel.write, 0.0);
+      channel.write(p::format(p::Sample{0.5, "nn", "all", 0.25}) + bad + "\n");
+      channel.write(p::format(p::SampleTimeDone{0.5}));
+      channel.write(p::format(p::Done{1000, 5000, 1e-5, 0.25}));
       return 0;
     };
     EXPECT_EQ(run_study(study_, options_), 1);
@@ -148,16 +148,15 @@ TEST_F(Executor, AMalformedLineFailsTheJobNamingTheLine) {
 TEST_F(Executor, AWorkerThatDiesIsRetriedAndTheRetryCompletes) {
   options_.retries = 1;
   options_.job_runner = [](const study::StudyJob& job, const std::string& folder, double,
-                           const std::function<void(const std::string&)>& write,
-                           const std::function<bool()>&) -> int {
-    write_series(job, write, 0.5);
+                           const JobChannel& channel) -> int {
+    write_series(job, channel.write, 0.5);
     const fs::path mark = fs::path(folder) / "first-attempt";
     if (!fs::exists(mark)) {
       std::ofstream(mark) << "x";
       _exit(9);  // a crash mid-series
     }
-    write_series(job, write, 1.0);
-    write(p::format(p::Done{1000, 5000, 1e-5, 0.25}));
+    write_series(job, channel.write, 1.0);
+    channel.write(p::format(p::Done{1000, 5000, 1e-5, 0.25}));
     return 0;
   };
   EXPECT_EQ(run_study(study_, options_), 0);
@@ -172,10 +171,9 @@ TEST_F(Executor, AWorkerThatDiesIsRetriedAndTheRetryCompletes) {
 
 TEST_F(Executor, AFailureIsRecordedWithItsMessage) {
   options_.job_runner = [](const study::StudyJob&, const std::string&, double,
-                           const std::function<void(const std::string&)>& write,
-                           const std::function<bool()>&) {
-    write(p::format(p::Resumed{0.0}));
-    write(p::format(p::Failed{"the bed does not fit\nin the drum"}));
+                           const JobChannel& channel) {
+    channel.write(p::format(p::Resumed{0.0}));
+    channel.write(p::format(p::Failed{"the bed does not fit\nin the drum"}));
     return 3;
   };
   EXPECT_EQ(run_study(study_, options_), 1);
@@ -200,15 +198,15 @@ TEST_F(Executor, DoneWithAShortSeriesIsAFailure) {
 TEST_F(Executor, AFullDiskInterruptsTheStudyWithoutSpendingRetries) {
   options_.retries = 2;
   options_.job_runner = [](const study::StudyJob& job, const std::string&, double,
-                           const std::function<void(const std::string&)>& write,
-                           const std::function<bool()>& stop) {
-    write_series(job, write, 0.0);
+                           const JobChannel& channel) {
+    write_series(job, channel.write, 0.0);
     if (job.job.rotation.rpm == 10) {
       std::this_thread::sleep_for(std::chrono::milliseconds(200));
-      write(p::format(p::Failed{"no space left on device while writing results/x/checkpoint.h5"}));
+      channel.write(
+          p::format(p::Failed{"no space left on device while writing results/x/checkpoint.h5"}));
       return 3;
     }
-    return wait_for_stop(stop);
+    return wait_for_stop(channel.stop);
   };
   EXPECT_EQ(run_study(study_, options_), 1);
   const auto db = database();
@@ -219,14 +217,82 @@ TEST_F(Executor, AFullDiskInterruptsTheStudyWithoutSpendingRetries) {
   }
 }
 
+// Waits (at most 20 s) until the job's granted threads equal `want`; returns the last seen.
+int wait_for_threads(const JobChannel& channel, int want) {
+  const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  int seen = channel.threads();
+  while (seen != want && std::chrono::steady_clock::now() < give_up) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    seen = channel.threads();
+  }
+  return seen;
+}
+
+// The tail of a study (issue 13): on 3 cores the two jobs start with 3 threads between them (1
+// and 2); when the shorter one ends, the other grows to all 3. Each fake records in its folder
+// the threads it was granted at its start and at its end.
+TEST_F(Executor, RunningJobsGrowOntoTheCoresOfJobsThatEnded) {
+  options_.jobs = 0;
+  options_.cores = 3;
+  options_.job_runner = [](const study::StudyJob& job, const std::string& folder, double,
+                           const JobChannel& channel) {
+    std::ofstream seen(fs::path(folder) / "threads-seen");
+    write_series(job, channel.write, 1.0);
+    seen << channel.threads();
+    if (job.job.rotation.rpm == 10) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(300));
+      seen << " " << channel.threads();
+    } else {
+      seen << " " << wait_for_threads(channel, 3);  // the other job's cores too, once it ended
+    }
+    channel.write(p::format(p::Done{1000, 5000, 1e-5, 0.25}));
+    return 0;
+  };
+  EXPECT_EQ(run_study(study_, options_), 0);
+  std::map<double, std::pair<int, int>> seen;
+  for (const auto& job : study_.jobs) {
+    std::ifstream in(fs::path(job_folder(study_, job)) / "threads-seen");
+    auto& [first, last] = seen[job.job.rotation.rpm];
+    in >> first >> last;
+  }
+  EXPECT_EQ(seen[20].second, 3) << "the last job running has every core";
+  EXPECT_GE(seen[10].first, 1);
+  EXPECT_GE(seen[20].first, 1);
+  EXPECT_LE(seen[10].first + seen[20].first, 3) << "never more threads than cores";
+  EXPECT_EQ(seen[10].second, seen[10].first) << "nothing changed while both ran";
+}
+
+// --threads-per-job is the user's word: nothing grows.
+TEST_F(Executor, ThreadsPerJobIsKeptWhenCoresFreeUp) {
+  options_.jobs = 0;
+  options_.cores = 4;
+  options_.threads_per_job = 1;
+  options_.job_runner = [](const study::StudyJob& job, const std::string& folder, double,
+                           const JobChannel& channel) {
+    write_series(job, channel.write, 1.0);
+    if (job.job.rotation.rpm == 20) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // outlives the other
+    }
+    std::ofstream(fs::path(folder) / "threads-seen") << channel.threads();
+    channel.write(p::format(p::Done{1000, 5000, 1e-5, 0.25}));
+    return 0;
+  };
+  EXPECT_EQ(run_study(study_, options_), 0);
+  for (const auto& job : study_.jobs) {
+    std::ifstream in(fs::path(job_folder(study_, job)) / "threads-seen");
+    std::string line;
+    std::getline(in, line);
+    EXPECT_EQ(line, "1") << job.expanded.label;
+  }
+}
+
 // SIGTERM to the coordinator: the workers are asked to stop, their jobs end interrupted (to be
 // resumed by the next run), and the run exits 0.
 TEST_F(Executor, SigtermInterruptsTheRunningJobsAndExitsZero) {
   options_.job_runner = [](const study::StudyJob& job, const std::string&, double,
-                           const std::function<void(const std::string&)>& write,
-                           const std::function<bool()>& stop) {
-    write_series(job, write, 0.0);
-    return wait_for_stop(stop);
+                           const JobChannel& channel) {
+    write_series(job, channel.write, 0.0);
+    return wait_for_stop(channel.stop);
   };
   std::thread signaller([] {
     std::this_thread::sleep_for(std::chrono::milliseconds(500));

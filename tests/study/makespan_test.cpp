@@ -1,5 +1,6 @@
 // The planner's makespan model (issue 13): jobs on nodes of C cores, each started with the
-// cores free then split among the jobs that can start with it.
+// cores free then split among the jobs that can start with it, the running jobs sharing a
+// node's cores once no job waits.
 #include <gtest/gtest.h>
 
 #include <string>
@@ -28,6 +29,24 @@ TEST(Makespan, ALoneJobTakesEveryCore) {
   const Makespan m = projected_makespan({1.0}, 2, 1, ThreadModel{0.8});
   EXPECT_EQ(m.largest_job_threads, 2);
   EXPECT_DOUBLE_EQ(m.hours, 1.0 / (2 * 0.8));
+}
+
+TEST(Makespan, TheTailGrowsOntoTheCoresOfEndedJobs) {
+  // 3 h and 1 h on 2 cores: one thread each for 1 h, then the 2 h left of the first on both
+  // cores at 2 x 0.8: 1 + 2 / 1.6 = 2.25 h (3 h if it kept its one thread).
+  const Makespan m = projected_makespan({1, 3}, 2, 1, ThreadModel{0.8});
+  EXPECT_DOUBLE_EQ(m.hours, 2.25);
+  EXPECT_EQ(m.largest_job_threads, 2);
+}
+
+TEST(Makespan, EachNodeSharesItsOwnCores) {
+  // Two 2-core nodes; largest first, each on the node with the most free cores: 4 h and 2 h on
+  // node 1, 2 h and 1 h on node 2, one core each. At 1 h the 1 h job ends and node 2's 2 h job
+  // grows onto both its cores (1 h left at 1.6: done at 1.625 h); node 1 is not touched. At 2 h
+  // node 1's 2 h job ends and the 4 h job grows (2 h left at 1.6): the study ends at 3.25 h.
+  const Makespan m = projected_makespan({4, 2, 2, 1}, 2, 2, ThreadModel{0.8});
+  EXPECT_DOUBLE_EQ(m.hours, 2.0 + 2.0 / 1.6);
+  EXPECT_EQ(m.largest_job_threads, 2);
 }
 
 TEST(Makespan, NodesShareTheJobsLargestFirst) {
