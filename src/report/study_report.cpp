@@ -158,12 +158,20 @@ class StudyReport {
     write_table(case_table(), out / "cases",
                 fmt::format("{}: {} ({}) per case", study_.name, index_, region_), format, files);
     write_all_indices(out, files);
-    const auto levels = level_rows();
-    write_table(
-        factor_table(levels), out / "factors",
-        fmt::format("{}: effect of each factor on the mean {} ({})", study_.name, index_, region_),
-        format, files);
-    write_plots(out, levels, files);
+    // A study of one block gets the factor table and figures over all its jobs too. Over
+    // several blocks they would pool levels across blocks (a study's 60 rpm from its speed block
+    // with the shorter runs of its rolling-friction block): those answers are the blocks' own
+    // (block_<N>_*), and pooled files an earlier report left are removed, not left to mislead.
+    if (db_.blocks(study_.name).size() <= 1) {
+      const auto levels = level_rows();
+      write_table(factor_table(levels), out / "factors",
+                  fmt::format("{}: effect of each factor on the mean {} ({})", study_.name, index_,
+                              region_),
+                  format, files);
+      write_plots(out, levels, files);
+    } else {
+      remove_pooled_files(out);
+    }
     write_blocks(out, format, files);
     write_comparison(out, format, files);
     return files;
@@ -366,6 +374,21 @@ class StudyReport {
       plot::write_plot(figure, file, format);
       files.push_back(file.string());
     }
+  }
+
+  void remove_pooled_files(const fs::path& out) const {
+    std::vector<fs::path> stale;
+    for (const char* ext : {".md", ".csv", ".json"})
+      stale.push_back(out / ("factors" + std::string(ext)));
+    for (const auto& factor : factors_) {
+      for (const char* stem : {"index_vs_time_", "mean_vs_"}) {
+        for (const char* ext : {".png", ".svg"}) {
+          stale.push_back(out / (stem + file_name_of(factor) + ext));
+        }
+      }
+    }
+    std::error_code ignored;
+    for (const auto& path : stale) fs::remove(path, ignored);
   }
 
   static std::string file_name_of(const std::string& factor) {

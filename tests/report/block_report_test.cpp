@@ -69,18 +69,19 @@ TEST(BlockReport, CasesAndEffectsWithIntervalsPerBlock) {
                                  "run-to-run noise"));
   EXPECT_THAT(factors, HasSubstr("rotation.rpm,8,,3,1.0000 ± 0.2484,(reference),,"));
   EXPECT_THAT(read(dir / "report/block_2_cases.csv"), HasSubstr("alone,16,1,1.1000 (one run),"));
-  // The figures: case labels in the legend (never JSON), axes with units, tick labels drawn.
-  const std::string series = read(dir / "report/index_vs_time_rotation_rpm.svg");
+  // Two blocks: no table or figure pooled over both (the 16 rpm level would mix them).
+  EXPECT_FALSE(fs::exists(dir / "report/factors.csv"));
+  EXPECT_FALSE(fs::exists(dir / "report/index_vs_time_rotation_rpm.svg"));
+  EXPECT_FALSE(fs::exists(dir / "report/mean_vs_rotation_rpm.svg"));
+  // The block's figures: case labels in the legend (never JSON), axes with units, ticks drawn.
+  const std::string series = read(dir / "report/block_1_index_vs_time.svg");
   const auto has = [](const std::string& svg, const std::string& text) {
     return svg.find(text) != std::string::npos;
   };
-  EXPECT_TRUE(has(series, "<text>rpm 8, replicate 2</text>"));
-  EXPECT_FALSE(has(series, "rpm 8 (8)")) << "the level is in the label already";
+  EXPECT_TRUE(has(series, "<text>rpm 8</text>"));
   EXPECT_TRUE(has(series, "<text>rotation time [s]</text>"));
   EXPECT_TRUE(has(series, "<text>nn index (all) [-]</text>"));
-  EXPECT_TRUE(has(series, "<text> 1.2</text>")) << "y tick labels";
-  EXPECT_TRUE(has(series, "<text> 0.4</text>")) << "x tick labels";
-  const std::string means = read(dir / "report/mean_vs_rotation_rpm.svg");
+  const std::string means = read(dir / "report/block_1_mean_vs_rotation_rpm.svg");
   EXPECT_TRUE(has(means, "<text>rotation.rpm [rpm]</text>"));
   EXPECT_TRUE(has(means, "<text> 16</text>")) << "x tick labels";
   fs::remove_all(dir);
