@@ -786,10 +786,7 @@ class Simulation final : public Engine {
                     const contact::ParticleState& pi, contact::PairKinematics& k,
                     drumix::Vec3& point, drumix::Vec3& wall_velocity) const {
     const auto& motion = scene_.walls[ref.wall].motion;
-    const drumix::Vec3 body = pose.moving
-                                  ? drumix::Vec3(motion.origin + pose.rotation.transpose() *
-                                                                     (pi.position - motion.origin))
-                                  : pi.position;
+    const drumix::Vec3 body = pose.to_body(motion.origin, pi.position);
     const auto cp = geometry::closest_point(ref.element, body, pi.radius);
     if (!cp) return false;
     const double delta = geometry::overlap(*cp, pi.radius);

@@ -8,18 +8,6 @@
 
 namespace dem {
 
-namespace {
-
-// `x` in the body frame of the element's wall as it stands now.
-drumix::Vec3 to_body(const WallElementRef& e, const std::vector<Wall>& walls,
-                     const std::vector<WallPose>& poses, const drumix::Vec3& x) {
-  const auto& motion = walls[e.wall].motion;
-  if (!poses[e.wall].moving) return x;
-  return motion.origin + poses[e.wall].rotation.transpose() * (x - motion.origin);
-}
-
-}  // namespace
-
 void WallCandidateBuilder::build(const CellGrid& grid, const std::vector<Wall>& walls,
                                  const WallElements& wall_elements,
                                  const std::vector<WallPose>& poses, double time,
@@ -34,8 +22,12 @@ void WallCandidateBuilder::build(const CellGrid& grid, const std::vector<Wall>& 
   const drumix::Vec3 grid_lower = grid.lower();
   const drumix::Vec3 grid_upper =
       grid_lower + grid.cell_size() * drumix::Vec3(dims[0], dims[1], dims[2]);
-  std::vector<std::pair<std::array<int, 3>, std::array<int, 3>>> ranges(elements.size());
-  std::vector<std::uint8_t> binned(elements.size(), 0);
+  // The working arrays are members, kept from one rebuild to the next: no allocation per build
+  // once they have grown.
+  auto& ranges = ranges_;
+  auto& binned = binned_;
+  ranges.resize(elements.size());
+  binned.assign(elements.size(), 0);
   std::vector<std::uint32_t>& cell_start = cell_start_;
   cell_start.assign(cells + 1, 0);
   for (std::size_t e = 0; e < elements.size(); ++e) {
@@ -57,9 +49,11 @@ void WallCandidateBuilder::build(const CellGrid& grid, const std::vector<Wall>& 
         for (int x = lo[0]; x <= hi[0]; ++x) ++cell_start[grid.index({x, y, z}) + 1];
   }
   for (std::size_t c = 0; c < cells; ++c) cell_start[c + 1] += cell_start[c];
-  std::vector<std::uint32_t> cell_elements(cell_start[cells]);
+  auto& cell_elements = cell_elements_;
+  cell_elements.resize(cell_start[cells]);
   {
-    std::vector<std::uint32_t> fill(cell_start.begin(), cell_start.end() - 1);
+    auto& fill = fill_;
+    fill.assign(cell_start.begin(), cell_start.end() - 1);
     for (std::uint32_t e = 0; e < elements.size(); ++e) {
       if (!binned[e]) continue;
       const auto& [lo, hi] = ranges[e];
@@ -74,15 +68,16 @@ void WallCandidateBuilder::build(const CellGrid& grid, const std::vector<Wall>& 
   out.candidate_slot.clear();
   out.slot_start.assign(n + 1, 0);
   out.slot_group.clear();
-  std::vector<std::uint32_t> found;
+  auto& found = found_;
   for (std::uint32_t i = 0; i < n; ++i) {
     found.clear();
     const std::uint32_t c = grid.cell_of(positions[i]);
     for (std::uint32_t m = cell_start[c]; m < cell_start[c + 1]; ++m) {
       const std::uint32_t e = cell_elements[m];
       const auto& ref = elements[e];
-      if (geometry::within_reach(ref.element, to_body(ref, walls, poses, positions[i]),
-                                 radius[i] + skin)) {
+      const drumix::Vec3 body =
+          poses[ref.wall].to_body(walls[ref.wall].motion.origin, positions[i]);
+      if (geometry::within_reach(ref.element, body, radius[i] + skin)) {
         found.push_back(e);
       }
     }
@@ -104,7 +99,9 @@ void WallCandidateBuilder::build(const CellGrid& grid, const std::vector<Wall>& 
 }
 
 std::size_t WallCandidateBuilder::memory_bytes() const {
-  return cell_start_.capacity() * sizeof(cell_start_[0]);
+  return cell_start_.capacity() * sizeof(cell_start_[0]) + ranges_.capacity() * sizeof(ranges_[0]) +
+         binned_.capacity() +
+         (cell_elements_.capacity() + fill_.capacity() + found_.capacity()) * sizeof(std::uint32_t);
 }
 
 }  // namespace dem

@@ -1,7 +1,9 @@
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "core/vec3.h"
@@ -40,7 +42,13 @@ class WallCandidateBuilder {
   std::size_t memory_bytes() const;
 
  private:
-  std::vector<std::uint32_t> cell_start_;  // reused, sized for the grid
+  // Working arrays, reused from one build to the next.
+  std::vector<std::uint32_t> cell_start_;  // per cell, its first entry in cell_elements_
+  std::vector<std::pair<std::array<int, 3>, std::array<int, 3>>> ranges_;  // per element, its cells
+  std::vector<std::uint8_t> binned_;          // per element: inside the grid and active
+  std::vector<std::uint32_t> cell_elements_;  // the elements of each cell
+  std::vector<std::uint32_t> fill_;           // per cell, the next free entry while binning
+  std::vector<std::uint32_t> found_;          // one particle's candidates
 };
 
 }  // namespace dem

@@ -26,6 +26,13 @@ struct WallPose {
   double angular_speed = 0.0;
   bool active = true;
   bool moving = false;
+
+  // World point x in the wall's body frame (its elements' frame), for a wall turning about
+  // `origin`: the engine's contacts and the candidate search use the same expression, so both
+  // agree on who is within reach.
+  drumix::Vec3 to_body(const drumix::Vec3& origin, const drumix::Vec3& x) const {
+    return moving ? drumix::Vec3(origin + rotation.transpose() * (x - origin)) : x;
+  }
 };
 
 // The elements of all walls in one array, wall by wall, and the contact-history groups they
