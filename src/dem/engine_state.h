@@ -6,6 +6,7 @@
 
 #include "core/random.h"
 #include "core/vec3.h"
+#include "dem/particle_arrays.h"
 
 namespace dem {
 
@@ -13,22 +14,12 @@ namespace dem {
 // fresh engine built from the same Scene continues bit-identically: the arrays are in the
 // engine's internal order, and the neighbour lists are rebuilt from the positions of the last
 // build, which reproduces them exactly. store/ serialises this struct; nothing else is needed.
-struct EngineState {
+// Its particle arrays (ParticleArrays) are per particle, in the engine's internal order.
+struct EngineState : ParticleArrays {
   static constexpr int kFormatVersion = 1;
 
   std::uint64_t step = 0;
   double time = 0.0;  // [s]
-
-  // Per particle, in internal order.
-  std::vector<std::uint32_t> id;
-  std::vector<std::uint8_t> species;
-  std::vector<double> radius;
-  std::vector<drumix::Vec3> position;
-  std::vector<drumix::Vec3> velocity;
-  std::vector<drumix::Vec3> angular_velocity;
-  std::vector<drumix::Vec3> force;   // of the last force evaluation: the next half kick uses it
-  std::vector<drumix::Vec3> torque;  // likewise
-  std::vector<drumix::Vec3> position_at_build;
 
   // Contact histories (tangential ξ [m], rolling spring torque [N m]) of the pairs and wall
   // contacts with a non-zero history, keyed by particle ids and wall/group.

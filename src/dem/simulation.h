@@ -124,15 +124,7 @@ class Simulation final : public Engine {
     EngineState s;
     s.step = step_;
     s.time = time_;
-    s.id = p_.id;
-    s.species = p_.species;
-    s.radius = p_.radius;
-    s.position = p_.position;
-    s.velocity = p_.velocity;
-    s.angular_velocity = p_.angular_velocity;
-    s.force = p_.force;
-    s.torque = p_.torque;
-    s.position_at_build = p_.position_at_build;
+    static_cast<ParticleArrays&>(s) = p_;
     for (std::uint32_t i = 0; i < p_.size(); ++i) {
       for (std::uint32_t q = pairs_.row_start[i]; q < pairs_.row_start[i + 1]; ++q) {
         if (detail::is_zero(history_[q])) continue;
@@ -227,21 +219,9 @@ class Simulation final : public Engine {
   }
 
   void load_particles_from_state(const EngineState& s) {
-    const auto n = s.id.size();
-    if (s.species.size() != n || s.radius.size() != n || s.position.size() != n ||
-        s.velocity.size() != n || s.angular_velocity.size() != n || s.force.size() != n ||
-        s.torque.size() != n || s.position_at_build.size() != n) {
+    if (!s.consistent())
       throw drumix::Error("engine state", "particle arrays of different lengths");
-    }
-    p_.id = s.id;
-    p_.species = s.species;
-    p_.radius = s.radius;
-    p_.position = s.position;
-    p_.velocity = s.velocity;
-    p_.angular_velocity = s.angular_velocity;
-    p_.force = s.force;
-    p_.torque = s.torque;
-    p_.position_at_build = s.position_at_build;
+    static_cast<ParticleArrays&>(p_) = s;
   }
 
   void setup() {
