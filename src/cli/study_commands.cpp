@@ -113,11 +113,11 @@ void run_plan(const StudyOptions& o) {
     const study::ThreadModel model{study::kMeasuredTwoThreadEfficiency};
     const study::Makespan m = study::projected_makespan(costs, o.cores, o.nodes, model);
     std::cout << fmt::format(
-        "projected makespan on {} node(s) of {} cores: {:.2f} h (the largest job on up to {} "
-        "threads; "
+        "projected makespan on {} node(s) of {} cores: {:.2f} h (the largest job on up to {} {}; "
         "{:.3g} particle-steps/s a core, thread efficiency {:.2f} on 2 threads, measured, and "
         "1/(1 + {:.3f} (T - 1)) beyond)\n",
-        o.nodes, o.cores, m.hours, m.largest_job_threads, study::kEstimatedParticleStepsPerSecond,
+        o.nodes, o.cores, m.hours, m.largest_job_threads,
+        m.largest_job_threads == 1 ? "thread" : "threads", study::kEstimatedParticleStepsPerSecond,
         model.two_thread_efficiency, 1.0 / model.two_thread_efficiency - 1.0);
   }
 }

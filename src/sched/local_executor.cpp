@@ -98,8 +98,8 @@ class LocalExecutor {
   // Once no job waits, every core goes to the running jobs: each gets an equal share, and the
   // jobs with the most work left (their estimated cost times the share still to simulate) one
   // more each until the cores are used up; of jobs with as much left, those on more threads
-  // already. Done when the set of running jobs changes, not on
-  // every progress line, so that a job's threads do not flap between two counts.
+  // already. Done when the set of running jobs changes, not on every progress line, so that a
+  // job's threads do not flap between two counts.
   void share_cores() {
     running_changed_ = false;
     if (options_.threads_per_job > 0 || !queue_.empty() || running_.empty()) return;
