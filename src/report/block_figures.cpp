@@ -50,6 +50,38 @@ std::string level_name(const std::string& text, const std::string& fallback) {
   return fallback;
 }
 
+std::string with_named_objects(const std::string& text) {
+  std::string out;
+  std::size_t done = 0;
+  for (std::size_t open = text.find('{'); open != std::string::npos; open = text.find('{', done)) {
+    // The matching brace, skipping braces inside JSON strings.
+    int depth = 0;
+    bool in_string = false;
+    std::size_t close = std::string::npos;
+    for (std::size_t k = open; k < text.size(); ++k) {
+      const char c = text[k];
+      if (in_string) {
+        if (c == '\\')
+          ++k;
+        else if (c == '"')
+          in_string = false;
+      } else if (c == '"') {
+        in_string = true;
+      } else if (c == '{') {
+        ++depth;
+      } else if (c == '}' && --depth == 0) {
+        close = k;
+        break;
+      }
+    }
+    if (close == std::string::npos) break;
+    const std::string object = text.substr(open, close - open + 1);
+    out += text.substr(done, open - done) + level_name(object, object);
+    done = close + 1;
+  }
+  return out + text.substr(done);
+}
+
 std::string with_level_names(std::string label,
                              const std::vector<std::pair<std::string, std::string>>& names) {
   for (const auto& [text, name] : names) {

@@ -29,6 +29,11 @@ std::string level_name(const std::string& text, const std::string& fallback);
 
 // `label` with each level text of `names` (text, name) in it spelled by its name: a case's default
 // label spells its levels, a drum given inline as JSON.
+// `text` with every JSON object in it that level_name() can name ("name", "like <drum>")
+// replaced by that name, the rest kept: for the Markdown tables, where a drum defined inline
+// would otherwise fill the column with JSON (`drum={"like":"A","scale":0.5}` reads `drum=like A`).
+std::string with_named_objects(const std::string& text);
+
 std::string with_level_names(std::string label,
                              const std::vector<std::pair<std::string, std::string>>& names);
 

@@ -62,10 +62,13 @@ struct Table {
   std::vector<std::vector<std::string>> rows;
 
   std::string markdown() const {
-    // A '|' in a cell (a quoted source) would end it.
+    // A '|' in a cell (a quoted source) would end it. Levels given as JSON objects (a drum
+    // defined inline) read by their names; the CSV and JSON keep the exact text.
     const auto cell_text = [](const std::string& text) {
       std::string out;
-      for (const char c : text) out += c == '|' ? std::string("\\|") : std::string(1, c);
+      for (const char c : with_named_objects(text)) {
+        out += c == '|' ? std::string("\\|") : std::string(1, c);
+      }
       return out;
     };
     std::string out = "|";

@@ -57,6 +57,20 @@ TEST(BlockFigures, LevelsAreNamedNeverAsJson) {
             "drums (drum=level 3), again level 3");
 }
 
+// The Markdown tables: every JSON object that names a level reads by that name, the rest stays.
+TEST(BlockFigures, TablesNameInlineDrumsInTheirText) {
+  EXPECT_EQ(with_named_objects(R"(drum={"like":"A","scale":0.5,"width":0.07})"), "drum=like A");
+  EXPECT_EQ(with_named_objects(R"({"like":"ordinary","scale":0.5})"), "like ordinary");
+  EXPECT_EQ(with_named_objects(R"(a={"name":"x}{","d":1}; b={"diameter":0.3})"),
+            R"(a=x}{; b={"diameter":0.3})")
+      << "braces inside strings are text; an object without a name stays";
+  EXPECT_EQ(with_named_objects(R"({"like":"C","paddles":[{"n":8}]} and {"like":"B"})"),
+            "like C and like B")
+      << "nested objects, two in one cell";
+  EXPECT_EQ(with_named_objects("mu_r 0.005, replicate 2"), "mu_r 0.005, replicate 2");
+  EXPECT_EQ(with_named_objects(R"(broken {"like":"A")"), R"(broken {"like":"A")");
+}
+
 // Numeric levels: on their numbers, in increasing order, bars from the 95 % interval (none for
 // one run), cases not measured left out; several groups a little apart.
 TEST(BlockFigures, NumericLevelsStandOnTheirNumbersWithErrorBars) {
