@@ -268,7 +268,8 @@ void add_study_commands(CLI::App& app) {
       "run", "Run the jobs of a study that are not done; resumes an interrupted study");
   run->add_option("STUDY", o->target, "Study file (JSON)")->required();
   run->add_option("--db", o->db, "Results database (default results/<study>/study.sqlite)");
-  run->add_option("--jobs,-j", o->jobs, "Jobs at a time (default: the machine's cores)")
+  run->add_option("--jobs,-j", o->jobs,
+                  "Jobs at a time (default: one per core this process may run on)")
       ->check(CLI::NonNegativeNumber);
   run->add_option("--retries", o->retries, "Extra attempts of a failed job (default 1)")
       ->check(CLI::NonNegativeNumber);
@@ -276,9 +277,9 @@ void add_study_commands(CLI::App& app) {
                   "Simulated seconds between a job's checkpoints (default 5; 0: none)")
       ->check(CLI::NonNegativeNumber);
   run->add_option("--threads-per-job", o->threads_per_job,
-                  "Engine threads of each job (default: the local executor shares the cores out, "
-                  "one each while jobs wait, more at the study's tail; under mpirun 1 a rank). "
-                  "Results do not depend on it")
+                  "Engine threads of each job, fixed (default: the cores are shared out, one "
+                  "each while jobs wait, then among the running jobs as others end; under "
+                  "mpirun per node). Results do not depend on it")
       ->check(CLI::NonNegativeNumber);
   run->callback([o] { run_run(*o); });
 

@@ -1,5 +1,6 @@
 #include "sched/local_executor.h"
 
+#include <fcntl.h>
 #include <fmt/format.h>
 #include <poll.h>
 #include <sys/prctl.h>
@@ -87,12 +88,14 @@ class LocalExecutor {
 
   // The engine threads of the next job to start: --threads-per-job, or the cores that no
   // running job uses, shared among the jobs that can start now (those waiting, up to the free
-  // worker slots).
+  // worker slots); a remainder goes to the first of them, the largest (the queue is ordered by
+  // cost), which share_cores() would give it anyway.
   int threads_for_next_job() const {
     if (options_.threads_per_job > 0) return options_.threads_per_job;
     const std::size_t slots = workers() > running_.size() ? workers() - running_.size() : 1;
     const int starting = static_cast<int>(std::max<std::size_t>(1, std::min(queue_.size(), slots)));
-    return std::max(1, (cores() - cores_in_use()) / starting);
+    const int free = std::max(0, cores() - cores_in_use());
+    return std::max(1, (free + starting - 1) / starting);
   }
 
   // Once no job waits, every core goes to the running jobs: each gets an equal share, and the
@@ -130,16 +133,22 @@ class LocalExecutor {
     const std::string folder = job_folder(study_, *job);
     std::filesystem::create_directories(folder);
     book_.started(*job, fmt::format("local:{}", ::getpid()));
+    // Close-on-exec: a worker's own children (gnuplot) get neither end.
     int fds[2];
     int grant_fds[2];
-    if (::pipe(fds) != 0) throw drumix::Error("drumix run", "cannot create a pipe");
-    if (::socketpair(AF_UNIX, SOCK_STREAM, 0, grant_fds) != 0) {
+    if (::pipe2(fds, O_CLOEXEC) != 0) throw drumix::Error("drumix run", "cannot create a pipe");
+    if (::socketpair(AF_UNIX, SOCK_SEQPACKET | SOCK_CLOEXEC, 0, grant_fds) != 0) {
+      ::close(fds[0]);
+      ::close(fds[1]);
       throw drumix::Error("drumix run", "cannot create a socket pair");
     }
     std::cout.flush();
     std::cerr.flush();
     const pid_t pid = ::fork();
-    if (pid < 0) throw drumix::Error("drumix run", "cannot fork a worker");
+    if (pid < 0) {
+      for (const int fd : {fds[0], fds[1], grant_fds[0], grant_fds[1]}) ::close(fd);
+      throw drumix::Error("drumix run", "cannot fork a worker");
+    }
     if (pid == 0) {
       ::close(fds[0]);
       ::close(grant_fds[1]);

@@ -25,7 +25,7 @@ using JobRunner = std::function<int(const study::StudyJob& job, const std::strin
 
 struct RunOptions {
   std::string database;           // empty: results/<study>/study.sqlite
-  int jobs = 0;                   // concurrent workers; 0: the machine's cores
+  int jobs = 0;                   // concurrent workers; 0: one per core (`cores` below)
   int retries = 1;                // extra attempts of a failed job
   double checkpoint_every = 5.0;  // simulated seconds between a job's checkpoints; 0: none
   // Threads of each job's engine; 0: the executors share the cores out. The local executor gives

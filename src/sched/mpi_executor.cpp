@@ -117,52 +117,84 @@ int run_worker_rank(const study::Study& study, const RunOptions& options) {
 
 // Once no job waits, rank 0 shares each node's CPUs among the ranks of that node that still run
 // a job, as the local executor shares a machine's: an equal share each, one more for those with
-// the most work left, never more than a rank's own affinity allows (a rank bound to one core
-// stays on one thread: launch with --bind-to none, or Slurm's --cpus-per-task, to let it grow).
+// the most work left. A rank runs only on its own CPU set (its affinity), so the ranks share by
+// set: those that may run on the same CPUs share those CPUs (all of them, for ranks left unbound:
+// launch with --bind-to none), and a rank bound to one core stays on one thread. CPUs of idle
+// ranks that no busy rank may run on stay idle; a node whose busy ranks' sets overlap only in
+// part is left as it is.
 class NodeCoreSharing {
  public:
-  explicit NodeCoreSharing(std::vector<RankPlace> places) : places_(std::move(places)) {
-    for (const RankPlace& p : places_) CPU_OR(&node_cpus_[p.node], &node_cpus_[p.node], &p.cpus);
-  }
+  explicit NodeCoreSharing(std::vector<RankPlace> places) : places_(std::move(places)) {}
 
   void share(const std::map<int, const study::StudyJob*>& busy, StudyBook& book) {
-    std::map<int, std::vector<int>> busy_on_node;
+    // The busy ranks of each node, grouped by their CPU set: ranks left unbound all have the
+    // node's (or the allocation's); ranks bound to a socket, that socket's.
+    std::map<int, std::vector<CpuGroup>> groups;  // by node
     for (const auto& [rank, job] : busy) {
-      busy_on_node[places_[static_cast<std::size_t>(rank)].node].push_back(rank);
+      const RankPlace& place = places_[static_cast<std::size_t>(rank)];
+      auto& node = groups[place.node];
+      auto group = std::find_if(node.begin(), node.end(),
+                                [&](const CpuGroup& g) { return CPU_EQUAL(&g.cpus, &place.cpus); });
+      if (group == node.end()) group = node.insert(node.end(), CpuGroup{place.cpus, {}});
+      group->ranks.push_back(rank);
     }
-    for (auto& [node, ranks] : busy_on_node) {
-      const int total = CPU_COUNT(&node_cpus_[node]);
-      const int count = static_cast<int>(ranks.size());
-      if (count >= total) continue;
-      std::stable_sort(ranks.begin(), ranks.end(), [&](int a, int b) {
-        const auto left = [&](int r) {
-          const study::StudyJob& job = *busy.at(r);
-          return job.estimated_core_hours * book.fraction_left(job);
-        };
-        if (left(a) != left(b)) return left(a) > left(b);
-        return granted_[a] > granted_[b];  // as much left: no change for nothing
-      });
-      for (int k = 0; k < count; ++k) {
-        const int rank = ranks[static_cast<std::size_t>(k)];
-        const int own = CPU_COUNT(&places_[static_cast<std::size_t>(rank)].cpus);
-        int threads = std::min(own, total / count + (k < total % count ? 1 : 0));
-        threads = std::max(1, threads);
-        int& granted = granted_[rank];
-        if (granted == 0) granted = 1;
-        if (threads == granted) continue;
-        book.threads_granted(*busy.at(rank), threads, granted,
-                             fmt::format(" on MPI rank {}", rank));
-        granted = threads;
-        MPI_Send(&threads, 1, MPI_INT, rank, kThreads, MPI_COMM_WORLD);
-      }
+    for (auto& [node, node_groups] : groups) {
+      if (!disjoint(node_groups)) continue;  // CPU sets that overlap in part: whose are whose?
+      for (auto& group : node_groups) share_set(group.cpus, group.ranks, busy, book);
     }
   }
   // A rank took a new job: it starts on one thread again.
   void started(int rank) { granted_[rank] = 1; }
 
  private:
+  struct CpuGroup {
+    cpu_set_t cpus;
+    std::vector<int> ranks;
+  };
+
+  static bool disjoint(const std::vector<CpuGroup>& groups) {
+    for (std::size_t a = 0; a < groups.size(); ++a) {
+      for (std::size_t b = a + 1; b < groups.size(); ++b) {
+        cpu_set_t both;
+        CPU_AND(&both, &groups[a].cpus, &groups[b].cpus);
+        if (CPU_COUNT(&both) > 0) return false;
+      }
+    }
+    return true;
+  }
+
+  // The CPUs of `set` among the busy ranks that may run on exactly those: an equal share each,
+  // one more for those with the most work left (as much left: those on more threads already).
+  void share_set(const cpu_set_t& set, std::vector<int>& ranks,
+                 const std::map<int, const study::StudyJob*>& busy, StudyBook& book) {
+    const int total = CPU_COUNT(&set);
+    const int count = static_cast<int>(ranks.size());
+    if (count >= total) return;
+    const auto left = [&](int r) {
+      const study::StudyJob& job = *busy.at(r);
+      return job.estimated_core_hours * book.fraction_left(job);
+    };
+    std::stable_sort(ranks.begin(), ranks.end(), [&](int a, int b) {
+      if (left(a) != left(b)) return left(a) > left(b);
+      return granted(a) > granted(b);
+    });
+    for (int k = 0; k < count; ++k) {
+      const int rank = ranks[static_cast<std::size_t>(k)];
+      int threads = total / count + (k < total % count ? 1 : 0);
+      if (threads == granted(rank)) continue;
+      book.threads_granted(*busy.at(rank), threads, granted(rank),
+                           fmt::format(" on MPI rank {}", rank));
+      granted_[rank] = threads;
+      MPI_Send(&threads, 1, MPI_INT, rank, kThreads, MPI_COMM_WORLD);
+    }
+  }
+
+  int granted(int rank) const {
+    const auto found = granted_.find(rank);
+    return found == granted_.end() ? 1 : found->second;
+  }
+
   std::vector<RankPlace> places_;
-  std::map<int, cpu_set_t> node_cpus_;
   std::map<int, int> granted_;  // rank -> the threads its current job runs on
 };
 
@@ -265,7 +297,9 @@ bool launched_with_several_ranks() {
 }
 
 int run_study_mpi(const study::Study& study, const RunOptions& options) {
-  MPI_Init(nullptr, nullptr);
+  // Funneled: only the main thread calls MPI; the engine's OpenMP threads never do.
+  int provided = 0;
+  MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
   install_stop_handlers();  // again: MPI_Init may have set its own
   int rank = 0;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);

@@ -7,9 +7,10 @@ namespace sched {
 // running (the tail of a study is where its wall time goes); the engine changes its thread count
 // between chunks of steps without changing a bit of the results (dem::Engine::set_threads).
 //
-// Over a stream socket pair (socketpair(AF_UNIX, SOCK_STREAM)), one decimal number per line: the
-// sender never blocks (a grant that does not fit is dropped, the worker keeps its threads) nor
-// dies of SIGPIPE when the worker has just exited, and the receiver never waits.
+// Over a socket pair of records (socketpair(AF_UNIX, SOCK_SEQPACKET)), one decimal number and a
+// line break per record, so a grant arrives whole or not at all: the sender never blocks (a
+// grant that does not fit is dropped, the worker keeps its threads) nor dies of SIGPIPE when the
+// worker has just exited, and the receiver never waits.
 class ThreadGrantSender {
  public:
   // `initial`: the threads the worker started on.

@@ -37,7 +37,8 @@ Makespan projected_makespan(std::vector<double> job_core_hours, int cores, int n
       // The jobs that can start on this node with this one: one per free core at most.
       const int starting =
           static_cast<int>(std::min<std::size_t>(waiting, static_cast<std::size_t>(free[node])));
-      const int threads = std::max(1, free[node] / std::max(1, starting));
+      // A remainder to the first of them, the largest, as drumix run does.
+      const int threads = std::max(1, (free[node] + starting - 1) / std::max(1, starting));
       running.push_back({next, job_core_hours[next], static_cast<int>(node), threads});
       free[node] -= threads;
       ++next;
@@ -60,9 +61,6 @@ Makespan projected_makespan(std::vector<double> job_core_hours, int cores, int n
         free[node] = 0;  // (a node runs at most one job per core)
       }
     }
-    for (const Running& r : running) {
-      if (r.job == 0) result.largest_job_threads = std::max(result.largest_job_threads, r.threads);
-    }
     // On to the next job's end.
     std::size_t first = 0;
     for (std::size_t k = 1; k < running.size(); ++k) {
@@ -72,10 +70,25 @@ Makespan projected_makespan(std::vector<double> job_core_hours, int cores, int n
       }
     }
     const double step = running[first].left / rate(running[first].threads);
+    if (step > 0.0) {
+      for (const Running& r : running) {
+        if (r.job == 0)
+          result.largest_job_threads = std::max(result.largest_job_threads, r.threads);
+      }
+    }
     now += step;
     for (Running& r : running) r.left -= step * rate(r.threads);
-    free[static_cast<std::size_t>(running[first].node)] += running[first].threads;
-    running.erase(running.begin() + static_cast<std::ptrdiff_t>(first));
+    running[first].left = 0.0;
+    // Every job that ends now (within rounding), together: none gets the others' cores for a
+    // step of no length.
+    for (auto r = running.begin(); r != running.end();) {
+      if (r->left <= 1e-12 * job_core_hours[r->job]) {
+        free[static_cast<std::size_t>(r->node)] += r->threads;
+        r = running.erase(r);
+      } else {
+        ++r;
+      }
+    }
   }
   result.hours = now;
   return result;

@@ -1,5 +1,6 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <sched.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -408,7 +409,20 @@ const std::string kTailStudy =
 TEST(MpiTail, TheLastJobRunningGrowsOntoTheNodesFreeCoresWithTheSameSamples) {
   integration::Folder grown("tail-grown", kTailStudy);
   integration::Folder fixed("tail-fixed", kTailStudy);
-  const std::string mpirun = kMpirun + "--bind-to none " + DRUMIX_BINARY + " run study.json";
+  // On two CPUs whatever the machine has, so that the grant is known: 2 threads.
+  cpu_set_t cpus;
+  CPU_ZERO(&cpus);
+  if (::sched_getaffinity(0, sizeof cpus, &cpus) != 0 || CPU_COUNT(&cpus) < 2) {
+    GTEST_SKIP() << "needs two CPUs";
+  }
+  std::string two_cpus;
+  for (int cpu = 0, found = 0; cpu < CPU_SETSIZE && found < 2; ++cpu) {
+    if (!CPU_ISSET(cpu, &cpus)) continue;
+    if (found++ > 0) two_cpus += ',';
+    two_cpus += std::to_string(cpu);
+  }
+  const std::string mpirun = "taskset -c " + two_cpus + " " + kMpirun + "--bind-to none " +
+                             DRUMIX_BINARY + " run study.json";
   ASSERT_EQ(wait_exit(spawn(grown.dir, mpirun)), 0) << "see " << grown.dir / "run.log";
   ASSERT_EQ(wait_exit(spawn(fixed.dir, std::string(DRUMIX_BINARY) +
                                            " run study.json --jobs 1 --threads-per-job 1")),

@@ -228,8 +228,8 @@ int wait_for_threads(const JobChannel& channel, int want) {
   return seen;
 }
 
-// The tail of a study (issue 13): on 3 cores the two jobs start with 3 threads between them (1
-// and 2); when the shorter one ends, the other grows to all 3. Each fake records in its folder
+// The tail of a study (issue 13): on 3 cores the two jobs start with 3 threads between them (2
+// and 1); when the first ends, the other grows to all 3. Each fake records in its folder
 // the threads it was granted at its start and at its end.
 TEST_F(Executor, RunningJobsGrowOntoTheCoresOfJobsThatEnded) {
   options_.jobs = 0;
@@ -239,10 +239,16 @@ TEST_F(Executor, RunningJobsGrowOntoTheCoresOfJobsThatEnded) {
     std::ofstream seen(fs::path(folder) / "threads-seen");
     write_series(job, channel.write, 1.0);
     seen << channel.threads();
+    // Beside the job folders: the 20 rpm job has read its first count.
+    const fs::path read_first = fs::path(folder).parent_path() / "20-read-first";
     if (job.job.rotation.rpm == 10) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(300));
+      const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+      while (!fs::exists(read_first) && std::chrono::steady_clock::now() < give_up) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      }
       seen << " " << channel.threads();
     } else {
+      std::ofstream(read_first) << "x";
       seen << " " << wait_for_threads(channel, 3);  // the other job's cores too, once it ended
     }
     channel.write(p::format(p::Done{1000, 5000, 1e-5, 0.25}));

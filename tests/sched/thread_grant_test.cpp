@@ -14,7 +14,7 @@ namespace {
 
 class ThreadGrant : public ::testing::Test {
  protected:
-  void SetUp() override { ASSERT_EQ(::socketpair(AF_UNIX, SOCK_STREAM, 0, fds_), 0); }
+  void SetUp() override { ASSERT_EQ(::socketpair(AF_UNIX, SOCK_SEQPACKET, 0, fds_), 0); }
   void TearDown() override {
     for (const int fd : fds_) {
       if (fd >= 0) ::close(fd);
