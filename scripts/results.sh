@@ -69,7 +69,9 @@ the replicates with 95 % intervals, each factor's % change against its reference
 whether it stands out of the run-to-run noise), `comparison.*` (the published findings beside
 ours), and the figures `block_N_index_vs_time.{png,svg}` and `block_N_mean_vs_<factor>.{png,svg}`.
 The commit and machine of each run are below; a run of the engine after a change that moves the
-numbers (docs/fill.md, docs/contact-models.md) must be followed by a rerun of these studies.
+numbers (docs/fill.md, docs/contact-models.md) must be followed by a rerun of these studies. An
+invocation killed before its end records no row: "jobs done before" counts what earlier ones
+finished. A row with as many jobs done before as after is a report rewritten by that commit.
 
 EOF
   for folder in results/*/report; do
