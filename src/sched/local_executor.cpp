@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "core/safe_file.h"
 #include "sched/stop_signal.h"
 #include "sched/study_book.h"
 #include "sched/study_database.h"
@@ -51,12 +52,20 @@ class LocalExecutor {
     Clock::time_point last_status = Clock::now();
     while (!queue_.empty() || !running_.empty()) {
       if (stop_signal() != 0 || !book_.disk_full().empty()) return stop();
-      while (!queue_.empty() && running_.size() < workers() && core_free()) {
-        start(queue_.front());
-        queue_.pop_front();
+      try {
+        while (!queue_.empty() && running_.size() < workers() && core_free()) {
+          start(queue_.front());
+          queue_.pop_front();
+        }
+        if (running_changed_) share_cores();
+        wait_for_output();
+      } catch (const drumix::Error& e) {
+        // The database's disk filled up (the coordinator's write, not a job's): stop every job
+        // at a checkpoint, as for a job's full disk, instead of leaving them to die with us.
+        if (!drumix::is_disk_full(e.what())) throw;
+        book_.storage_full(e.what());
+        return stop();
       }
-      if (running_changed_) share_cores();
-      wait_for_output();
       if (Clock::now() - last_status > std::chrono::seconds(tty ? 2 : 30)) {
         last_status = Clock::now();
         book_.print_status(queue_.size());
@@ -223,16 +232,37 @@ class LocalExecutor {
       while ((n = ::read(w.fd, chunk, sizeof chunk)) != 0) {
         if (n < 0 && errno == EINTR) continue;
         if (n < 0) break;
-        book_.output(*w.job, std::string(chunk, static_cast<std::size_t>(n)));
+        if (!record(*w.job, [&] {
+              book_.output(*w.job, std::string(chunk, static_cast<std::size_t>(n)));
+            })) {
+          continue;  // the disk is full: what is left of its output goes (its checkpoint stays)
+        }
       }
       int status = 0;
       ::waitpid(w.pid, &status, 0);
       ::close(w.fd);
       ::close(w.grant.fd());
-      book_.interrupted(*w.job, reason);
+      // A job the database could not mark is marked interrupted by the next run (a coordinator
+      // that died leaves its jobs "running").
+      record(*w.job, [&] { book_.interrupted(*w.job, reason); });
     }
     running_.clear();
     return signal == SIGINT ? 130 : signal == SIGTERM ? 0 : 1;
+  }
+
+  // Runs a write to the database while stopping; false when it failed for lack of space (logged
+  // once), which stopping must outlive.
+  template <class Write>
+  bool record(const study::StudyJob& job, Write write) {
+    try {
+      write();
+      return true;
+    } catch (const drumix::Error& e) {
+      if (!drumix::is_disk_full(e.what())) throw;
+      if (!logged_full_) book_.log(fmt::format("{}: {}", job.expanded.label, e.what()));
+      logged_full_ = true;
+      return false;
+    }
   }
 
   const study::Study& study_;
@@ -241,6 +271,7 @@ class LocalExecutor {
   std::deque<const study::StudyJob*> queue_;
   std::vector<Worker> running_;
   bool running_changed_ = false;  // a job started or ended since share_cores() last ran
+  bool logged_full_ = false;      // record() has said the disk is full
 };
 
 }  // namespace

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
@@ -237,6 +238,13 @@ void StudyBook::threads_granted(const study::StudyJob& job, int threads, int bef
   database_.log_event(job.id(), "threads", detail);
   transaction.commit();
   log(fmt::format("{} ({}): {}", job.expanded.label, job.id(), detail));
+}
+
+void StudyBook::storage_full(const std::string& message) {
+  if (!disk_full_.empty()) return;
+  disk_full_ = message.find("no space left on device while writing") != std::string::npos
+                   ? message
+                   : drumix::write_failure(ENOSPC, database_.path());
 }
 
 double StudyBook::fraction_left(const study::StudyJob& job) const {

@@ -44,6 +44,10 @@ class StudyBook {
   // stop the running ones at a checkpoint and exit 1; the same command resumes after space is
   // freed. Such a job is marked interrupted, not failed, and spends no retry.
   const std::string& disk_full() const { return disk_full_; }
+  // The coordinator's own write failed for lack of space (`message`, e.g. SQLite's "database or
+  // disk is full"): from now on disk_full() says so, naming the database, and the executors
+  // stop as for a job's full disk. Rolled back whole, like every failed write: nothing is lost.
+  void storage_full(const std::string& message);
   // The job was stopped by a signal; it resumes from its checkpoint next time.
   void interrupted(const study::StudyJob& job, const std::string& reason);
 
