@@ -5,7 +5,7 @@
 //          neighbour_pairs_per_particle=P builds=K peak_rss_MiB=M
 // Usage: engine_drum_bench [mono_plain|bi_plain|all] [--steps N] [--settle SECONDS]
 //                          [--from-dump FILE] [--write-dump FILE] [--skin METRES] [--meshes DIR]
-//                          [--threads T]
+//                          [--threads T] [--no-lanes]
 // --meshes DIR takes the drum from LIGGGHTS' own STL files in DIR (drum.stl, and shaft.stl plus
 // paddles.stl for configuration C, as bench/liggghts/decks/make_geometry.py writes them), all
 // rotating together, instead of the analytic cylinder and end disks.
@@ -14,6 +14,11 @@
 // settled_CASE.dump: id type x y z radius), so both engines rotate the very same bed.
 // bench/drum_vs_liggghts.sh runs it beside LIGGGHTS-PUBLIC that way.
 // --write-dump FILE writes our settled bed in that format, so later runs skip the settling.
+// --no-lanes computes the pair forces one contact at a time even on an AVX2 CPU (lanes=0 in the
+// output line), for the speed-up of the four-at-a-time lanes; both print the same state_hash.
+// cpu_seconds= and particle_steps_per_cpu_s= count the process's CPU time instead of the wall
+// clock's: on a loaded machine they give the engine's own speed (with T threads, the CPU time of
+// all of them).
 // state_hash= is an FNV-1a hash of the final positions, velocities and angular velocities in
 // particle-id order: two builds or thread counts that step bit-identically print the same hash.
 #include <chrono>
@@ -22,6 +27,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <numbers>
 #include <stdexcept>
 #include <string>
@@ -43,6 +49,7 @@ using drumix::Vec3;
 
 double g_skin = 0.002;
 int g_threads = 1;
+bool g_lanes = true;
 constexpr double kDrumRadius = 0.14;
 constexpr double kDrumWidth = 0.14;
 
@@ -132,6 +139,14 @@ dem::Scene drum_scene(const Case& c, const std::string& dump, const std::string&
   return scene;
 }
 
+// CPU time of this process (all its threads) [s]: on a loaded machine it counts only the time
+// the benchmark ran, where the wall clock also counts the time other processes had the core.
+double process_cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
 // FNV-1a over every bead's position, velocity and angular velocity, by id.
 std::uint64_t state_hash(const dem::Particles& p) {
   std::vector<std::size_t> by_id(p.size());
@@ -164,6 +179,7 @@ void write_dump(const std::string& file, const dem::Particles& p) {
 void run_case(const Case& c, std::uint64_t steps, double settle, const std::string& dump,
               const std::string& meshes, const std::string& write_to) {
   dem::Scene scene = drum_scene(c, dump, meshes);
+  scene.lane_forces = g_lanes;
   if (!dump.empty()) settle = 0.0;
   // Settle without rotation, then restart the same bed with the drum turning at 8 rpm from t = 0
   // of the new engine, as the anchors restart LIGGGHTS from the settled bed.
@@ -184,23 +200,28 @@ void run_case(const Case& c, std::uint64_t steps, double settle, const std::stri
   engine->run(200);  // warm-up, as the anchors' 200-step run
   const auto builds_before = engine->neighbour_builds();
   const auto start = std::chrono::steady_clock::now();
+  const double cpu_start = process_cpu_seconds();
   engine->run(steps);
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double cpu_seconds = process_cpu_seconds() - cpu_start;
   const double n = static_cast<double>(engine->particles().size());
   std::printf(
-      "drumix %s threads=%d particles=%zu steps=%llu seconds=%.3f particle_steps_per_s=%.4g "
+      "drumix %s threads=%d lanes=%d particles=%zu steps=%llu seconds=%.3f "
+      "particle_steps_per_s=%.4g "
       "engine_bytes_per_particle=%.0f neighbour_pairs_per_particle=%.2f "
       "contacts_per_particle=%.2f wall_contacts=%zu "
-      "builds=%llu settled_kinetic_J=%.3g dt=%.5g bed=%s state_hash=%016llx peak_rss_MiB=%.1f\n",
-      c.name.c_str(), engine->threads(), engine->particles().size(),
+      "builds=%llu settled_kinetic_J=%.3g dt=%.5g bed=%s state_hash=%016llx peak_rss_MiB=%.1f "
+      "cpu_seconds=%.3f particle_steps_per_cpu_s=%.4g\n",
+      c.name.c_str(), engine->threads(), engine->uses_lanes() ? 1 : 0, engine->particles().size(),
       static_cast<unsigned long long>(steps), seconds, n * static_cast<double>(steps) / seconds,
       static_cast<double>(engine->memory_bytes()) / n,
       static_cast<double>(engine->neighbour_pairs()) / n,
       static_cast<double>(engine->contacts().size()) / n, engine->wall_contact_count(),
       static_cast<unsigned long long>(engine->neighbour_builds() - builds_before), kinetic,
       engine->time_step(), dump.empty() ? "lattice" : "liggghts-dump",
-      static_cast<unsigned long long>(state_hash(engine->particles())), bench::peak_resident_mib());
+      static_cast<unsigned long long>(state_hash(engine->particles())), bench::peak_resident_mib(),
+      cpu_seconds, n * static_cast<double>(steps) / cpu_seconds);
   std::fflush(stdout);
 }
 
@@ -224,6 +245,8 @@ int main(int argc, char** argv) {
       dump = argv[++a];
     } else if (!std::strcmp(argv[a], "--threads") && a + 1 < argc) {
       g_threads = std::atoi(argv[++a]);
+    } else if (!std::strcmp(argv[a], "--no-lanes")) {
+      g_lanes = false;
     } else if (!std::strcmp(argv[a], "--write-dump") && a + 1 < argc) {
       write_to = argv[++a];
     } else if (!std::strcmp(argv[a], "--settle") && a + 1 < argc) {
@@ -237,7 +260,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr,
                  "usage: engine_drum_bench [mono_plain|bi_plain|mono_C|bi_C|all] "
                  "[--steps N] [--settle SECONDS] [--from-dump FILE] [--write-dump FILE] [--meshes "
-                 "DIR] [--threads T]\n");
+                 "DIR] [--threads T] [--no-lanes]\n");
     return 2;
   }
   if (configuration_c && meshes.empty()) {

@@ -88,6 +88,69 @@ struct ContactModel {
     return force(params, coefficients(params, material, pair), k, dt, update_history, history);
   }
 
+#if DRUMIX_HAVE_LANES
+  // Whether the three models have a lane form (force_lanes); an engine without it computes one
+  // contact at a time.
+  static constexpr bool kHasLanes = requires {
+    requires Normal::kHasLanes && Tangential::kHasLanes && Rolling::kHasLanes;
+  };
+
+  struct LaneForces {
+    drumix::lanes::Vec3 force_i, torque_i, torque_j;
+  };
+  struct LaneHistory {
+    typename Tangential::LaneHistory tangential;
+    typename Rolling::LaneHistory rolling;
+  };
+  DRUMIX_LANES static LaneHistory load_lanes(History* const* h) noexcept {
+    const typename Tangential::History* tangential[drumix::lanes::kWidth];
+    const typename Rolling::History* rolling[drumix::lanes::kWidth];
+    for (int l = 0; l < drumix::lanes::kWidth; ++l) {
+      tangential[l] = &h[l]->tangential;
+      rolling[l] = &h[l]->rolling;
+    }
+    return {Tangential::load_lanes(tangential), Rolling::load_lanes(rolling)};
+  }
+  // The lanes l with keep[l] into *h[l].
+  DRUMIX_LANES static void store_lanes(const LaneHistory& lanes, History* const* h,
+                                       const bool* keep) noexcept {
+    typename Tangential::History* tangential[drumix::lanes::kWidth];
+    typename Rolling::History* rolling[drumix::lanes::kWidth];
+    for (int l = 0; l < drumix::lanes::kWidth; ++l) {
+      tangential[l] = &h[l]->tangential;
+      rolling[l] = &h[l]->rolling;
+    }
+    Tangential::store_lanes(lanes.tangential, tangential, keep);
+    Rolling::store_lanes(lanes.rolling, rolling, keep);
+  }
+
+  // force() with update_history of four contacts (lane l: coefficients *c[l], the lanes of k and
+  // history), bit for bit; `history` is updated.
+  DRUMIX_LANES static LaneForces force_lanes(const Params& params, const Coefficients* const* c,
+                                             const LanePairKinematics& k, double dt,
+                                             LaneHistory& history) noexcept {
+    const PairMaterial* material[drumix::lanes::kWidth];
+    const PairQuantities* quantities[drumix::lanes::kWidth];
+    const typename Normal::Coefficients* normal_coefficients[drumix::lanes::kWidth];
+    for (int l = 0; l < drumix::lanes::kWidth; ++l) {
+      material[l] = &c[l]->material;
+      quantities[l] = &c[l]->quantities;
+      normal_coefficients[l] = &c[l]->normal;
+    }
+    const LaneNormalForce normal =
+        Normal::force_lanes(params.normal, normal_coefficients, k.delta, k.v_n);
+    const LaneTangentialForce tangential =
+        Tangential::force_lanes(params.tangential, material, normal, k, dt, history.tangential);
+    const drumix::lanes::Vec3 rolling =
+        Rolling::torque_lanes(params.rolling, material, quantities, normal, k, dt, history.rolling);
+    LaneForces f;
+    f.force_i = normal.fn * k.n + tangential.force;
+    f.torque_i = tangential.torque_i - rolling;
+    f.torque_j = tangential.torque_j + rolling;
+    return f;
+  }
+#endif
+
   // Elastic energy stored in one contact [J]: the normal and the tangential spring's.
   static double elastic_energy(const Coefficients& c, const PairKinematics& k,
                                const History& history) noexcept {

@@ -5,6 +5,7 @@
 
 #include "contact/pair_quantities.h"
 #include "core/inline.h"
+#include "core/lanes.h"
 #include "core/vec3.h"
 
 namespace contact {
@@ -55,6 +56,41 @@ DRUMIX_ALWAYS_INLINE PairKinematics pair_kinematics_at(const drumix::Vec3& d, do
   k.omega_r = i.angular_velocity - j.angular_velocity;
   return k;
 }
+
+#if DRUMIX_HAVE_LANES
+// PairKinematics of four pairs, one per lane.
+struct LanePairKinematics {
+  drumix::lanes::Vec3 n;
+  drumix::lanes::Real delta;
+  drumix::lanes::Real v_n;
+  drumix::lanes::Vec3 v_tr;
+  drumix::lanes::Real c_i;
+  drumix::lanes::Real c_j;
+  drumix::lanes::Vec3 omega_r;
+};
+
+// pair_kinematics_at on four pairs, operation for operation (lane l equals the scalar result bit
+// for bit). Each lane's pair must overlap.
+DRUMIX_LANES LanePairKinematics pair_kinematics_lanes(
+    const drumix::lanes::Vec3& d, drumix::lanes::Real r_sq, drumix::lanes::Real radius_i,
+    drumix::lanes::Real radius_j, const drumix::lanes::Vec3& velocity_i,
+    const drumix::lanes::Vec3& velocity_j, const drumix::lanes::Vec3& omega_i,
+    const drumix::lanes::Vec3& omega_j) noexcept {
+  using namespace drumix::lanes;
+  const Real r = drumix::lanes::sqrt(r_sq);
+  LanePairKinematics k;
+  k.n = d * (1.0 / r);
+  k.delta = radius_i + radius_j - r;
+  const Vec3 v = velocity_i - velocity_j;
+  k.v_n = dot(v, k.n);
+  k.c_i = radius_i - 0.5 * k.delta;
+  k.c_j = radius_j - 0.5 * k.delta;
+  const Vec3 surface_spin = k.c_i * omega_i + k.c_j * omega_j;
+  k.v_tr = v - k.v_n * k.n + cross(k.n, surface_spin);
+  k.omega_r = omega_i - omega_j;
+  return k;
+}
+#endif
 
 // Kinematics of the pair (i, j), or nothing when they do not overlap (δ <= 0) or their centres
 // coincide (no normal defined).

@@ -1,5 +1,7 @@
 #pragma once
 
+#include "core/lanes.h"
+
 namespace contact {
 
 // Output of a normal model, read by the tangential and rolling models that follow it.
@@ -10,5 +12,12 @@ struct NormalForce {
   double gamma_n = 0.0;  // normal damping [N s/m]
   double gamma_t = 0.0;  // tangential damping [N s/m]
 };
+
+#if DRUMIX_HAVE_LANES
+// NormalForce of four contacts, one per lane.
+struct LaneNormalForce {
+  drumix::lanes::Real fn, kn, kt, gamma_n, gamma_t;
+};
+#endif
 
 }  // namespace contact

@@ -78,6 +78,33 @@ struct NormalHertz {
     return force(params, coefficients(params, material, pair), delta, v_n);
   }
 
+#if DRUMIX_HAVE_LANES
+  // force() of four contacts (lane l with coefficients *c[l]), bit for bit.
+  static constexpr bool kHasLanes = true;
+  DRUMIX_LANES static LaneNormalForce force_lanes(const Params& params,
+                                                  const Coefficients* const* c,
+                                                  drumix::lanes::Real delta,
+                                                  drumix::lanes::Real v_n) noexcept {
+    using namespace drumix::lanes;
+    constexpr double kDampingFactor = 1.8257418583505538;  // as in force()
+    const Real youngs_modulus = gather(c, &Coefficients::youngs_modulus);
+    const Real beta = gather(c, &Coefficients::beta);
+    const Real m_eff = gather(c, &Coefficients::m_eff);
+    const Real s = drumix::lanes::sqrt(gather(c, &Coefficients::r_eff) * delta);
+    const Real sn = 2.0 * youngs_modulus * s;
+    const Real st = 8.0 * gather(c, &Coefficients::shear_modulus) * s;
+    LaneNormalForce f;
+    f.kn = 4.0 / 3.0 * youngs_modulus * s;
+    f.kt = st;
+    f.gamma_n = -kDampingFactor * beta * drumix::lanes::sqrt(sn * m_eff);
+    f.gamma_t = params.tangential_damping ? -kDampingFactor * beta * drumix::lanes::sqrt(st * m_eff)
+                                          : splat(0.0);
+    f.fn = f.kn * delta - f.gamma_n * v_n;
+    if (params.limit_force) f.fn = select(f.fn < 0.0, splat(0.0), f.fn);
+    return f;
+  }
+#endif
+
   // Elastic energy at overlap δ [J]: ∫ (4/3) Y* √R* δ^1.5 dδ = (2/5) kn(δ) δ².
   static double elastic_energy(const Coefficients& c, double delta) noexcept {
     const double kn = 4.0 / 3.0 * c.youngs_modulus * std::sqrt(c.r_eff * delta);

@@ -95,6 +95,25 @@ struct NormalHooke {
     return force(params, coefficients(params, material, pair), delta, v_n);
   }
 
+#if DRUMIX_HAVE_LANES
+  // force() of four contacts (lane l with coefficients *c[l]), bit for bit.
+  static constexpr bool kHasLanes = true;
+  DRUMIX_LANES static LaneNormalForce force_lanes(const Params& params,
+                                                  const Coefficients* const* c,
+                                                  drumix::lanes::Real delta,
+                                                  drumix::lanes::Real v_n) noexcept {
+    using namespace drumix::lanes;
+    LaneNormalForce f;
+    f.kn = gather(c, &Coefficients::kn);
+    f.kt = gather(c, &Coefficients::kt);
+    f.gamma_n = gather(c, &Coefficients::gamma_n);
+    f.gamma_t = gather(c, &Coefficients::gamma_t);
+    f.fn = f.kn * delta - f.gamma_n * v_n;
+    if (params.limit_force) f.fn = select(f.fn < 0.0, splat(0.0), f.fn);
+    return f;
+  }
+#endif
+
   // Elastic energy of the normal spring at overlap δ [J]: kn δ² / 2.
   static double elastic_energy(const Coefficients& c, double delta) noexcept {
     return 0.5 * c.kn * delta * delta;

@@ -38,6 +38,26 @@ struct RollingCdt {
     if (!params.torsion_torque) t -= t.dot(k.n) * k.n;
     return t;
   }
+
+#if DRUMIX_HAVE_LANES
+  // torque() of four contacts, bit for bit.
+  static constexpr bool kHasLanes = true;
+  struct LaneHistory {};
+  DRUMIX_LANES static LaneHistory load_lanes(const History* const*) noexcept { return {}; }
+  DRUMIX_LANES static void store_lanes(const LaneHistory&, History* const*, const bool*) noexcept {}
+  DRUMIX_LANES static drumix::lanes::Vec3 torque_lanes(
+      const Params& params, const PairMaterial* const* material, const PairQuantities* const* pair,
+      const LaneNormalForce& normal, const LanePairKinematics& k, double, LaneHistory&) noexcept {
+    using namespace drumix::lanes;
+    const Real omega_magnitude = drumix::lanes::sqrt(squared_norm(k.omega_r));
+    const Real scale = gather(material, &PairMaterial::rolling_friction) * normal.kn * k.delta *
+                       gather(pair, &PairQuantities::r_eff) / omega_magnitude;
+    Vec3 t = scale * k.omega_r;
+    if (!params.torsion_torque) t = t - dot(t, k.n) * k.n;
+    // A lane without relative rotation divided by zero above: its torque is zero.
+    return select(omega_magnitude == 0.0, zero_vec3(), t);
+  }
+#endif
 };
 
 }  // namespace contact

@@ -25,6 +25,20 @@ struct RollingNone {
                                                   History&) noexcept {
     return drumix::Vec3::Zero();
   }
+
+#if DRUMIX_HAVE_LANES
+  static constexpr bool kHasLanes = true;
+  struct LaneHistory {};
+  DRUMIX_LANES static LaneHistory load_lanes(const History* const*) noexcept { return {}; }
+  DRUMIX_LANES static void store_lanes(const LaneHistory&, History* const*, const bool*) noexcept {}
+  DRUMIX_LANES static drumix::lanes::Vec3 torque_lanes(const Params&, const PairMaterial* const*,
+                                                       const PairQuantities* const*,
+                                                       const LaneNormalForce&,
+                                                       const LanePairKinematics&, double,
+                                                       LaneHistory&) noexcept {
+    return drumix::lanes::zero_vec3();
+  }
+#endif
 };
 
 }  // namespace contact

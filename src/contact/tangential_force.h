@@ -1,6 +1,7 @@
 #pragma once
 
 #include "core/inline.h"
+#include "core/lanes.h"
 #include "core/vec3.h"
 
 namespace contact {
@@ -12,6 +13,13 @@ struct TangentialForce {
   drumix::Vec3 torque_i = drumix::Vec3::Zero();  // [N m]
   drumix::Vec3 torque_j = drumix::Vec3::Zero();  // [N m]
 };
+
+#if DRUMIX_HAVE_LANES
+// TangentialForce of four contacts, one per lane.
+struct LaneTangentialForce {
+  drumix::lanes::Vec3 force, torque_i, torque_j;
+};
+#endif
 
 // Fills both torques of `f` from its force and the lever arms c_i, c_j [m] along the unit normal n.
 DRUMIX_ALWAYS_INLINE void add_tangential_torques(const drumix::Vec3& n, double c_i, double c_j,

@@ -64,6 +64,55 @@ struct TangentialHistory {
     add_tangential_torques(k.n, k.c_i, k.c_j, f);
     return f;
   }
+
+#if DRUMIX_HAVE_LANES
+  // force() of four contacts with update_history, bit for bit; lane l of `history` is that
+  // contact's ξ, updated in place (the caller stores the lanes it keeps).
+  static constexpr bool kHasLanes = true;
+  struct LaneHistory {
+    drumix::lanes::Vec3 xi;
+  };
+  DRUMIX_LANES static LaneHistory load_lanes(const History* const* h) noexcept {
+    return {drumix::lanes::gather_vec3(h[0]->xi.data(), h[1]->xi.data(), h[2]->xi.data(),
+                                       h[3]->xi.data())};
+  }
+  // The lanes l with keep[l] into *h[l].
+  DRUMIX_LANES static void store_lanes(const LaneHistory& lanes, History* const* h,
+                                       const bool* keep) noexcept {
+    const drumix::lanes::Rows rows = drumix::lanes::transpose(lanes.xi);
+    for (int l = 0; l < drumix::lanes::kWidth; ++l) {
+      if (keep[l]) drumix::lanes::store_xyz(h[l]->xi.data(), rows.row[l]);
+    }
+  }
+
+  DRUMIX_LANES static LaneTangentialForce force_lanes(const Params&,
+                                                      const PairMaterial* const* material,
+                                                      const LaneNormalForce& normal,
+                                                      const LanePairKinematics& k, double dt,
+                                                      LaneHistory& history) noexcept {
+    using namespace drumix::lanes;
+    Vec3& xi = history.xi;
+    xi = xi + k.v_tr * splat(dt);
+    xi = xi - dot(xi, k.n) * k.n;
+    const Vec3 spring = -normal.kt * xi;
+    const Real coulomb = gather(material, &PairMaterial::friction) * drumix::lanes::abs(normal.fn);
+    const Real spring_sq = squared_norm(spring);
+    const Mask sliding = spring_sq > coulomb * coulomb;
+    LaneTangentialForce f;
+    if (any(sliding)) {
+      // Sticking lanes may divide 0 by 0 here; select drops those lanes.
+      const Vec3 limited = spring * (coulomb / drumix::lanes::sqrt(spring_sq));
+      f.force = select(sliding, limited, spring - normal.gamma_t * k.v_tr);
+      xi = select(sliding, -limited / normal.kt, xi);
+    } else {
+      f.force = spring - normal.gamma_t * k.v_tr;
+    }
+    const Vec3 n_cross_f = cross(k.n, f.force);
+    f.torque_i = -k.c_i * n_cross_f;
+    f.torque_j = -k.c_j * n_cross_f;
+    return f;
+  }
+#endif
 };
 
 }  // namespace contact

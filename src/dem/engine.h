@@ -50,6 +50,9 @@ class Engine {
   // Threads for the stepping from now on (>= 1; default 1). Results do not depend on it.
   virtual void set_threads(int threads) = 0;
   virtual int threads() const = 0;
+  // Whether the pair forces run four contacts at a time (Scene::lane_forces, an AVX2 CPU and a
+  // contact model with a lane form); the results are the same either way.
+  virtual bool uses_lanes() const = 0;
 
   virtual double time() const = 0;       // [s]
   virtual double time_step() const = 0;  // [s]

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <limits>
 #include <numeric>
 #include <type_traits>
@@ -15,6 +16,7 @@
 #include "contact/tangential_history.h"
 #include "core/error.h"
 #include "core/inline.h"
+#include "core/lanes.h"
 #include "core/parallel.h"
 #include "core/random.h"
 #include "dem/cell_grid.h"
@@ -87,6 +89,7 @@ class Simulation final : public Engine {
     threads_ = drumix::kHaveThreads ? threads : 1;
   }
   int threads() const override { return threads_; }
+  bool uses_lanes() const override { return lanes_; }
 
   double time() const override { return time_; }
   double time_step() const override { return dt_; }
@@ -110,7 +113,7 @@ class Simulation final : public Engine {
              bytes(wall_candidates_.candidate_slot) + bytes(wall_candidates_.slot_start) +
              bytes(wall_candidates_.slot_group) + bytes(wall_history_) + bytes(slot_touching_) +
              bytes(slot_now_);
-    total += bytes(spheres_) + bytes(contact_q_) + bytes(contact_rows_);
+    total += bytes(spheres_) + bytes(contact_q_) + bytes(contact_bead_) + bytes(pair_owner_);
     total += bytes(previous_pairs_.row_start) + bytes(previous_pairs_.partner) +
              bytes(previous_touching_);
     total += pair_list_builder_.memory_bytes() + bytes(scratch_order_) + bytes(scratch_keys_) +
@@ -281,6 +284,11 @@ class Simulation final : public Engine {
       warnings_.push_back(text);
     }
 
+    lanes_ = false;
+#if DRUMIX_HAVE_LANES
+    if constexpr (Model::kHasLanes) lanes_ = scene_.lane_forces && drumix::lanes::cpu_has_lanes();
+#endif
+
     wall_elements_ = collect_wall_elements(scene_.walls);
     poses_.assign(scene_.walls.size(), WallPose{});
     update_wall_poses();
@@ -445,6 +453,13 @@ class Simulation final : public Engine {
     } else {
       pair_list_builder_.build(grid, spheres_, skin_, threads_, pairs_);
     }
+    if (lanes_) {
+      pair_owner_.resize(pairs_.size());
+      for (std::uint32_t i = 0; i < n; ++i) {
+        std::fill(pair_owner_.begin() + pairs_.row_start[i],
+                  pair_owner_.begin() + pairs_.row_start[i + 1], i);
+      }
+    }
     // Without keep_history (a restore) the histories start from zero: nothing to carry over.
     const PairList no_old_pairs;
     const std::vector<std::uint32_t> no_old_slots;
@@ -558,7 +573,7 @@ class Simulation final : public Engine {
     const std::uint32_t n = static_cast<std::uint32_t>(p_.size());
     const std::size_t entries = pairs_.size();
     if (contact_q_.size() < entries) contact_q_.resize(entries);
-    if (contact_rows_.size() < n) contact_rows_.resize(n);
+    if (contact_bead_.size() < entries) contact_bead_.resize(entries);
     const std::uint32_t* row_start = pairs_.row_start.data();
     const std::uint32_t* partner = pairs_.partner.data();
     drumix::Vec3* force = p_.force.data();
@@ -582,26 +597,21 @@ class Simulation final : public Engine {
       const auto t = static_cast<std::size_t>(drumix::thread_index());
       const std::uint32_t first_bead = block_start_[t];
       const std::uint32_t end_bead = block_start_[t + 1];
-      // This block's touching pairs, in its own parts of contact_q_ and contact_rows_.
+      // This block's touching pairs, in its own parts of contact_q_ and contact_bead_.
       std::uint32_t* block_q = contact_q_.data() + row_start[first_bead];
-      ContactRow* block_rows = contact_rows_.data() + first_bead;
-      const std::uint32_t row_count = detect_rows(first_bead, end_bead, block_q, block_rows).rows;
+      std::uint32_t* block_bead = contact_bead_.data() + row_start[first_bead];
+      const std::uint32_t contacts = detect_contacts_any(first_bead, end_bead, block_q, block_bead);
       // (A) The contacts reaching into a later block.
       std::vector<CrossingForce>& crossing = crossing_[t];
       crossing.clear();
-      {
-        std::uint32_t k = 0;
-        for (std::uint32_t r = 0; r < row_count; ++r) {
-          const std::uint32_t i = block_rows[r].i;
-          const contact::ParticleState pi{p_.position[i], p_.velocity[i], p_.angular_velocity[i],
-                                          p_.radius[i]};
-          for (; k < block_rows[r].end; ++k) {
-            const std::uint32_t q = block_q[k];
-            if (partner[q] < end_bead) continue;
-            const auto f = pair_force(i, pi, q, update_history);
-            crossing.push_back({partner[q], f.force_i, f.torque_i, f.torque_j});
-          }
-        }
+      for (std::uint32_t k = 0; k < contacts; ++k) {
+        const std::uint32_t q = block_q[k];
+        if (partner[q] < end_bead) continue;
+        const std::uint32_t i = block_bead[k];
+        const contact::ParticleState pi{p_.position[i], p_.velocity[i], p_.angular_velocity[i],
+                                        p_.radius[i]};
+        const auto f = pair_force(i, pi, q, update_history);
+        crossing.push_back({partner[q], f.force_i, f.torque_i, f.torque_j});
       }
       DRUMIX_OMP(omp barrier)
       // (B) First what earlier blocks' rows gave this block's beads, in row order...
@@ -613,29 +623,19 @@ class Simulation final : public Engine {
         }
       }
       // ... then this block's rows, as pair_forces runs them.
-      run_rows(block_rows, row_count, block_q, update_history, end_bead, crossing.data());
+      run_contacts_any(block_q, block_bead, contacts, update_history, end_bead, crossing.data());
     }
   }
 
-  // Pass 1 of the pair forces: which listed pairs overlap now. Only the compact spheres_ are
-  // read (one 32-byte record per neighbour instead of a position and a radius in two arrays),
-  // and the overlapping pairs are appended without a branch, because about two thirds of the
-  // list entries do not touch and a branch on that mispredicts. A pair's touching_ flag and
-  // history change only when it starts or stops touching, which is rare, so the flag is written
-  // only then.
+  // Pass 1 of the pair forces: which listed pairs overlap now, into contact_q_ and contact_bead_.
   void detect_pair_contacts() {
-    const std::uint32_t n = static_cast<std::uint32_t>(p_.size());
-    // At most one contact per list entry, and one row per particle.
+    // At most one contact per list entry.
     if (contact_q_.size() < pairs_.size()) contact_q_.resize(pairs_.size());
-    if (contact_rows_.size() < n) contact_rows_.resize(n);
-    contact_row_count_ = detect_rows(0, n, contact_q_.data(), contact_rows_.data()).rows;
+    if (contact_bead_.size() < pairs_.size()) contact_bead_.resize(pairs_.size());
+    contact_count_ = detect_contacts_any(0, static_cast<std::uint32_t>(p_.size()),
+                                         contact_q_.data(), contact_bead_.data());
   }
 
-  // A row of touching pairs: those of particle i, up to contact index `end`.
-  struct ContactRow {
-    std::uint32_t i;
-    std::uint32_t end;
-  };
   // A contact of parallel_pair_forces' block that reaches into a later block: its partner and
   // its forces.
   struct CrossingForce {
@@ -644,50 +644,136 @@ class Simulation final : public Engine {
     drumix::Vec3 torque_i;
     drumix::Vec3 torque_j;
   };
-  struct DetectedRows {
-    std::uint32_t contacts = 0;
-    std::uint32_t rows = 0;
-  };
-  // Pass 1 for the rows of beads first_bead .. end_bead - 1: the touching entries q into `q_out`
-  // and the rows with a contact into `rows_out` (row ends counted from q_out).
-  DetectedRows detect_rows(std::uint32_t first_bead, std::uint32_t end_bead, std::uint32_t* q_out,
-                           ContactRow* rows_out) {
-    const bool clear_separated = scene_.neighbours.separated_history == SeparatedHistory::kClear;
-    const std::uint32_t* row_start = pairs_.row_start.data();
-    const std::uint32_t* partner = pairs_.partner.data();
-    const Sphere* spheres = spheres_.data();
-    std::uint8_t* touching = touching_.data();
-    std::uint32_t contacts = 0;
-    std::uint32_t row_count = 0;
-    for (std::uint32_t i = first_bead; i < end_bead; ++i) {
-      const Sphere si = spheres[i];
-      const std::uint32_t first = contacts;
-      for (std::uint32_t q = row_start[i]; q < row_start[i + 1]; ++q) {
-        const Sphere& sj = spheres[partner[q]];
-        // The same expressions as contact::pair_kinematics, so both agree on who touches.
-        const drumix::Vec3 d(si.x - sj.x, si.y - sj.y, si.z - sj.z);
-        const double r_sq = d.squaredNorm();
-        const double sum = si.radius + sj.radius;
-        const bool now = r_sq < sum * sum && r_sq != 0.0;  // coincident centres: no normal
-        q_out[contacts] = q;
-        contacts += now;
-        if (touching[q] != static_cast<std::uint8_t>(now)) {
-          if (!now && clear_separated) history_[q] = History{};
-          touching[q] = now;
-        }
-      }
-      rows_out[row_count] = {i, contacts};
-      row_count += contacts != first;
-    }
-    return {contacts, row_count};
+
+  // detect_contacts, four list entries at a time where the CPU allows (the same result).
+  std::uint32_t detect_contacts_any(std::uint32_t first_bead, std::uint32_t end_bead,
+                                    std::uint32_t* q_out, std::uint32_t* bead_out) {
+#if DRUMIX_HAVE_LANES
+    if (lanes_) return detect_contacts_lanes(first_bead, end_bead, q_out, bead_out);
+#endif
+    return detect_contacts(first_bead, end_bead, q_out, bead_out);
   }
 
+  // Whether list entry q (of bead i) overlaps now; updates its touching_ flag, and clears its
+  // history when it has just separated (with SeparatedHistory::kClear). The same expressions as
+  // contact::pair_kinematics, so both agree on who touches. A pair's flag and history change
+  // only when it starts or stops touching, which is rare, so the flag is written only then.
+  DRUMIX_ALWAYS_INLINE bool entry_touches(const Sphere& si, std::uint32_t q, bool clear_separated) {
+    const Sphere& sj = spheres_[pairs_.partner[q]];
+    const drumix::Vec3 d(si.x - sj.x, si.y - sj.y, si.z - sj.z);
+    const double r_sq = d.squaredNorm();
+    const double sum = si.radius + sj.radius;
+    const bool now = r_sq < sum * sum && r_sq != 0.0;  // coincident centres: no normal
+    note_touching(q, now, clear_separated);
+    return now;
+  }
+  DRUMIX_ALWAYS_INLINE void note_touching(std::uint32_t q, bool now, bool clear_separated) {
+    if (touching_[q] != static_cast<std::uint8_t>(now)) {
+      if (!now && clear_separated) history_[q] = History{};
+      touching_[q] = now;
+    }
+  }
+
+  // Pass 1 for the rows of beads first_bead .. end_bead - 1: the touching entries q into `q_out`
+  // and their bead i into `bead_out`, in list order; returns how many. Only the compact spheres_
+  // are read (one 32-byte record per neighbour instead of a position and a radius in two
+  // arrays), and the overlapping pairs are appended without a branch, because about two thirds
+  // of the list entries do not touch and a branch on that mispredicts.
+  std::uint32_t detect_contacts(std::uint32_t first_bead, std::uint32_t end_bead,
+                                std::uint32_t* q_out, std::uint32_t* bead_out) {
+    const bool clear_separated = scene_.neighbours.separated_history == SeparatedHistory::kClear;
+    const std::uint32_t* row_start = pairs_.row_start.data();
+    std::uint32_t contacts = 0;
+    for (std::uint32_t i = first_bead; i < end_bead; ++i) {
+      const Sphere si = spheres_[i];
+      for (std::uint32_t q = row_start[i]; q < row_start[i + 1]; ++q) {
+        const bool now = entry_touches(si, q, clear_separated);
+        q_out[contacts] = q;
+        bead_out[contacts] = i;
+        contacts += now;
+      }
+    }
+    return contacts;
+  }
+
+#if DRUMIX_HAVE_LANES
+  // detect_contacts with the overlap test of four consecutive list entries at once (the same
+  // comparisons), over the block's entries as one flat range: pair_owner_ gives each entry's
+  // bead.
+  DRUMIX_LANES_ENTRY std::uint32_t detect_contacts_lanes(std::uint32_t first_bead,
+                                                         std::uint32_t end_bead,
+                                                         std::uint32_t* q_out,
+                                                         std::uint32_t* bead_out) {
+    using namespace drumix::lanes;
+    const bool clear_separated = scene_.neighbours.separated_history == SeparatedHistory::kClear;
+    const std::uint32_t* partner = pairs_.partner.data();
+    const std::uint32_t* owner = pair_owner_.data();
+    const Sphere* spheres = spheres_.data();
+    const std::uint8_t* touching = touching_.data();
+    const std::uint32_t end = pairs_.row_start[end_bead];
+    std::uint32_t contacts = 0;
+    std::uint32_t q = pairs_.row_start[first_bead];
+    for (; q + kWidth <= end; q += kWidth) {
+      const std::uint32_t* i = owner + q;
+      const std::uint32_t* j = partner + q;
+      const Quad si =
+          gather_quad(&spheres[i[0]].x, &spheres[i[1]].x, &spheres[i[2]].x, &spheres[i[3]].x);
+      const Quad sj =
+          gather_quad(&spheres[j[0]].x, &spheres[j[1]].x, &spheres[j[2]].x, &spheres[j[3]].x);
+      // entry_touches' expressions.
+      const Real dx = si.x - sj.x;
+      const Real dy = si.y - sj.y;
+      const Real dz = si.z - sj.z;
+      const Real r_sq = dx * dx + dy * dy + dz * dz;
+      const Real sum = si.w + sj.w;
+      const unsigned now = bits((r_sq < sum * sum) & (r_sq != 0.0));
+      for (std::uint32_t l = 0; l < kWidth; ++l) {
+        q_out[contacts] = q + l;
+        bead_out[contacts] = i[l];
+        contacts += (now >> l) & 1u;
+      }
+      // The four entries' flags as one word, one byte per entry: they rarely change.
+      std::uint32_t flags;
+      std::memcpy(&flags, touching + q, sizeof flags);
+      const std::uint32_t now_flags =
+          (now & 1u) | (now & 2u) << 7 | (now & 4u) << 14 | (now & 8u) << 21;
+      if (flags != now_flags) {
+        for (std::uint32_t l = 0; l < kWidth; ++l) {
+          note_touching(q + l, (now >> l) & 1u, clear_separated);
+        }
+      }
+    }
+    for (; q < end; ++q) {
+      const bool now = entry_touches(spheres[owner[q]], q, clear_separated);
+      q_out[contacts] = q;
+      bead_out[contacts] = owner[q];
+      contacts += now;
+    }
+    return contacts;
+  }
+#endif
+
   // Pass 2: the forces of the overlapping pairs, in list order (rows by i, each by partner), so
-  // the sums are the same whatever else the list holds. Bead i's sums stay in registers over its
-  // row (a flat loop adding to force[i] per contact was 10 % slower).
+  // the sums are the same whatever else the list holds.
   void pair_forces(bool update_history) {
-    run_rows(contact_rows_.data(), contact_row_count_, contact_q_.data(), update_history,
-             static_cast<std::uint32_t>(p_.size()), nullptr);
+    run_contacts_any(contact_q_.data(), contact_bead_.data(), contact_count_, update_history,
+                     static_cast<std::uint32_t>(p_.size()), nullptr);
+  }
+
+  // run_contacts, four contacts at a time where the CPU and the model allow (the same bits).
+  void run_contacts_any(const std::uint32_t* q_list, const std::uint32_t* bead_list,
+                        std::uint32_t contacts, bool update_history, std::uint32_t end_bead,
+                        const CrossingForce* kept) {
+#if DRUMIX_HAVE_LANES
+    if constexpr (Model::kHasLanes) {
+      // The setup pass (no history update) is rare: it takes the scalar code.
+      if (lanes_ && update_history) {
+        run_contacts_lanes(q_list, bead_list, contacts, end_bead, kept);
+        return;
+      }
+    }
+#endif
+    run_contacts(q_list, bead_list, contacts, update_history, end_bead, kept);
   }
 
   // The force of listed pair q (bead i, in state pi, and its partner).
@@ -703,43 +789,163 @@ class Simulation final : public Engine {
                         dt_, update_history, history_[q]);
   }
 
-  // Rows of touching pairs (rows_[r] ends at contact index rows[r].end of q_list), in list
-  // order: bead i's sums stay in registers over its row and are added to it at the row's end,
-  // each partner j gets -F at once. Contacts whose partner lies at or beyond `end_bead` were
-  // computed beforehand (parallel_pair_forces): their forces come from `kept`, in order, and only
-  // i's side is added here.
-  DRUMIX_ALWAYS_INLINE void run_rows(const ContactRow* rows, std::uint32_t row_count,
-                                     const std::uint32_t* q_list, bool update_history,
-                                     std::uint32_t end_bead, const CrossingForce* kept) {
+  // The contacts q_list[k] of beads bead_list[k] (k < contacts, in list order), row by row: bead
+  // i's sums stay in registers over its row and are added to it at the row's end (a flat loop
+  // adding to force[i] per contact was 10 % slower), each partner j gets -F at once. Contacts
+  // whose partner lies at or beyond `end_bead` were computed beforehand (parallel_pair_forces):
+  // their forces come from `kept`, in order, and only i's side is added here.
+  DRUMIX_ALWAYS_INLINE void run_contacts(const std::uint32_t* q_list,
+                                         const std::uint32_t* bead_list, std::uint32_t contacts,
+                                         bool update_history, std::uint32_t end_bead,
+                                         const CrossingForce* kept) {
     const std::uint32_t* partner = pairs_.partner.data();
     drumix::Vec3* force = p_.force.data();
     drumix::Vec3* torque = p_.torque.data();
     std::uint32_t k = 0;
-    for (std::uint32_t r = 0; r < row_count; ++r) {
-      const std::uint32_t i = rows[r].i;
+    while (k < contacts) {
+      const std::uint32_t i = bead_list[k];
       const contact::ParticleState pi{p_.position[i], p_.velocity[i], p_.angular_velocity[i],
                                       p_.radius[i]};
       drumix::Vec3 force_i = drumix::Vec3::Zero();
       drumix::Vec3 torque_i = drumix::Vec3::Zero();
-      for (; k < rows[r].end; ++k) {
+      do {
         const std::uint32_t q = q_list[k];
         const std::uint32_t j = partner[q];
         if (j >= end_bead) {
           force_i += kept->force_i;
           torque_i += kept->torque_i;
           ++kept;
-          continue;
+        } else {
+          const auto f = pair_force(i, pi, q, update_history);
+          force_i += f.force_i;
+          torque_i += f.torque_i;
+          force[j] -= f.force_i;
+          torque[j] += f.torque_j;
         }
-        const auto f = pair_force(i, pi, q, update_history);
-        force_i += f.force_i;
-        torque_i += f.torque_i;
-        force[j] -= f.force_i;
-        torque[j] += f.torque_j;
-      }
+        ++k;
+      } while (k < contacts && bead_list[k] == i);
       force[i] += force_i;
       torque[i] += torque_i;
     }
   }
+
+#if DRUMIX_HAVE_LANES
+  // run_contacts with update_history, in chunks of kLaneChunk contacts: first the forces of the
+  // chunk, four consecutive contacts at a time in AVX2 lanes (Model::force_lanes, bit for bit the
+  // scalar force) into a buffer, then their sums onto the beads one contact after the other
+  // in run_contacts' order, so every sum is the same. The last group repeats its last contact in
+  // the unused lanes, which are dropped; so are the lanes of contacts whose forces come from
+  // `kept`, whose histories are not written either.
+  DRUMIX_LANES_ENTRY void run_contacts_lanes(const std::uint32_t* q_list,
+                                             const std::uint32_t* bead_list, std::uint32_t contacts,
+                                             std::uint32_t end_bead, const CrossingForce* kept) {
+    using namespace drumix::lanes;
+    const std::uint32_t* partner = pairs_.partner.data();
+    drumix::Vec3* force = p_.force.data();
+    drumix::Vec3* torque = p_.torque.data();
+    drumix::Vec3 force_i = drumix::Vec3::Zero();
+    drumix::Vec3 torque_i = drumix::Vec3::Zero();
+    // This thread's chunk of forces (and 4 beyond, for the last group's unused lanes).
+    LaneForceRows lane_forces[kLaneChunk + kWidth];
+    for (std::uint32_t chunk = 0; chunk < contacts; chunk += kLaneChunk) {
+      const std::uint32_t chunk_end = std::min(contacts, chunk + kLaneChunk);
+      for (std::uint32_t first = chunk; first < chunk_end; first += kWidth) {
+        // The histories lie scattered over the list: fetched ahead, their loads do not stall
+        // the lanes (15 % of this function's time without).
+        for (std::uint32_t k = first + kPrefetchAhead;
+             k < std::min(contacts, first + kPrefetchAhead + kWidth); ++k) {
+          __builtin_prefetch(&history_[q_list[k]]);
+        }
+        lane_forces_of(q_list, bead_list, first, chunk_end, end_bead, &lane_forces[first - chunk]);
+      }
+      for (std::uint32_t k = chunk; k < chunk_end; ++k) {
+        const std::uint32_t j = partner[q_list[k]];
+        if (j >= end_bead) {
+          force_i += kept->force_i;
+          torque_i += kept->torque_i;
+          ++kept;
+        } else {
+          const LaneForceRows& f = lane_forces[k - chunk];
+          const Eigen::Map<const drumix::Vec3> f_i(f.force_i);
+          force_i += f_i;
+          torque_i += Eigen::Map<const drumix::Vec3>(f.torque_i);
+          force[j] -= f_i;
+          torque[j] += Eigen::Map<const drumix::Vec3>(f.torque_j);
+        }
+        if (k + 1 == contacts || bead_list[k + 1] != bead_list[k]) {
+          force[bead_list[k]] += force_i;
+          torque[bead_list[k]] += torque_i;
+          force_i = drumix::Vec3::Zero();
+          torque_i = drumix::Vec3::Zero();
+        }
+      }
+    }
+  }
+
+  // One contact's forces as run_contacts_lanes keeps them: x, y, z and a spare double each.
+  struct alignas(32) LaneForceRows {
+    double force_i[4];
+    double torque_i[4];
+    double torque_j[4];
+  };
+  static constexpr std::uint32_t kLaneChunk = 64;      // contacts; 6 KiB of forces, in L1
+  static constexpr std::uint32_t kPrefetchAhead = 16;  // contacts
+
+  // The forces of contacts first .. first + 3 (those before `end`) into out[0..3], and their
+  // histories written back (except for contacts with a partner at or beyond end_bead).
+  DRUMIX_LANES void lane_forces_of(const std::uint32_t* q_list, const std::uint32_t* bead_list,
+                                   std::uint32_t first, std::uint32_t end, std::uint32_t end_bead,
+                                   LaneForceRows* out) {
+    using namespace drumix::lanes;
+    const std::uint32_t* partner = pairs_.partner.data();
+    const drumix::Vec3* position = p_.position.data();
+    const drumix::Vec3* velocity = p_.velocity.data();
+    const drumix::Vec3* omega = p_.angular_velocity.data();
+    const double* radius = p_.radius.data();
+    const std::uint16_t* particle_class = p_.particle_class.data();
+    const std::uint32_t last = std::min(end, first + kWidth) - 1;
+    std::uint32_t i[kWidth];
+    std::uint32_t j[kWidth];
+    const typename Model::Coefficients* c[kWidth];
+    History* h[kWidth];
+    bool keep[kWidth];
+    for (int l = 0; l < kWidth; ++l) {
+      const std::uint32_t k = first + static_cast<std::uint32_t>(l);
+      const std::uint32_t q = q_list[std::min(k, last)];
+      i[l] = bead_list[std::min(k, last)];
+      j[l] = partner[q];
+      c[l] = &pair_coefficients(particle_class[i[l]], particle_class[j[l]]);
+      h[l] = &history_[q];
+      keep[l] = k <= last && j[l] < end_bead;
+    }
+    const Vec3 xi = gather_vec3(position[i[0]].data(), position[i[1]].data(), position[i[2]].data(),
+                                position[i[3]].data());
+    const Vec3 xj = gather_vec3(position[j[0]].data(), position[j[1]].data(), position[j[2]].data(),
+                                position[j[3]].data());
+    const Vec3 d = xi - xj;
+    const contact::LanePairKinematics kin = contact::pair_kinematics_lanes(
+        d, squared_norm(d), Real{radius[i[0]], radius[i[1]], radius[i[2]], radius[i[3]]},
+        Real{radius[j[0]], radius[j[1]], radius[j[2]], radius[j[3]]},
+        gather_vec3(velocity[i[0]].data(), velocity[i[1]].data(), velocity[i[2]].data(),
+                    velocity[i[3]].data()),
+        gather_vec3(velocity[j[0]].data(), velocity[j[1]].data(), velocity[j[2]].data(),
+                    velocity[j[3]].data()),
+        gather_vec3(omega[i[0]].data(), omega[i[1]].data(), omega[i[2]].data(), omega[i[3]].data()),
+        gather_vec3(omega[j[0]].data(), omega[j[1]].data(), omega[j[2]].data(),
+                    omega[j[3]].data()));
+    typename Model::LaneHistory history = Model::load_lanes(h);
+    const typename Model::LaneForces f = Model::force_lanes(params_, c, kin, dt_, history);
+    Model::store_lanes(history, h, keep);
+    const Rows force_rows = transpose(f.force_i);
+    const Rows torque_i_rows = transpose(f.torque_i);
+    const Rows torque_j_rows = transpose(f.torque_j);
+    for (int l = 0; l < kWidth; ++l) {
+      _mm256_store_pd(out[l].force_i, force_rows.row[l]);
+      _mm256_store_pd(out[l].torque_i, torque_i_rows.row[l]);
+      _mm256_store_pd(out[l].torque_j, torque_j_rows.row[l]);
+    }
+  }
+#endif
 
   const typename Model::Coefficients& pair_coefficients(std::uint16_t class_i,
                                                         std::uint16_t class_j) const {
@@ -852,17 +1058,21 @@ class Simulation final : public Engine {
   PairListBuilder pair_list_builder_;
   std::vector<std::uint32_t> scratch_order_;
   std::vector<std::uint64_t> scratch_keys_;
-  // The pairs touching now, from detect_pair_contacts: their list entries q, grouped in rows of
-  // particle i (a row ends at contact index `end`). Both arrays are sized for the whole list and
-  // all particles; the first contact_row_count_ rows are in use.
+  // The pairs touching now, from detect_pair_contacts: their list entries q and their bead i, in
+  // list order. Both arrays are sized for the whole list; the first contact_count_ are in use.
   std::vector<std::uint32_t> contact_q_;
-  std::vector<ContactRow> contact_rows_;
-  std::uint32_t contact_row_count_ = 0;
+  std::vector<std::uint32_t> contact_bead_;
+  std::uint32_t contact_count_ = 0;
+  // Each list entry's bead i (row), for the lanes' flat pass over the list (detect_contacts_lanes).
+  std::vector<std::uint32_t> pair_owner_;
 
   // Threads (set_threads) and what the threaded loops need beyond the serial ones; chunks of
   // kChunk beads are the unit of their fixed-order partial results.
   static constexpr std::size_t kChunk = 1024;
   int threads_ = 1;
+  // Pair forces four at a time (run_contacts_lanes): the model has lanes, the CPU AVX2, the scene
+  // allows it.
+  bool lanes_ = false;
   std::vector<double> chunk_power_;
   // Per thread of parallel_pair_forces: the first bead of its block (and n at the end), its
   // contacts into later blocks, in row order.

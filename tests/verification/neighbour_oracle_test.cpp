@@ -5,6 +5,7 @@
 #include <string>
 
 #include "core/error.h"
+#include "core/lanes.h"
 #include "core/parallel.h"
 #include "core/random.h"
 #include "scene_builder.h"
@@ -142,6 +143,60 @@ TEST(ThreadedStepping, EveryThreadCountGivesTheSameBitsAsOne) {
   resumed->run(1700);
   expect_identical(*serial, *resumed, "2 threads, then resumed on 3");
   EXPECT_THROW(resumed->set_threads(0), drumix::Error);
+}
+
+// The pair forces four contacts at a time (AVX2 lanes, Scene::lane_forces) against one at a time:
+// every model with a lane form, on 1 and 2 threads, with the options that change its arithmetic
+// (limit_force, torsion torque, separated histories kept), steps the piling bed bit-identically
+// through rebuilds: the lanes are an optimisation, never a change of results.
+TEST(LaneForces, EveryModelWithLanesGivesTheSameBitsAsOneContactAtATime) {
+  if (!drumix::lanes::kBuilt || !drumix::lanes::cpu_has_lanes()) {
+    GTEST_SKIP() << "this build or CPU has no AVX2 lanes";
+  }
+  struct Variant {
+    contact::NormalModel normal;
+    contact::RollingModel rolling;
+    bool limit_force;
+    bool keep_separated_history;
+  };
+  const Variant variants[] = {
+      {contact::NormalModel::kHooke, contact::RollingModel::kNone, false, false},
+      {contact::NormalModel::kHooke, contact::RollingModel::kCdt, true, false},
+      {contact::NormalModel::kHertz, contact::RollingModel::kNone, false, true},
+      {contact::NormalModel::kHertz, contact::RollingModel::kCdt, true, false},
+  };
+  for (const Variant& v : variants) {
+    dem::Scene scene = bidisperse_scene(false, 8);
+    scene.contact.models.normal = v.normal;
+    scene.contact.models.rolling = v.rolling;
+    scene.contact.hooke.limit_force = v.limit_force;
+    scene.contact.hertz.limit_force = v.limit_force;
+    scene.contact.torsion_torque = v.limit_force;
+    if (v.keep_separated_history) {
+      scene.neighbours.separated_history = dem::SeparatedHistory::kKeepUntilRebuild;
+    }
+    const std::string what = std::string(contact::to_string(v.normal)) + " + " +
+                             std::string(contact::to_string(v.rolling)) +
+                             (v.limit_force ? ", limit_force, torsion" : "") +
+                             (v.keep_separated_history ? ", histories kept" : "");
+    scene.lane_forces = false;
+    auto one_at_a_time = dem::make_engine(scene);
+    EXPECT_FALSE(one_at_a_time->uses_lanes());
+    one_at_a_time->run(3000);
+    ASSERT_GT(one_at_a_time->neighbour_builds(), 3u) << what;
+    ASSERT_GT(one_at_a_time->contacts().size(), 200u) << what;
+    scene.lane_forces = true;
+    for (int threads : {1, 2}) {
+      auto lanes = dem::make_engine(scene);
+      EXPECT_TRUE(lanes->uses_lanes()) << what;
+      lanes->set_threads(threads);
+      lanes->run(3000);
+      expect_identical(*one_at_a_time, *lanes,
+                       what + ", lanes on " + std::to_string(threads) + " thread(s)");
+    }
+  }
+  // A model without a lane form (epsd2) computes one contact at a time.
+  EXPECT_FALSE(dem::make_engine(bidisperse_scene(false, 4))->uses_lanes());
 }
 
 }  // namespace
