@@ -896,6 +896,18 @@ class Simulation final : public Engine {
   DRUMIX_LANES void lane_forces_of(const std::uint32_t* q_list, const std::uint32_t* bead_list,
                                    std::uint32_t first, std::uint32_t end, std::uint32_t end_bead,
                                    LaneForceRows* out) {
+    // With one class of bead (a mono-disperse bed) every lane has the same coefficients: the
+    // compiler then loads each once instead of gathering four.
+    if (pair_coefficients_.size() == 1) {
+      lane_forces_with<true>(q_list, bead_list, first, end, end_bead, out);
+    } else {
+      lane_forces_with<false>(q_list, bead_list, first, end, end_bead, out);
+    }
+  }
+  template <bool kOneClass>
+  DRUMIX_LANES void lane_forces_with(const std::uint32_t* q_list, const std::uint32_t* bead_list,
+                                     std::uint32_t first, std::uint32_t end, std::uint32_t end_bead,
+                                     LaneForceRows* out) {
     using namespace drumix::lanes;
     const std::uint32_t* partner = pairs_.partner.data();
     const drumix::Vec3* position = p_.position.data();
@@ -914,7 +926,8 @@ class Simulation final : public Engine {
       const std::uint32_t q = q_list[std::min(k, last)];
       i[l] = bead_list[std::min(k, last)];
       j[l] = partner[q];
-      c[l] = &pair_coefficients(particle_class[i[l]], particle_class[j[l]]);
+      c[l] = kOneClass ? &pair_coefficients_[0]
+                       : &pair_coefficients(particle_class[i[l]], particle_class[j[l]]);
       h[l] = &history_[q];
       keep[l] = k <= last && j[l] < end_bead;
     }

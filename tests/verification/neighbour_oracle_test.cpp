@@ -158,12 +158,14 @@ TEST(LaneForces, EveryModelWithLanesGivesTheSameBitsAsOneContactAtATime) {
     contact::RollingModel rolling;
     bool limit_force;
     bool keep_separated_history;
+    bool one_class = false;  // every bead the same (the lanes load the coefficients once)
   };
   const Variant variants[] = {
       {contact::NormalModel::kHooke, contact::RollingModel::kNone, false, false},
       {contact::NormalModel::kHooke, contact::RollingModel::kCdt, true, false},
       {contact::NormalModel::kHertz, contact::RollingModel::kNone, false, true},
       {contact::NormalModel::kHertz, contact::RollingModel::kCdt, true, false},
+      {contact::NormalModel::kHooke, contact::RollingModel::kNone, false, false, true},
   };
   for (const Variant& v : variants) {
     dem::Scene scene = bidisperse_scene(false, 8);
@@ -175,10 +177,17 @@ TEST(LaneForces, EveryModelWithLanesGivesTheSameBitsAsOneContactAtATime) {
     if (v.keep_separated_history) {
       scene.neighbours.separated_history = dem::SeparatedHistory::kKeepUntilRebuild;
     }
+    if (v.one_class) {
+      for (auto& bead : scene.particles) {
+        bead.radius = 0.005;
+        bead.species = 0;
+      }
+    }
     const std::string what = std::string(contact::to_string(v.normal)) + " + " +
                              std::string(contact::to_string(v.rolling)) +
                              (v.limit_force ? ", limit_force, torsion" : "") +
-                             (v.keep_separated_history ? ", histories kept" : "");
+                             (v.keep_separated_history ? ", histories kept" : "") +
+                             (v.one_class ? ", one class of bead" : "");
     scene.lane_forces = false;
     auto one_at_a_time = dem::make_engine(scene);
     EXPECT_FALSE(one_at_a_time->uses_lanes());
