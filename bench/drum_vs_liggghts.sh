@@ -7,7 +7,9 @@
 # times NTIME rotation steps at 8 rpm; then build/bench/engine_drum_bench rotates the very bed
 # LIGGGHTS settled (its settled_CASE.dump) for the same number of steps. Prints both result
 # lines and one summary line:
-#   ratio CASE drumix_over_liggghts=R
+#   ratio CASE drumix_over_liggghts=R drumix_over_liggghts_cpu=RC
+# R from wall-clock rates, RC from CPU-time rates (the fair one where the machine is loaded: the
+# wall clock then also counts the time other processes had the core).
 # Needs liggghts (apt-get install liggghts) and a Release build (scripts/setup.sh).
 # NTIME: 2000 steps for mono, 1000 for bi (override with DRUMIX_BENCH_NTIME).
 set -euo pipefail
@@ -34,8 +36,11 @@ for case in "${cases[@]}"; do
          --from-dump "$work/liggghts/$case/settled_$case.dump" "${meshes[@]}")
   echo "$ours"
   rate() { sed -n 's/.*particle_steps_per_s=\([^ ]*\).*/\1/p' <<<"$1"; }
+  cpu_rate() { sed -n 's/.*particle_steps_per_cpu_s=\([^ ]*\).*/\1/p' <<<"$1"; }
   ratio=$(awk -v a="$(rate "$ours")" -v b="$(rate "$reference")" 'BEGIN { printf "%.2f", a / b }')
-  echo "ratio $case drumix_over_liggghts=$ratio"
+  cpu_ratio=$(awk -v a="$(cpu_rate "$ours")" -v b="$(cpu_rate "$reference")" \
+    'BEGIN { if (a > 0 && b > 0) printf "%.2f", a / b; else printf "n/a" }')
+  echo "ratio $case drumix_over_liggghts=$ratio drumix_over_liggghts_cpu=$cpu_ratio"
   awk -v r="$ratio" 'BEGIN { exit !(r >= 3) }' || status=1
 done
 exit $status

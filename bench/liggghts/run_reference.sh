@@ -9,9 +9,12 @@
 # restarts from the settled bed, runs NWARM=200 untimed warm-up steps and NTIME timed
 # steps at 8 rpm with plain `liggghts -in` (no mpirun, processor grid 1x1x1).
 # stdout gets exactly one line:
-#   liggghts CASE particles=N steps=S seconds=T particle_steps_per_s=X [peak_rss_MiB=M]
-# (T = LIGGGHTS "Loop time" of the timed run; M = peak RSS of the rotation process,
-# present when /usr/bin/time -v is available). Progress goes to stderr.
+#   liggghts CASE particles=N steps=S seconds=T particle_steps_per_s=X [peak_rss_MiB=M
+#            cpu_seconds=C particle_steps_per_cpu_s=Y]
+# (T = LIGGGHTS "Loop time" of the timed run, wall clock; M = peak RSS of the rotation process;
+# C = CPU time of the timed steps: the CPU time of the whole rotation run less that of a second
+# run with a single timed step, so reading the restart and the warm-up cancel out. M and C are
+# present when /usr/bin/time -v is available.) Progress goes to stderr.
 #
 # environment:
 #   DRUMIX_BENCH_WORK    work root (default <repo>/build/bench-work); the case runs in
@@ -147,5 +150,20 @@ line=$(awk -v c="$CASE" -v n="$NP" -v s="$STEPS" -v t="$SEC" \
 if [[ $HAVE_TIME == 1 ]]; then
     kb=$(awk -F': ' '/Maximum resident set size/ {print $2}' "time.rot_$TAG")
     [[ -n $kb ]] && line+=$(awk -v k="$kb" 'BEGIN {printf " peak_rss_MiB=%.1f", k / 1024}')
+    # CPU time of the timed steps: on a loaded machine the wall clock also counts the time other
+    # processes had the core. The same run with one timed step gives the CPU time of everything
+    # else (start, restart, warm-up).
+    cpu_of() { awk -F': ' '/User time|System time/ {s += $2} END {printf "%.2f", s}' "$1"; }
+    BASE=${CASE}_n1_$(date +%Y%m%dT%H%M%S)
+    if run_liggghts "time.rot_$BASE" -in in.rotate -log "log.rot_$BASE" -var geom "$GEOM" \
+        -var dt "$DT" -var restart "$RESTART" -var nwarm "$NWARM" -var ntime 1 -var rpm "$RPM" \
+        -var dumpevery 0 -var tag "$BASE" -var rf none >"out.rot_$BASE" 2>&1; then
+        rm -f "rot_${BASE}.restart"
+        line+=$(awk -v a="$(cpu_of "time.rot_$TAG")" -v b="$(cpu_of "time.rot_$BASE")" \
+            -v n="$NP" -v s="$STEPS" \
+            'BEGIN {c = a - b; if (c > 0) printf " cpu_seconds=%.2f particle_steps_per_cpu_s=%.4e", c, n * (s - 1) / c}')
+    else
+        log "warning: the one-step run for the CPU time failed; see $WD/log.rot_$BASE"
+    fi
 fi
 echo "$line" | tee -a results.txt
