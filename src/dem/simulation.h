@@ -112,7 +112,7 @@ class Simulation final : public Engine {
     total += bytes(wall_candidates_.candidate_start) + bytes(wall_candidates_.candidate_element) +
              bytes(wall_candidates_.candidate_slot) + bytes(wall_candidates_.slot_start) +
              bytes(wall_candidates_.slot_group) + bytes(wall_history_) + bytes(slot_touching_) +
-             bytes(slot_now_);
+             bytes(slot_now_) + bytes(wall_near_);
     total += bytes(spheres_) + bytes(contact_q_) + bytes(contact_bead_) + bytes(pair_owner_);
     total += bytes(previous_pairs_.row_start) + bytes(previous_pairs_.partner) +
              bytes(previous_touching_);
@@ -479,6 +479,7 @@ class Simulation final : public Engine {
                          old_slot_group, old_wall_history, old_slot_touching, wall_history_,
                          slot_touching_);
     slot_now_.assign(wall_candidates_.slot_group.size(), 0);
+    wall_near_.assign(wall_candidates_.candidate_element.size(), 0);
 
     p_.position_at_build = p_.position;
     time_at_build_ = time_;
@@ -510,10 +511,12 @@ class Simulation final : public Engine {
     for (std::size_t c = 0; c < chunks; ++c) {
       double power = 0.0;
       const std::uint32_t last = static_cast<std::uint32_t>(std::min(n, (c + 1) * kChunk));
-      for (std::uint32_t i = static_cast<std::uint32_t>(c * kChunk); i < last; ++i) {
+      const auto first = static_cast<std::uint32_t>(c * kChunk);
+      for (std::uint32_t i = first; i < last; ++i) {
         p_.force[i] += p_.mass[i] * scene_.gravity;
-        power += wall_forces(i, update_history);
+        mark_near_walls(i);
       }
+      for (std::uint32_t i = first; i < last; ++i) power += wall_forces(i, update_history);
       chunk_power_[c] = power;
     }
     if (update_history) {
@@ -523,7 +526,39 @@ class Simulation final : public Engine {
     }
   }
 
-  // The wall contacts of bead i, added to its force and torque; returns their power [W].
+  // Pass 1 of the wall forces of bead i: which of its candidates are within reach now, into
+  // wall_near_, with their elements fetched into the cache. The elements are large (a mesh
+  // triangle carries its neighbours' edge and vertex directions) and a bed touches them in no
+  // order the cache can guess: reading each one only when its contact is computed cost half
+  // the wall forces' time in cache misses.
+  void mark_near_walls(std::uint32_t i) {
+    const drumix::Vec3& position = p_.position[i];
+    const double radius = p_.radius[i];
+    // The bead's centre in the frame of the last wall seen: a bead's candidates come by group,
+    // so by wall.
+    std::uint32_t body_wall = std::numeric_limits<std::uint32_t>::max();
+    drumix::Vec3 body = drumix::Vec3::Zero();
+    for (std::uint32_t c = wall_candidates_.candidate_start[i];
+         c < wall_candidates_.candidate_start[i + 1]; ++c) {
+      const std::uint32_t e = wall_candidates_.candidate_element[c];
+      const std::uint32_t wall = wall_elements_.wall_of[e];
+      if (wall != body_wall) {
+        body = poses_[wall].to_body(scene_.walls[wall].motion.origin, position);
+        body_wall = wall;
+      }
+      // Most candidates are out of reach: the exact query would reject them, at more cost.
+      const bool near = !wall_elements_.distance_bounds[e].beyond(body, radius);
+      wall_near_[c] = near;
+      if (near) {
+        const char* element = reinterpret_cast<const char*>(&wall_elements_.elements[e]);
+        for (std::size_t offset = 0; offset < sizeof(WallElementRef); offset += 64) {
+          __builtin_prefetch(element + offset);
+        }
+      }
+    }
+  }
+
+  // Pass 2: the wall contacts of bead i, added to its force and torque; returns their power [W].
   double wall_forces(std::uint32_t i, bool update_history) {
     if (wall_candidates_.candidate_start[i] == wall_candidates_.candidate_start[i + 1]) return 0.0;
     double power = 0.0;
@@ -531,16 +566,18 @@ class Simulation final : public Engine {
                                     p_.radius[i]};
     for (std::uint32_t c = wall_candidates_.candidate_start[i];
          c < wall_candidates_.candidate_start[i + 1]; ++c) {
+      if (!wall_near_[c]) continue;
       const WallElementRef& ref = wall_elements_.elements[wall_candidates_.candidate_element[c]];
       const WallPose& pose = poses_[ref.wall];
       const std::uint32_t slot = wall_candidates_.candidate_slot[c];
       // One contact per flat surface: where a bead sits exactly over a seam of a triangulated
       // plane, both triangles may claim it; the first one of the group acts.
       if (!pose.active || slot_now_[slot]) continue;
+      const drumix::Vec3 body = pose.to_body(scene_.walls[ref.wall].motion.origin, pi.position);
       drumix::Vec3 point;
       drumix::Vec3 wall_velocity;
       contact::PairKinematics k;
-      if (!wall_contact(ref, pose, pi, k, point, wall_velocity)) continue;
+      if (!wall_contact(ref, pose, pi, body, k, point, wall_velocity)) continue;
       slot_now_[slot] = 1;
       const auto f = Model::force(
           params_, wall_coefficients(p_.particle_class[i], scene_.walls[ref.wall].material), k, dt_,
@@ -981,11 +1018,12 @@ class Simulation final : public Engine {
 
   // The contact of particle i with a wall element, if they overlap: its kinematics, the contact
   // point and the wall's velocity there, all in the world frame.
+  // `body` is pi's centre in the wall's body frame (WallPose::to_body).
   bool wall_contact(const WallElementRef& ref, const WallPose& pose,
-                    const contact::ParticleState& pi, contact::PairKinematics& k,
-                    drumix::Vec3& point, drumix::Vec3& wall_velocity) const {
+                    const contact::ParticleState& pi, const drumix::Vec3& body,
+                    contact::PairKinematics& k, drumix::Vec3& point,
+                    drumix::Vec3& wall_velocity) const {
     const auto& motion = scene_.walls[ref.wall].motion;
-    const drumix::Vec3 body = pose.to_body(motion.origin, pi.position);
     const auto cp = geometry::closest_point(ref.element, body, pi.radius);
     if (!cp) return false;
     const double delta = geometry::overlap(*cp, pi.radius);
@@ -1033,7 +1071,9 @@ class Simulation final : public Engine {
         drumix::Vec3 point;
         drumix::Vec3 wall_velocity;
         contact::PairKinematics k;
-        if (!pose.active || !wall_contact(ref, pose, pi, k, point, wall_velocity)) continue;
+        if (!pose.active) continue;
+        const drumix::Vec3 body = pose.to_body(scene_.walls[ref.wall].motion.origin, pi.position);
+        if (!wall_contact(ref, pose, pi, body, k, point, wall_velocity)) continue;
         last_slot = slot;
         visit(i, slot, ref, k, wall_velocity);
       }
@@ -1101,6 +1141,7 @@ class Simulation final : public Engine {
   std::vector<History> wall_history_;
   std::vector<std::uint8_t> slot_touching_;
   std::vector<std::uint8_t> slot_now_;
+  std::vector<std::uint8_t> wall_near_;  // per candidate: within reach this step (pass 1)
 
   double time_at_build_ = 0.0;
   std::uint64_t builds_ = 0;

@@ -23,6 +23,8 @@ WallElements collect_wall_elements(const std::vector<Wall>& walls) {
       ref.group = static_cast<std::uint32_t>(it - out.groups.begin());
       if (it == out.groups.end()) out.groups.push_back(key);
       out.elements.push_back(ref);
+      out.distance_bounds.push_back(geometry::distance_bound(wall.elements[e]));
+      out.wall_of.push_back(w);
     }
   }
   out.moving_bounds.assign(walls.size(), geometry::Aabb::empty());

@@ -7,6 +7,7 @@
 #include "core/vec3.h"
 #include "dem/scene.h"
 #include "geometry/aabb.h"
+#include "geometry/distance_bound.h"
 #include "geometry/element.h"
 
 namespace dem {
@@ -40,6 +41,10 @@ struct WallPose {
 // triangle of a flat surface to the next keeps its tangential history.
 struct WallElements {
   std::vector<WallElementRef> elements;
+  // Per element, a cheap lower bound of a point's distance to it (body frame), apart from the
+  // elements so that the contact loops' first test reads 128 bytes instead of the whole element.
+  std::vector<geometry::DistanceBound> distance_bounds;
+  std::vector<std::uint32_t> wall_of;  // per element, its wall (elements[e].wall, packed)
   // (wall, group within the wall), in the order of their first element.
   std::vector<std::pair<std::uint32_t, std::uint32_t>> groups;
   // Per wall, the body-frame bounds of the elements its motion moves: one displacement bound

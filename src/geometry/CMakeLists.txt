@@ -1,3 +1,3 @@
 drumix_module(geometry
-  SOURCES motion.cpp aabb.cpp element.cpp stl.cpp triangle_mesh.cpp
+  SOURCES motion.cpp aabb.cpp element.cpp distance_bound.cpp stl.cpp triangle_mesh.cpp
   DEPENDS drumix_core)

@@ -1,0 +1,49 @@
+#pragma once
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include "core/vec3.h"
+#include "geometry/element.h"
+
+namespace geometry {
+
+// A cheap lower bound of the distance from a point to a wall element [m], so that the contact
+// loops skip the exact closest-point query (Voronoi regions, edge and vertex flags: a handful of
+// unpredictable branches) for the many listed candidates a bead is not touching. A bead near a
+// meshed drum lists five triangles or so, and touches one.
+//
+// For a triangle: the triangle lies in its plane and, within it, on the inner side of each of
+// its three edges, so it lies inside the half-plane bounded by any one edge; the distance to a
+// half-plane is that to the plane and that to the edge's side, in quadrature (the two directions
+// are orthogonal). The bound is the largest such distance. Other elements get no bound (zero):
+// their exact queries are cheap.
+struct DistanceBound {
+  // [0]: the unit normal of the plane; [1..3]: the unit inward normals of the edges, in the plane.
+  std::array<Vec3, 4> normal = {Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
+  // normal[k]·x for x on the plane ([0]) or on edge k ([1..3]).
+  std::array<double, 4> offset = {0.0, 0.0, 0.0, 0.0};
+
+  // The bound's square, for point p [m²].
+  double squared(const Vec3& p) const noexcept {
+    const double across = normal[0].dot(p) - offset[0];
+    double outside = 0.0;
+    for (int k = 1; k < 4; ++k) outside = std::max(outside, offset[k] - normal[k].dot(p));
+    return across * across + outside * outside;
+  }
+
+  // True when p is certainly farther than `distance` from the element. The bound is computed in
+  // floating point with other roundings than the exact query, so it rejects only beyond a margin
+  // (relative 1e-9, absolute 1e-12 m) far wider than either's rounding: it never drops a contact
+  // the exact query would find.
+  bool beyond(const Vec3& p, double distance) const noexcept {
+    const double reach = distance * (1.0 + 1e-9) + 1e-12;
+    return squared(p) > reach * reach;
+  }
+};
+
+// The element's bound; none (every point at bound zero) for all but non-degenerate triangles.
+DistanceBound distance_bound(const WallElement& element);
+
+}  // namespace geometry
