@@ -58,7 +58,9 @@ enum class SeparatedHistory {
 struct NeighbourSettings {
   double skin = 0.001;  // Verlet skin [m]; LIGGGHTS' SI default
   bool reorder = true;  // sort particles along the cell grid at rebuilds (memory locality)
-  bool reference_search = false;  // O(N^2) pair search instead of the cell grid (tests only)
+  // Oracles instead of the searches (tests only): every pair checked, O(N^2), instead of the cell
+  // grid, and every wall element queried exactly for every bead at every step.
+  bool reference_search = false;
   SeparatedHistory separated_history = SeparatedHistory::kClear;
 };
 

@@ -473,8 +473,17 @@ class Simulation final : public Engine {
     carry_pair_histories(pairs_, order, keep_history ? previous_pairs_ : no_old_pairs, old_history,
                          previous_touching_, keep, threads_, history_, touching_);
 
-    wall_candidate_builder_.build(grid, scene_.walls, wall_elements_, poses_, time_, p_.position,
-                                  p_.radius, max_radius_, skin_, wall_candidates_);
+    // Until the next build a bead moves, and the walls move, by at most half the skin in all
+    // (needs_rebuild): an element farther than R + skin / 2 cannot reach the bead before then.
+    // (A pair needs the whole skin, as both of its beads move.) The slack covers the roundings
+    // of the two distance computations.
+    const double wall_margin = 0.5 * skin_ * (1.0 + 1e-6);
+    if (scene_.neighbours.reference_search) {
+      list_every_wall_element(wall_elements_, poses_, n, wall_candidates_);
+    } else {
+      wall_candidate_builder_.build(grid, scene_.walls, wall_elements_, poses_, time_, p_.position,
+                                    p_.radius, max_radius_, wall_margin, wall_candidates_);
+    }
     carry_wall_histories(wall_candidates_, order, keep_history ? old_slot_start : no_old_slots,
                          old_slot_group, old_wall_history, old_slot_touching, wall_history_,
                          slot_touching_);
@@ -516,7 +525,11 @@ class Simulation final : public Engine {
         p_.force[i] += p_.mass[i] * scene_.gravity;
         mark_near_walls(i);
       }
-      for (std::uint32_t i = first; i < last; ++i) power += wall_forces(i, update_history);
+      // (Most beads have no wall candidate: the test is here, not behind a call.)
+      const std::uint32_t* candidate_start = wall_candidates_.candidate_start.data();
+      for (std::uint32_t i = first; i < last; ++i) {
+        if (candidate_start[i] != candidate_start[i + 1]) power += wall_forces(i, update_history);
+      }
       chunk_power_[c] = power;
     }
     if (update_history) {
@@ -547,20 +560,25 @@ class Simulation final : public Engine {
         body_wall = wall;
       }
       // Most candidates are out of reach: the exact query would reject them, at more cost.
-      const bool near = !wall_elements_.distance_bounds[e].beyond(body, radius);
+      const bool near = scene_.neighbours.reference_search ||
+                        !wall_elements_.distance_bounds[e].beyond(body, radius);
       wall_near_[c] = near;
       if (near) {
-        const char* element = reinterpret_cast<const char*>(&wall_elements_.elements[e]);
-        for (std::size_t offset = 0; offset < sizeof(WallElementRef); offset += 64) {
-          __builtin_prefetch(element + offset);
-        }
+        // A triangle's vertices and edge directions lead the element; its kind (the variant's
+        // index) and its wall come after the vertex directions, which only a vertex contact
+        // reads.
+        const WallElementRef& ref = wall_elements_.elements[e];
+        const char* element = reinterpret_cast<const char*>(&ref);
+        __builtin_prefetch(element);
+        __builtin_prefetch(element + 64);
+        __builtin_prefetch(element + 128);
+        __builtin_prefetch(&ref.wall);
       }
     }
   }
 
   // Pass 2: the wall contacts of bead i, added to its force and torque; returns their power [W].
   double wall_forces(std::uint32_t i, bool update_history) {
-    if (wall_candidates_.candidate_start[i] == wall_candidates_.candidate_start[i + 1]) return 0.0;
     double power = 0.0;
     const contact::ParticleState pi{p_.position[i], p_.velocity[i], p_.angular_velocity[i],
                                     p_.radius[i]};

@@ -12,12 +12,12 @@ void WallCandidateBuilder::build(const CellGrid& grid, const std::vector<Wall>& 
                                  const WallElements& wall_elements,
                                  const std::vector<WallPose>& poses, double time,
                                  const std::vector<drumix::Vec3>& positions,
-                                 const std::vector<double>& radius, double max_radius, double skin,
-                                 WallCandidates& out) {
+                                 const std::vector<double>& radius, double max_radius,
+                                 double margin, WallCandidates& out) {
   const std::vector<WallElementRef>& elements = wall_elements.elements;
   const std::size_t n = positions.size();
   const std::size_t cells = grid.cell_count();
-  const double inflate = max_radius + skin;
+  const double inflate = max_radius + margin;
   const auto& dims = grid.dims();
   const drumix::Vec3 grid_lower = grid.lower();
   const drumix::Vec3 grid_upper =
@@ -77,7 +77,7 @@ void WallCandidateBuilder::build(const CellGrid& grid, const std::vector<Wall>& 
       const auto& ref = elements[e];
       const drumix::Vec3 body =
           poses[ref.wall].to_body(walls[ref.wall].motion.origin, positions[i]);
-      if (geometry::within_reach(ref.element, body, radius[i] + skin)) {
+      if (geometry::within_reach(ref.element, body, radius[i] + margin)) {
         found.push_back(e);
       }
     }
@@ -102,6 +102,34 @@ std::size_t WallCandidateBuilder::memory_bytes() const {
   return cell_start_.capacity() * sizeof(cell_start_[0]) + ranges_.capacity() * sizeof(ranges_[0]) +
          binned_.capacity() +
          (cell_elements_.capacity() + fill_.capacity() + found_.capacity()) * sizeof(std::uint32_t);
+}
+
+void list_every_wall_element(const WallElements& elements, const std::vector<WallPose>& poses,
+                             std::size_t particles, WallCandidates& out) {
+  std::vector<std::uint32_t> active;
+  for (std::uint32_t e = 0; e < elements.elements.size(); ++e) {
+    if (poses[elements.elements[e].wall].active) active.push_back(e);
+  }
+  std::stable_sort(active.begin(), active.end(), [&](std::uint32_t a, std::uint32_t b) {
+    return elements.elements[a].group < elements.elements[b].group;
+  });
+  out.candidate_start.assign(particles + 1, 0);
+  out.candidate_element.clear();
+  out.candidate_slot.clear();
+  out.slot_start.assign(particles + 1, 0);
+  out.slot_group.clear();
+  for (std::size_t i = 0; i < particles; ++i) {
+    for (const std::uint32_t e : active) {
+      const std::uint32_t group = elements.elements[e].group;
+      if (out.slot_group.size() == out.slot_start[i] || out.slot_group.back() != group) {
+        out.slot_group.push_back(group);
+      }
+      out.candidate_element.push_back(e);
+      out.candidate_slot.push_back(static_cast<std::uint32_t>(out.slot_group.size() - 1));
+    }
+    out.candidate_start[i + 1] = static_cast<std::uint32_t>(out.candidate_element.size());
+    out.slot_start[i + 1] = static_cast<std::uint32_t>(out.slot_group.size());
+  }
 }
 
 }  // namespace dem

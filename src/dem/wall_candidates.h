@@ -27,8 +27,9 @@ struct WallCandidates {
 };
 
 // Finds the wall candidates: each element is binned into the cells of the particle grid that
-// its world bounds, inflated by the largest radius and the skin, overlap, so each particle looks
-// only at its own cell's elements, and keeps those within R_i + skin of its centre.
+// its world bounds, inflated by the largest radius and the margin, overlap, so each particle
+// looks only at its own cell's elements, and keeps those within R_i + margin of its centre.
+// The margin is how far a bead and a wall may close in on each other before the next build.
 class WallCandidateBuilder {
  public:
   // Candidates of the particles at `positions` (radii `radius`) among the active elements of
@@ -36,7 +37,7 @@ class WallCandidateBuilder {
   void build(const CellGrid& grid, const std::vector<Wall>& walls, const WallElements& elements,
              const std::vector<WallPose>& poses, double time,
              const std::vector<drumix::Vec3>& positions, const std::vector<double>& radius,
-             double max_radius, double skin, WallCandidates& out);
+             double max_radius, double margin, WallCandidates& out);
 
   // Bytes held by the working arrays.
   std::size_t memory_bytes() const;
@@ -50,5 +51,10 @@ class WallCandidateBuilder {
   std::vector<std::uint32_t> fill_;           // per cell, the next free entry while binning
   std::vector<std::uint32_t> found_;          // one particle's candidates
 };
+
+// The oracle for WallCandidateBuilder (scene option reference_search): every active element is a
+// candidate of each of the `particles`, in group order, so that the contact loops query them all.
+void list_every_wall_element(const WallElements& elements, const std::vector<WallPose>& poses,
+                             std::size_t particles, WallCandidates& out);
 
 }  // namespace dem

@@ -2,12 +2,16 @@
 // state copied out and restored (verification 10).
 #include <gtest/gtest.h>
 
+#include <array>
+#include <numbers>
 #include <string>
+#include <vector>
 
 #include "core/error.h"
 #include "core/lanes.h"
 #include "core/parallel.h"
 #include "core/random.h"
+#include "geometry/triangle_mesh.h"
 #include "scene_builder.h"
 
 namespace verification {
@@ -206,6 +210,96 @@ TEST(LaneForces, EveryModelWithLanesGivesTheSameBitsAsOneContactAtATime) {
   }
   // A model without a lane form (epsd2) computes one contact at a time.
   EXPECT_FALSE(dem::make_engine(bidisperse_scene(false, 4))->uses_lanes());
+}
+
+// A faceted drum (radius 40 mm, 24 facets round, 2 along, 30 mm wide) with a meshed paddle across
+// it and flat ends, turning at 2 turns a second about y so that the walls, not only the beads,
+// run the lists out; 150 beads of 2 and 3 mm tumble inside.
+dem::Scene meshed_drum_scene(bool reference) {
+  dem::Scene scene = basic_scene(0.67, 0.5, 0.01);
+  scene.contact.models.rolling = contact::RollingModel::kCdt;
+  scene.gravity = Vec3(0, 0, -9.81);
+  scene.neighbours.skin = 0.001;
+  constexpr double kRadius = 0.04;
+  constexpr double kWidth = 0.03;
+  constexpr int kRound = 24;
+  std::vector<std::array<Vec3, 3>> shell;
+  for (int k = 0; k < kRound; ++k) {
+    const double a0 = 2 * std::numbers::pi * k / kRound;
+    const double a1 = 2 * std::numbers::pi * (k + 1) / kRound;
+    for (int s = 0; s < 2; ++s) {
+      const double y0 = kWidth * s / 2;
+      const double y1 = kWidth * (s + 1) / 2;
+      const Vec3 p(kRadius * std::cos(a0), y0, kRadius * std::sin(a0));
+      const Vec3 q(kRadius * std::cos(a1), y0, kRadius * std::sin(a1));
+      const Vec3 pu(p.x(), y1, p.z());
+      const Vec3 qu(q.x(), y1, q.z());
+      shell.push_back({p, q, qu});
+      shell.push_back({p, qu, pu});
+    }
+  }
+  // The paddle: a plate 10 mm high at the bottom of the shell, along the axis.
+  std::vector<std::array<Vec3, 3>> paddle = {
+      {Vec3(0, 0, -kRadius), Vec3(0, kWidth, -kRadius), Vec3(0, kWidth, -kRadius + 0.01)},
+      {Vec3(0, 0, -kRadius), Vec3(0, kWidth, -kRadius + 0.01), Vec3(0, 0, -kRadius + 0.01)}};
+  for (const std::vector<std::array<Vec3, 3>>* triangles : {&shell, &paddle}) {
+    dem::Wall wall;
+    wall.name = triangles == &shell ? "shell" : "paddle";
+    wall.motion.axis = Vec3::UnitY();
+    wall.motion.spin.omega = 4 * std::numbers::pi;
+    for (const auto& t : geometry::build_mesh(*triangles)) wall.elements.push_back(t);
+    scene.walls.push_back(wall);
+  }
+  scene.walls.push_back(plane_wall(Vec3::Zero(), Vec3::UnitY()));
+  scene.walls.push_back(plane_wall(Vec3(0, kWidth, 0), -Vec3::UnitY()));
+  drumix::Random random(7);
+  while (scene.particles.size() < 150) {
+    const double radius = scene.particles.size() % 2 ? 0.002 : 0.003;
+    // In the lower half, where the bed will lie.
+    const Vec3 x(random.uniform(-0.035, 0.035), random.uniform(0.004, kWidth - 0.004),
+                 random.uniform(-0.035, 0.0));
+    if (std::hypot(x.x(), x.z()) > kRadius - 0.004) continue;
+    bool clear = true;
+    for (const auto& other : scene.particles) {
+      clear = clear && (other.position - x).norm() > other.radius + radius;
+    }
+    if (clear) scene.particles.push_back(bead(x, radius, Vec3::Zero(), Vec3::Zero()));
+  }
+  scene.neighbours.reference_search = reference;
+  return scene;
+}
+
+// The wall candidates (elements within R + skin/2 of a bead, binned on the cell grid) and the
+// distance bound that skips most of them at each step against the oracle that queries every
+// element for every bead exactly at every step: the same contacts, so the same bits, through
+// rebuilds that the turning walls force.
+TEST(WallCandidates, SameBitsAsQueryingEveryElementAtEveryStep) {
+  auto grid = dem::make_engine(meshed_drum_scene(false));
+  auto reference = dem::make_engine(meshed_drum_scene(true));
+  std::size_t wall_contacts = 0;
+  for (int block = 0; block < 60; ++block) {  // 0.2 s: the walls turn by 0.4 of a turn
+    grid->run(100);
+    reference->run(100);
+    const std::string what = "t = " + std::to_string(grid->time());
+    ASSERT_EQ(grid->wall_contact_count(), reference->wall_contact_count()) << what;
+    wall_contacts += grid->wall_contact_count();
+    const auto& p = grid->particles();
+    const auto& q = reference->particles();
+    ASSERT_EQ(p.id, q.id) << what;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      ASSERT_EQ(p.position[i], q.position[i]) << what << ", particle " << p.id[i];
+      ASSERT_EQ(p.angular_velocity[i], q.angular_velocity[i]) << what << ", particle " << p.id[i];
+    }
+  }
+  const dem::EngineState s = grid->state();
+  const dem::EngineState t = reference->state();
+  ASSERT_EQ(s.wall_histories.size(), t.wall_histories.size());
+  for (std::size_t h = 0; h < s.wall_histories.size(); ++h) {
+    ASSERT_EQ(s.wall_histories[h].values, t.wall_histories[h].values);
+  }
+  EXPECT_EQ(s.work_by_walls, t.work_by_walls);
+  EXPECT_GT(wall_contacts, 1000u);           // the bed lies on the shell and the paddle
+  EXPECT_GT(grid->neighbour_builds(), 10u);  // the lists ran out again and again
 }
 
 }  // namespace
