@@ -290,6 +290,9 @@ class Simulation final : public Engine {
 #endif
 
     wall_elements_ = collect_wall_elements(scene_.walls);
+    // Without a mesh (the analytic drum) every candidate goes to its exact query: no first pass.
+    mark_walls_ = std::any_of(wall_elements_.bounded.begin(), wall_elements_.bounded.end(),
+                              [](std::uint8_t b) { return b != 0; });
     poses_.assign(scene_.walls.size(), WallPose{});
     update_wall_poses();
   }
@@ -523,7 +526,7 @@ class Simulation final : public Engine {
       const auto first = static_cast<std::uint32_t>(c * kChunk);
       for (std::uint32_t i = first; i < last; ++i) {
         p_.force[i] += p_.mass[i] * scene_.gravity;
-        mark_near_walls(i);
+        if (mark_walls_) mark_near_walls(i);
       }
       // (Most beads have no wall candidate: the test is here, not behind a call.)
       const std::uint32_t* candidate_start = wall_candidates_.candidate_start.data();
@@ -554,14 +557,17 @@ class Simulation final : public Engine {
     for (std::uint32_t c = wall_candidates_.candidate_start[i];
          c < wall_candidates_.candidate_start[i + 1]; ++c) {
       const std::uint32_t e = wall_candidates_.candidate_element[c];
+      if (!wall_elements_.bounded[e] || scene_.neighbours.reference_search) {
+        wall_near_[c] = 1;
+        continue;
+      }
       const std::uint32_t wall = wall_elements_.wall_of[e];
       if (wall != body_wall) {
         body = poses_[wall].to_body(scene_.walls[wall].motion.origin, position);
         body_wall = wall;
       }
       // Most candidates are out of reach: the exact query would reject them, at more cost.
-      const bool near = scene_.neighbours.reference_search ||
-                        !wall_elements_.distance_bounds[e].beyond(body, radius);
+      const bool near = !wall_elements_.distance_bounds[e].beyond(body, radius);
       wall_near_[c] = near;
       if (near) {
         // A triangle's vertices and edge directions lead the element; its kind (the variant's
@@ -584,7 +590,7 @@ class Simulation final : public Engine {
                                     p_.radius[i]};
     for (std::uint32_t c = wall_candidates_.candidate_start[i];
          c < wall_candidates_.candidate_start[i + 1]; ++c) {
-      if (!wall_near_[c]) continue;
+      if (mark_walls_ && !wall_near_[c]) continue;
       const WallElementRef& ref = wall_elements_.elements[wall_candidates_.candidate_element[c]];
       const WallPose& pose = poses_[ref.wall];
       const std::uint32_t slot = wall_candidates_.candidate_slot[c];
@@ -1160,6 +1166,7 @@ class Simulation final : public Engine {
   std::vector<std::uint8_t> slot_touching_;
   std::vector<std::uint8_t> slot_now_;
   std::vector<std::uint8_t> wall_near_;  // per candidate: within reach this step (pass 1)
+  bool mark_walls_ = false;              // some element has a distance bound: run pass 1
 
   double time_at_build_ = 0.0;
   std::uint64_t builds_ = 0;
