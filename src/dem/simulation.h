@@ -290,9 +290,12 @@ class Simulation final : public Engine {
 #endif
 
     wall_elements_ = collect_wall_elements(scene_.walls);
-    // Without a mesh (the analytic drum) every candidate goes to its exact query: no first pass.
-    mark_walls_ = std::any_of(wall_elements_.bounded.begin(), wall_elements_.bounded.end(),
-                              [](std::uint8_t b) { return b != 0; });
+    // Without a mesh (the analytic drum), or for the oracle, every candidate goes to its exact
+    // query: no first pass.
+    mark_walls_ =
+        !scene_.neighbours.reference_search &&
+        std::any_of(wall_elements_.distance_bounds.begin(), wall_elements_.distance_bounds.end(),
+                    [](const geometry::DistanceBound& b) { return !b.none(); });
     poses_.assign(scene_.walls.size(), WallPose{});
     update_wall_poses();
   }
@@ -557,7 +560,8 @@ class Simulation final : public Engine {
     for (std::uint32_t c = wall_candidates_.candidate_start[i];
          c < wall_candidates_.candidate_start[i + 1]; ++c) {
       const std::uint32_t e = wall_candidates_.candidate_element[c];
-      if (!wall_elements_.bounded[e] || scene_.neighbours.reference_search) {
+      // Primitives are few and small: straight to their exact queries.
+      if (wall_elements_.distance_bounds[e].none()) {
         wall_near_[c] = 1;
         continue;
       }
@@ -1167,6 +1171,7 @@ class Simulation final : public Engine {
   std::vector<std::uint8_t> slot_now_;
   std::vector<std::uint8_t> wall_near_;  // per candidate: within reach this step (pass 1)
   bool mark_walls_ = false;              // some element has a distance bound: run pass 1
+                                         // (not with reference_search)
 
   double time_at_build_ = 0.0;
   std::uint64_t builds_ = 0;

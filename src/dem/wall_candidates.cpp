@@ -8,6 +8,34 @@
 
 namespace dem {
 
+namespace {
+
+// Empties `out` for `particles` particles, to be filled by append_candidates in particle order.
+void start_candidates(std::size_t particles, WallCandidates& out) {
+  out.candidate_start.assign(particles + 1, 0);
+  out.candidate_element.clear();
+  out.candidate_slot.clear();
+  out.slot_start.assign(particles + 1, 0);
+  out.slot_group.clear();
+}
+
+// Particle i's candidates `found` (in group order), each in its group's slot: one history slot
+// per group.
+void append_candidates(const std::vector<WallElementRef>& elements, std::uint32_t i,
+                       const std::vector<std::uint32_t>& found, WallCandidates& out) {
+  for (const std::uint32_t e : found) {
+    if (out.slot_group.size() == out.slot_start[i] || out.slot_group.back() != elements[e].group) {
+      out.slot_group.push_back(elements[e].group);
+    }
+    out.candidate_element.push_back(e);
+    out.candidate_slot.push_back(static_cast<std::uint32_t>(out.slot_group.size() - 1));
+  }
+  out.candidate_start[i + 1] = static_cast<std::uint32_t>(out.candidate_element.size());
+  out.slot_start[i + 1] = static_cast<std::uint32_t>(out.slot_group.size());
+}
+
+}  // namespace
+
 void WallCandidateBuilder::build(const CellGrid& grid, const std::vector<Wall>& walls,
                                  const WallElements& wall_elements,
                                  const std::vector<WallPose>& poses, double time,
@@ -63,11 +91,7 @@ void WallCandidateBuilder::build(const CellGrid& grid, const std::vector<Wall>& 
     }
   }
 
-  out.candidate_start.assign(n + 1, 0);
-  out.candidate_element.clear();
-  out.candidate_slot.clear();
-  out.slot_start.assign(n + 1, 0);
-  out.slot_group.clear();
+  start_candidates(n, out);
   auto& found = found_;
   for (std::uint32_t i = 0; i < n; ++i) {
     found.clear();
@@ -81,20 +105,11 @@ void WallCandidateBuilder::build(const CellGrid& grid, const std::vector<Wall>& 
         found.push_back(e);
       }
     }
-    // Group order, then element order: one history slot per group.
+    // Group order, then element order.
     std::sort(found.begin(), found.end(), [&](std::uint32_t a, std::uint32_t b) {
       return std::make_pair(elements[a].group, a) < std::make_pair(elements[b].group, b);
     });
-    for (const std::uint32_t e : found) {
-      if (out.slot_group.size() == out.slot_start[i] ||
-          out.slot_group.back() != elements[e].group) {
-        out.slot_group.push_back(elements[e].group);
-      }
-      out.candidate_element.push_back(e);
-      out.candidate_slot.push_back(static_cast<std::uint32_t>(out.slot_group.size() - 1));
-    }
-    out.candidate_start[i + 1] = static_cast<std::uint32_t>(out.candidate_element.size());
-    out.slot_start[i + 1] = static_cast<std::uint32_t>(out.slot_group.size());
+    append_candidates(elements, i, found, out);
   }
 }
 
@@ -113,22 +128,9 @@ void list_every_wall_element(const WallElements& elements, const std::vector<Wal
   std::stable_sort(active.begin(), active.end(), [&](std::uint32_t a, std::uint32_t b) {
     return elements.elements[a].group < elements.elements[b].group;
   });
-  out.candidate_start.assign(particles + 1, 0);
-  out.candidate_element.clear();
-  out.candidate_slot.clear();
-  out.slot_start.assign(particles + 1, 0);
-  out.slot_group.clear();
-  for (std::size_t i = 0; i < particles; ++i) {
-    for (const std::uint32_t e : active) {
-      const std::uint32_t group = elements.elements[e].group;
-      if (out.slot_group.size() == out.slot_start[i] || out.slot_group.back() != group) {
-        out.slot_group.push_back(group);
-      }
-      out.candidate_element.push_back(e);
-      out.candidate_slot.push_back(static_cast<std::uint32_t>(out.slot_group.size() - 1));
-    }
-    out.candidate_start[i + 1] = static_cast<std::uint32_t>(out.candidate_element.size());
-    out.slot_start[i + 1] = static_cast<std::uint32_t>(out.slot_group.size());
+  start_candidates(particles, out);
+  for (std::uint32_t i = 0; i < particles; ++i) {
+    append_candidates(elements.elements, i, active, out);
   }
 }
 

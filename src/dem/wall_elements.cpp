@@ -24,7 +24,6 @@ WallElements collect_wall_elements(const std::vector<Wall>& walls) {
       if (it == out.groups.end()) out.groups.push_back(key);
       out.elements.push_back(ref);
       out.distance_bounds.push_back(geometry::distance_bound(wall.elements[e]));
-      out.bounded.push_back(std::holds_alternative<geometry::Triangle>(wall.elements[e]));
       out.wall_of.push_back(w);
     }
   }

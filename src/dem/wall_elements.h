@@ -44,10 +44,6 @@ struct WallElements {
   // Per element, a cheap lower bound of a point's distance to it (body frame), apart from the
   // elements so that the contact loops' first test reads 128 bytes instead of the whole element.
   std::vector<geometry::DistanceBound> distance_bounds;
-  // Per element: whether its bound is of any use (a triangle's). Primitives are few, small and
-  // always within reach of the beads that list them (the drum's cylinder and ends): the contact
-  // loops go straight to their exact queries.
-  std::vector<std::uint8_t> bounded;
   std::vector<std::uint32_t> wall_of;  // per element, its wall (elements[e].wall, packed)
   // (wall, group within the wall), in the order of their first element.
   std::vector<std::pair<std::uint32_t, std::uint32_t>> groups;

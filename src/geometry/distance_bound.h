@@ -25,6 +25,9 @@ struct DistanceBound {
   // normal[k]·x for x on the plane ([0]) or on edge k ([1..3]).
   std::array<double, 4> offset = {0.0, 0.0, 0.0, 0.0};
 
+  // True for the elements without a bound (all but non-degenerate triangles): zero everywhere.
+  bool none() const noexcept { return normal[0].isZero(); }
+
   // The bound's square, for point p [m²].
   double squared(const Vec3& p) const noexcept {
     const double across = normal[0].dot(p) - offset[0];

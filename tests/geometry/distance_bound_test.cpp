@@ -53,6 +53,7 @@ TEST(DistanceBound, RejectsBeyondAnEdgeEvenInThePlane) {
   tri.v[1] = Vec3(1, 0, 0);
   tri.v[2] = Vec3(0, 1, 0);
   const DistanceBound bound = distance_bound(tri);
+  EXPECT_FALSE(bound.none());
   EXPECT_NEAR(bound.squared(Vec3(0.25, 0.25, 0.5)), 0.25, 1e-15);  // over the face
   EXPECT_NEAR(bound.squared(Vec3(0.5, -0.3, 0.4)), 0.25, 1e-15);   // beyond edge 0: 0.3² + 0.4²
   EXPECT_TRUE(bound.beyond(Vec3(0.5, -0.3, 0.0), 0.2));            // in the plane, 0.3 off the edge
@@ -64,11 +65,13 @@ TEST(DistanceBound, RejectsBeyondAnEdgeEvenInThePlane) {
 TEST(DistanceBound, OtherElementsAndDegenerateTrianglesAreNeverSkipped) {
   const DistanceBound plane = distance_bound(WallElement{Plane{Vec3::Zero(), Vec3::UnitZ()}});
   EXPECT_EQ(plane.squared(Vec3(5, 5, 5)), 0.0);
+  EXPECT_TRUE(plane.none());
   Triangle flat;
   flat.v[0] = Vec3(0, 0, 0);
   flat.v[1] = Vec3(1, 0, 0);
   flat.v[2] = Vec3(2, 0, 0);
   EXPECT_EQ(distance_bound(WallElement{flat}).squared(Vec3(0, 3, 0)), 0.0);
+  EXPECT_TRUE(distance_bound(WallElement{flat}).none());
 }
 
 }  // namespace
