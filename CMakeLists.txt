@@ -12,6 +12,7 @@ endif()
 option(DRUMIX_WERROR "Treat compiler warnings as errors" OFF)
 option(DRUMIX_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(DRUMIX_BUILD_TESTS "Build the test suite" ON)
+option(DRUMIX_LONG_TESTS "Build the long drum runs too (test labels physics, physics_full, integration)" ON)
 option(DRUMIX_BUILD_BENCH "Build the benchmarks under bench/" ON)
 option(DRUMIX_FUZZ "Build the libFuzzer targets under fuzz/ (clang only; the fuzz preset)" OFF)
 
