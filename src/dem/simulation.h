@@ -975,10 +975,9 @@ class Simulation final : public Engine {
                                      LaneForceRows* out) {
     using namespace drumix::lanes;
     const std::uint32_t* partner = pairs_.partner.data();
-    const drumix::Vec3* position = p_.position.data();
+    const Sphere* spheres = spheres_.data();
     const drumix::Vec3* velocity = p_.velocity.data();
     const drumix::Vec3* omega = p_.angular_velocity.data();
-    const double* radius = p_.radius.data();
     const std::uint16_t* particle_class = p_.particle_class.data();
     const std::uint32_t last = std::min(end, first + kWidth) - 1;
     std::uint32_t i[kWidth];
@@ -996,14 +995,15 @@ class Simulation final : public Engine {
       h[l] = &history_[q];
       keep[l] = k <= last && j[l] < end_bead;
     }
-    const Vec3 xi = gather_vec3(position[i[0]].data(), position[i[1]].data(), position[i[2]].data(),
-                                position[i[3]].data());
-    const Vec3 xj = gather_vec3(position[j[0]].data(), position[j[1]].data(), position[j[2]].data(),
-                                position[j[3]].data());
-    const Vec3 d = xi - xj;
+    // Positions and radii from spheres_ (the same values as position and radius), in one aligned
+    // record per bead.
+    const Quad si =
+        gather_quad(&spheres[i[0]].x, &spheres[i[1]].x, &spheres[i[2]].x, &spheres[i[3]].x);
+    const Quad sj =
+        gather_quad(&spheres[j[0]].x, &spheres[j[1]].x, &spheres[j[2]].x, &spheres[j[3]].x);
+    const Vec3 d{si.x - sj.x, si.y - sj.y, si.z - sj.z};
     const contact::LanePairKinematics kin = contact::pair_kinematics_lanes(
-        d, squared_norm(d), Real{radius[i[0]], radius[i[1]], radius[i[2]], radius[i[3]]},
-        Real{radius[j[0]], radius[j[1]], radius[j[2]], radius[j[3]]},
+        d, squared_norm(d), si.w, sj.w,
         gather_vec3(velocity[i[0]].data(), velocity[i[1]].data(), velocity[i[2]].data(),
                     velocity[i[3]].data()),
         gather_vec3(velocity[j[0]].data(), velocity[j[1]].data(), velocity[j[2]].data(),
