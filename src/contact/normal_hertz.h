@@ -67,8 +67,7 @@ struct NormalHertz {
     f.gamma_n = -kDampingFactor * c.beta * std::sqrt(sn * c.m_eff);
     f.gamma_t =
         params.tangential_damping ? -kDampingFactor * c.beta * std::sqrt(st * c.m_eff) : 0.0;
-    f.fn = f.kn * delta - f.gamma_n * v_n;
-    if (params.limit_force && f.fn < 0.0) f.fn = 0.0;
+    set_normal_force(f, delta, v_n, params.limit_force);
     return f;
   }
 
@@ -99,8 +98,7 @@ struct NormalHertz {
     f.gamma_n = -kDampingFactor * beta * drumix::lanes::sqrt(sn * m_eff);
     f.gamma_t = params.tangential_damping ? -kDampingFactor * beta * drumix::lanes::sqrt(st * m_eff)
                                           : splat(0.0);
-    f.fn = f.kn * delta - f.gamma_n * v_n;
-    if (params.limit_force) f.fn = select(f.fn < 0.0, splat(0.0), f.fn);
+    set_normal_force(f, delta, v_n, params.limit_force);
     return f;
   }
 #endif

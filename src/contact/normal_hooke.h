@@ -85,8 +85,7 @@ struct NormalHooke {
                                                 const Coefficients& coefficients, double delta,
                                                 double v_n) noexcept {
     NormalForce f = coefficients;
-    f.fn = f.kn * delta - f.gamma_n * v_n;
-    if (params.limit_force && f.fn < 0.0) f.fn = 0.0;
+    set_normal_force(f, delta, v_n, params.limit_force);
     return f;
   }
 
@@ -108,8 +107,7 @@ struct NormalHooke {
     f.kt = gather(c, &Coefficients::kt);
     f.gamma_n = gather(c, &Coefficients::gamma_n);
     f.gamma_t = gather(c, &Coefficients::gamma_t);
-    f.fn = f.kn * delta - f.gamma_n * v_n;
-    if (params.limit_force) f.fn = select(f.fn < 0.0, splat(0.0), f.fn);
+    set_normal_force(f, delta, v_n, params.limit_force);
     return f;
   }
 #endif
