@@ -73,8 +73,9 @@ struct TangentialHistory {
     drumix::lanes::Vec3 xi;
   };
   DRUMIX_LANES static LaneHistory load_lanes(const History* const* h) noexcept {
-    return {drumix::lanes::gather_vec3(h[0]->xi.data(), h[1]->xi.data(), h[2]->xi.data(),
-                                       h[3]->xi.data())};
+    const double* p[drumix::lanes::kWidth];
+    for (int l = 0; l < drumix::lanes::kWidth; ++l) p[l] = h[l]->xi.data();
+    return {drumix::lanes::gather_vec3(p)};
   }
   // The lanes l with keep[l] into *h[l].
   DRUMIX_LANES static void store_lanes(const LaneHistory& lanes, History* const* h,

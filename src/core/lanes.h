@@ -7,9 +7,12 @@
 // a run with lanes is the same run as one without (the determinism the engine promises).
 //
 // Only AVX2 is enabled, never FMA: a fused multiply-add rounds once where the scalar code rounds
-// twice, and the bits would change. The functions carry the "avx2" target attribute, so the rest
-// of the program stays built for the baseline x86-64 and a machine without AVX2 runs the scalar
-// code (the engine asks the CPU at start). Builds for other processors have no lanes.
+// twice, and the bits would change (the build also passes -ffp-contract=off, so that no flag
+// such as -march=native lets the compiler fuse either side). The functions carry the "avx2"
+// target attribute, so the rest of the program stays built for the baseline x86-64 and a
+// machine without AVX2 runs the scalar code (the engine asks the CPU at start). Builds for other
+// processors have no lanes. (Eight lanes of AVX-512 were tried on 2026-12-18 on this project's
+// AMD EPYC (Zen 5), bit-identical, and stepped the drum no faster than these four.)
 
 #include <cstdint>
 
@@ -99,16 +102,15 @@ DRUMIX_LANES Real gather(const Record* const* records, double Record::*member) {
   return Real{records[0]->*member, records[1]->*member, records[2]->*member, records[3]->*member};
 }
 
-// Four 3-vectors (x, y, z at p[l][0..2]) into a lane Vec3: four unaligned loads and a 4x4
+// The 3-vectors at p[0..3] (x, y, z at p[l][0..2]) as a lane Vec3: four masked loads and a 4x4
 // transpose, instead of twelve scalar loads and inserts.
-DRUMIX_LANES Vec3 gather_vec3(const double* p0, const double* p1, const double* p2,
-                              const double* p3) {
+DRUMIX_LANES Vec3 gather_vec3(const double* const* p) {
   // A masked load reads x, y, z only, so the vector may be the last thing in its array.
   const __m256i first_three = _mm256_setr_epi64x(-1, -1, -1, 0);
-  const __m256d r0 = _mm256_maskload_pd(p0, first_three);
-  const __m256d r1 = _mm256_maskload_pd(p1, first_three);
-  const __m256d r2 = _mm256_maskload_pd(p2, first_three);
-  const __m256d r3 = _mm256_maskload_pd(p3, first_three);
+  const __m256d r0 = _mm256_maskload_pd(p[0], first_three);
+  const __m256d r1 = _mm256_maskload_pd(p[1], first_three);
+  const __m256d r2 = _mm256_maskload_pd(p[2], first_three);
+  const __m256d r3 = _mm256_maskload_pd(p[3], first_three);
   // r_l = (x_l, y_l, z_l, 0): transpose to x = (x0..x3), y, z.
   const __m256d t0 = _mm256_unpacklo_pd(r0, r1);  // x0 x1 z0 z1
   const __m256d t1 = _mm256_unpackhi_pd(r0, r1);  // y0 y1 0 0
@@ -125,12 +127,11 @@ DRUMIX_LANES Vec3 gather_vec3(const double* p0, const double* p1, const double* 
 struct Quad {
   Real x, y, z, w;
 };
-DRUMIX_LANES Quad gather_quad(const double* p0, const double* p1, const double* p2,
-                              const double* p3) {
-  const __m256d r0 = _mm256_load_pd(p0);
-  const __m256d r1 = _mm256_load_pd(p1);
-  const __m256d r2 = _mm256_load_pd(p2);
-  const __m256d r3 = _mm256_load_pd(p3);
+DRUMIX_LANES Quad gather_quad(const double* const* p) {
+  const __m256d r0 = _mm256_load_pd(p[0]);
+  const __m256d r1 = _mm256_load_pd(p[1]);
+  const __m256d r2 = _mm256_load_pd(p[2]);
+  const __m256d r3 = _mm256_load_pd(p[3]);
   const __m256d t0 = _mm256_unpacklo_pd(r0, r1);  // x0 x1 z0 z1
   const __m256d t1 = _mm256_unpackhi_pd(r0, r1);  // y0 y1 w0 w1
   const __m256d t2 = _mm256_unpacklo_pd(r2, r3);  // x2 x3 z2 z3

@@ -781,10 +781,14 @@ class Simulation final : public Engine {
     for (; q + kWidth <= end; q += kWidth) {
       const std::uint32_t* i = owner + q;
       const std::uint32_t* j = partner + q;
-      const Quad si =
-          gather_quad(&spheres[i[0]].x, &spheres[i[1]].x, &spheres[i[2]].x, &spheres[i[3]].x);
-      const Quad sj =
-          gather_quad(&spheres[j[0]].x, &spheres[j[1]].x, &spheres[j[2]].x, &spheres[j[3]].x);
+      const double* pi[kWidth];
+      const double* pj[kWidth];
+      for (int l = 0; l < kWidth; ++l) {
+        pi[l] = &spheres[i[l]].x;
+        pj[l] = &spheres[j[l]].x;
+      }
+      const Quad si = gather_quad(pi);
+      const Quad sj = gather_quad(pj);
       // entry_touches' expressions.
       const Real dx = si.x - sj.x;
       const Real dy = si.y - sj.y;
@@ -798,6 +802,7 @@ class Simulation final : public Engine {
         contacts += (now >> l) & 1u;
       }
       // The four entries' flags as one word, one byte per entry: they rarely change.
+      static_assert(kWidth == 4);
       std::uint32_t flags;
       std::memcpy(&flags, touching + q, sizeof flags);
       const std::uint32_t now_flags =
@@ -997,20 +1002,26 @@ class Simulation final : public Engine {
     }
     // Positions and radii from spheres_ (the same values as position and radius), in one aligned
     // record per bead.
-    const Quad si =
-        gather_quad(&spheres[i[0]].x, &spheres[i[1]].x, &spheres[i[2]].x, &spheres[i[3]].x);
-    const Quad sj =
-        gather_quad(&spheres[j[0]].x, &spheres[j[1]].x, &spheres[j[2]].x, &spheres[j[3]].x);
+    const double* psi[kWidth];
+    const double* psj[kWidth];
+    const double* pvi[kWidth];
+    const double* pvj[kWidth];
+    const double* pwi[kWidth];
+    const double* pwj[kWidth];
+    for (int l = 0; l < kWidth; ++l) {
+      psi[l] = &spheres[i[l]].x;
+      psj[l] = &spheres[j[l]].x;
+      pvi[l] = velocity[i[l]].data();
+      pvj[l] = velocity[j[l]].data();
+      pwi[l] = omega[i[l]].data();
+      pwj[l] = omega[j[l]].data();
+    }
+    const Quad si = gather_quad(psi);
+    const Quad sj = gather_quad(psj);
     const Vec3 d{si.x - sj.x, si.y - sj.y, si.z - sj.z};
-    const contact::LanePairKinematics kin = contact::pair_kinematics_lanes(
-        d, squared_norm(d), si.w, sj.w,
-        gather_vec3(velocity[i[0]].data(), velocity[i[1]].data(), velocity[i[2]].data(),
-                    velocity[i[3]].data()),
-        gather_vec3(velocity[j[0]].data(), velocity[j[1]].data(), velocity[j[2]].data(),
-                    velocity[j[3]].data()),
-        gather_vec3(omega[i[0]].data(), omega[i[1]].data(), omega[i[2]].data(), omega[i[3]].data()),
-        gather_vec3(omega[j[0]].data(), omega[j[1]].data(), omega[j[2]].data(),
-                    omega[j[3]].data()));
+    const contact::LanePairKinematics kin =
+        contact::pair_kinematics_lanes(d, squared_norm(d), si.w, sj.w, gather_vec3(pvi),
+                                       gather_vec3(pvj), gather_vec3(pwi), gather_vec3(pwj));
     typename Model::LaneHistory history = Model::load_lanes(h);
     const typename Model::LaneForces f = Model::force_lanes(params_, c, kin, dt_, history);
     Model::store_lanes(history, h, keep);

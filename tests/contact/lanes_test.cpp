@@ -35,8 +35,9 @@ struct Result {
 };
 
 DRUMIX_LANES drumix::lanes::Vec3 lanes_of(const ParticleState* s, Vec3 ParticleState::*member) {
-  return drumix::lanes::gather_vec3((s[0].*member).data(), (s[1].*member).data(),
-                                    (s[2].*member).data(), (s[3].*member).data());
+  const double* p[kLanes];
+  for (int l = 0; l < kLanes; ++l) p[l] = (s[l].*member).data();
+  return drumix::lanes::gather_vec3(p);
 }
 
 template <class Model>
