@@ -38,22 +38,22 @@ else()
 endif()
 find_package(Boost 1.74 REQUIRED)  # header-only: Boost.Math's Student t (report/)
 
-# Warnings and sanitizers apply to drumix's own targets only, through this interface library.
-add_library(drumix_build_flags INTERFACE)
-target_compile_options(drumix_build_flags INTERFACE -Wall -Wextra -Wpedantic)
-# sqrt of a negative number never happens in drumix; without errno, GCC emits sqrtsd inline
-# instead of a libm call guard. Results are unchanged (IEEE sqrt either way).
-target_compile_options(drumix_build_flags INTERFACE -fno-math-errno)
 # Never fuse a multiply and an add: the lane code (src/core/lanes.h) must round as the scalar code
 # does, and a build for a newer CPU (-march=native, or CMAKE_CXX_FLAGS with -mfma) would let GCC
 # fuse one side and not the other. The baseline x86-64 and the lanes' AVX2 have no fused
 # instructions, so this changes nothing in the default build. (For every target: each
 # translation unit must see the same engine.)
 add_compile_options(-ffp-contract=off)
+
+# Warnings and sanitizers apply to drumix's own targets only, through this interface library.
+add_library(drumix_build_flags INTERFACE)
+target_compile_options(drumix_build_flags INTERFACE -Wall -Wextra -Wpedantic)
+# sqrt of a negative number never happens in drumix; without errno, GCC emits sqrtsd inline
+# instead of a libm call guard. Results are unchanged (IEEE sqrt either way).
+target_compile_options(drumix_build_flags INTERFACE -fno-math-errno)
 if(DRUMIX_WERROR)
   target_compile_options(drumix_build_flags INTERFACE -Werror)
 endif()
-
 if(DRUMIX_SANITIZE)
   target_compile_options(drumix_build_flags INTERFACE -fsanitize=address,undefined
                                                       -fno-sanitize-recover=all -fno-omit-frame-pointer)
