@@ -12,11 +12,13 @@
 # 9 to 40 % faster than the other, varying by the minute), so the builds swap cores every
 # round, and each pair of rounds gives one ratio: the geometric mean of its two new/old ratios,
 # in which the cores' difference cancels. Their mean is the figure to quote. Two copies of one
-# build give 1.00 +- 0.02 on this project's 2-core machine with runs of 3 s or more (1000 steps
-# of bi_C); runs under a second are far noisier. Two runs share the last-level cache, so a change
-# in memory traffic shows a little more here than in a run alone; and the faster build finishes
-# first and leaves the slower one the machine to itself for its last moments, which pulls the
-# ratio a little towards 1.
+# build gave 0.994 +- 0.010 and 1.004 +- 0.017 on this project's 2-core machine with runs of
+# 3 s or more (1000 steps of bi_C), but once 1.040, probably as the cores' difference changed
+# between the two rounds of each pair: trust only a ratio that repeats over two calls. Runs
+# under a second are far noisier. Two runs share the last-level cache, so a change in memory
+# traffic shows a little more here than in a run alone; and the faster build finishes first and
+# leaves the slower one the machine to itself for its last moments, which pulls the ratio a
+# little towards 1.
 #
 # Every run also prints its state_hash: the script says whether the two builds ended in the same
 # state in every round (bit-identical stepping), which a pure speed change must keep.
