@@ -22,17 +22,20 @@
 #
 # Every run also prints its state_hash: the script says whether the two builds ended in the same
 # state in every round (bit-identical stepping), which a pure speed change must keep.
-# Needs the LIGGGHTS fill of CASE (bench/liggghts/run_reference.sh CASE, as drum_vs_liggghts.sh).
+# Needs two cores and the LIGGGHTS fill of CASE (bench/liggghts/run_reference.sh CASE, as
+# drum_vs_liggghts.sh does).
 set -euo pipefail
-cd "$(dirname "$0")/.."
 (($# >= 2)) || { sed -n '4,7p' "$0" >&2; exit 2; }
-old=$1
-new=$2
+for b in "$1" "$2"; do [[ -x $b ]] || { echo "ab_compare: no binary $b" >&2; exit 2; }; done
+# The binaries as given from the caller's folder; the fills are found from the repository's.
+old=$(realpath "$1")
+new=$(realpath "$2")
 rounds=${3:-6}
 case=${4:-bi_C}
 steps=${STEPS:-1000}
+cd "$(dirname "$0")/.."
 work=${DRUMIX_BENCH_WORK:-build/bench-work}
-for b in "$old" "$new"; do [[ -x $b ]] || { echo "ab_compare: no binary $b" >&2; exit 2; }; done
+(($(nproc) >= 2)) || { echo "ab_compare: needs two cores" >&2; exit 2; }
 ((rounds >= 2 && rounds % 2 == 0)) || { echo "ab_compare: ROUNDS must be even" >&2; exit 2; }
 dump=$work/liggghts/$case/settled_$case.dump
 if [[ ! -f $dump ]]; then
@@ -76,7 +79,8 @@ printf '%s\n' "${ratios[@]}" | awk -v hashes="$hashes" \
       sum += g; sumsq += g * g; ++n
     }
     mean = sum / n
-    sd = n > 1 ? sqrt((sumsq - n * mean * mean) / (n - 1)) : 0
+    var = n > 1 ? (sumsq - n * mean * mean) / (n - 1) : 0
+    sd = var > 0 ? sqrt(var) : 0
     printf "ab_compare %s steps=%d core_paired_ratios=%s", case, steps, pairs
     printf " mean_new_over_old=%.4f sd=%.4f state_hash=%s\n", mean, sd, hashes
   }'
