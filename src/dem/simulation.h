@@ -571,18 +571,19 @@ class Simulation final : public Engine {
         body_wall = wall;
       }
       // Most candidates are out of reach: the exact query would reject them, at more cost.
-      const bool near = !wall_elements_.distance_bounds[e].beyond(body, radius);
+      const geometry::DistanceBound::Parts d = wall_elements_.distance_bounds[e].parts(body);
+      const bool near = !geometry::DistanceBound::beyond(d, radius);
       wall_near_[c] = near;
-      if (near) {
+      // A centre over the triangle's face needs only the bound (element_closest_point); the
+      // others go to the exact query, which reads the element.
+      if (near && d.outside > 0.0) {
         // A triangle's vertices and edge directions lead the element; its kind (the variant's
-        // index) and its wall come after the vertex directions, which only a vertex contact
-        // reads.
-        const WallElementRef& ref = wall_elements_.elements[e];
-        const char* element = reinterpret_cast<const char*>(&ref);
+        // index) comes after the vertex directions, which only a vertex contact reads.
+        const char* element = reinterpret_cast<const char*>(&wall_elements_.elements[e]);
         __builtin_prefetch(element);
         __builtin_prefetch(element + 64);
         __builtin_prefetch(element + 128);
-        __builtin_prefetch(&ref.wall);
+        __builtin_prefetch(element + sizeof(geometry::WallElement) - 1);
       }
     }
   }
@@ -595,20 +596,21 @@ class Simulation final : public Engine {
     for (std::uint32_t c = wall_candidates_.candidate_start[i];
          c < wall_candidates_.candidate_start[i + 1]; ++c) {
       if (mark_walls_ && !wall_near_[c]) continue;
-      const WallElementRef& ref = wall_elements_.elements[wall_candidates_.candidate_element[c]];
-      const WallPose& pose = poses_[ref.wall];
+      const std::uint32_t e = wall_candidates_.candidate_element[c];
+      const std::uint32_t wall = wall_elements_.wall_of[e];
+      const WallPose& pose = poses_[wall];
       const std::uint32_t slot = wall_candidates_.candidate_slot[c];
       // One contact per flat surface: where a bead sits exactly over a seam of a triangulated
       // plane, both triangles may claim it; the first one of the group acts.
       if (!pose.active || slot_now_[slot]) continue;
-      const drumix::Vec3 body = pose.to_body(scene_.walls[ref.wall].motion.origin, pi.position);
+      const drumix::Vec3 body = pose.to_body(scene_.walls[wall].motion.origin, pi.position);
       drumix::Vec3 point;
       drumix::Vec3 wall_velocity;
       contact::PairKinematics k;
-      if (!wall_contact(ref, pose, pi, body, k, point, wall_velocity)) continue;
+      if (!wall_contact(e, wall, pose, pi, body, k, point, wall_velocity)) continue;
       slot_now_[slot] = 1;
       const auto f = Model::force(
-          params_, wall_coefficients(p_.particle_class[i], scene_.walls[ref.wall].material), k, dt_,
+          params_, wall_coefficients(p_.particle_class[i], scene_.walls[wall].material), k, dt_,
           update_history, wall_history_[slot]);
       p_.force[i] += f.force_i;
       p_.torque[i] += f.torque_i;
@@ -1055,15 +1057,27 @@ class Simulation final : public Engine {
     }
   }
 
+  // The closest point of wall element e to `body` (a centre in its wall's body frame) within
+  // max_distance: a triangle's face straight from its distance bound when the centre projects
+  // onto it (most mesh contacts, at a fraction of the exact query's cost and none of its reads
+  // of the large element), else the element's exact query.
+  std::optional<geometry::ClosestPoint> element_closest_point(std::uint32_t e,
+                                                              const drumix::Vec3& body,
+                                                              double max_distance) const {
+    std::optional<geometry::ClosestPoint> face;
+    if (wall_elements_.distance_bounds[e].face_point(body, max_distance, face)) return face;
+    return geometry::closest_point(wall_elements_.elements[e].element, body, max_distance);
+  }
+
   // The contact of particle i with a wall element, if they overlap: its kinematics, the contact
   // point and the wall's velocity there, all in the world frame.
   // `body` is pi's centre in the wall's body frame (WallPose::to_body).
-  bool wall_contact(const WallElementRef& ref, const WallPose& pose,
+  bool wall_contact(std::uint32_t e, std::uint32_t wall, const WallPose& pose,
                     const contact::ParticleState& pi, const drumix::Vec3& body,
                     contact::PairKinematics& k, drumix::Vec3& point,
                     drumix::Vec3& wall_velocity) const {
-    const auto& motion = scene_.walls[ref.wall].motion;
-    const auto cp = geometry::closest_point(ref.element, body, pi.radius);
+    const auto& motion = scene_.walls[wall].motion;
+    const auto cp = element_closest_point(e, body, pi.radius);
     if (!cp) return false;
     const double delta = geometry::overlap(*cp, pi.radius);
     if (!(delta > 0.0)) return false;
@@ -1103,7 +1117,8 @@ class Simulation final : public Engine {
       std::uint32_t last_slot = std::numeric_limits<std::uint32_t>::max();
       for (std::uint32_t c = wall_candidates_.candidate_start[i];
            c < wall_candidates_.candidate_start[i + 1]; ++c) {
-        const WallElementRef& ref = wall_elements_.elements[wall_candidates_.candidate_element[c]];
+        const std::uint32_t e = wall_candidates_.candidate_element[c];
+        const WallElementRef& ref = wall_elements_.elements[e];
         const WallPose& pose = poses_[ref.wall];
         const std::uint32_t slot = wall_candidates_.candidate_slot[c];
         if (slot == last_slot) continue;
@@ -1112,7 +1127,7 @@ class Simulation final : public Engine {
         contact::PairKinematics k;
         if (!pose.active) continue;
         const drumix::Vec3 body = pose.to_body(scene_.walls[ref.wall].motion.origin, pi.position);
-        if (!wall_contact(ref, pose, pi, body, k, point, wall_velocity)) continue;
+        if (!wall_contact(e, ref.wall, pose, pi, body, k, point, wall_velocity)) continue;
         last_slot = slot;
         visit(i, slot, ref, k, wall_velocity);
       }

@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <optional>
 
 #include "core/vec3.h"
+#include "geometry/closest_point.h"
 #include "geometry/element.h"
 
 namespace geometry {
@@ -28,21 +30,55 @@ struct DistanceBound {
   // True for the elements without a bound (all but non-degenerate triangles): zero everywhere.
   bool none() const noexcept { return normal[0].isZero(); }
 
+  // p's signed distance from the plane [m], and how far outside the triangle its projection
+  // onto the plane lies, by the farthest edge (0 when inside) [m].
+  struct Parts {
+    double across = 0.0;
+    double outside = 0.0;
+  };
+  Parts parts(const Vec3& p) const noexcept {
+    Parts out;
+    out.across = normal[0].dot(p) - offset[0];
+    for (int k = 1; k < 4; ++k) out.outside = std::max(out.outside, offset[k] - normal[k].dot(p));
+    return out;
+  }
+
   // The bound's square, for point p [m²].
   double squared(const Vec3& p) const noexcept {
-    const double across = normal[0].dot(p) - offset[0];
-    double outside = 0.0;
-    for (int k = 1; k < 4; ++k) outside = std::max(outside, offset[k] - normal[k].dot(p));
-    return across * across + outside * outside;
+    const Parts d = parts(p);
+    return d.across * d.across + d.outside * d.outside;
+  }
+
+  // The triangle's closest point to p when p projects onto its face (inside all three edges),
+  // where the bound is the distance itself: the point is that projection, with none of the
+  // exact query's Voronoi tests, and no read of the triangle (whose edge and vertex data a
+  // face contact does not need). Returns false when p projects outside, or for an element
+  // without a bound (the exact query decides then); else true, with `contact` set when the
+  // face lies within max_distance of p and p is not on it. Two triangles of a flat seam may both
+  // find p over their faces at a tie: the engine keeps one contact per history group, which such
+  // triangles share.
+  bool face_point(const Vec3& p, double max_distance,
+                  std::optional<ClosestPoint>& contact) const noexcept {
+    if (none()) return false;
+    const Parts d = parts(p);
+    if (d.outside > 0.0) return false;
+    const double distance = std::abs(d.across);
+    contact.reset();
+    if (distance > max_distance || distance == 0.0) return true;
+    const Vec3 unit = d.across > 0.0 ? normal[0] : Vec3(-normal[0]);
+    contact = ClosestPoint{p - d.across * normal[0], unit, distance, false};
+    return true;
   }
 
   // True when p is certainly farther than `distance` from the element. The bound is computed in
   // floating point with other roundings than the exact query, so it rejects only beyond a margin
   // (relative 1e-9, absolute 1e-12 m) far wider than either's rounding: it never drops a contact
   // the exact query would find.
-  bool beyond(const Vec3& p, double distance) const noexcept {
+  bool beyond(const Vec3& p, double distance) const noexcept { return beyond(parts(p), distance); }
+  // The same from p's parts(p).
+  static bool beyond(const Parts& d, double distance) noexcept {
     const double reach = distance * (1.0 + 1e-9) + 1e-12;
-    return squared(p) > reach * reach;
+    return d.across * d.across + d.outside * d.outside > reach * reach;
   }
 };
 
