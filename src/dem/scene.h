@@ -89,8 +89,9 @@ struct Scene {
   std::vector<ParticleInit> particles;
   std::vector<Wall> walls;
   std::uint64_t seed = 0;  // the engine's random generator (insertion); fixed seed, same run
-  // Pair forces four contacts at a time on CPUs with AVX2, with the same bits as one at a time;
-  // false forces one at a time (tests and benchmarks compare the two).
+  // Pair forces four contacts at a time, and the integration four beads at a time, on CPUs with
+  // AVX2, with the same bits as one at a time; false runs both one at a time (tests and
+  // benchmarks compare the two).
   bool lane_forces = true;
 };
 

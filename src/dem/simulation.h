@@ -24,6 +24,7 @@
 #include "dem/engine.h"
 #include "dem/history_carry.h"
 #include "dem/history_packing.h"
+#include "dem/integration_lanes.h"
 #include "dem/pair_list.h"
 #include "dem/sphere.h"
 #include "dem/wall_candidates.h"
@@ -285,8 +286,10 @@ class Simulation final : public Engine {
     }
 
     lanes_ = false;
+    integration_lanes_ = false;
 #if DRUMIX_HAVE_LANES
     if constexpr (Model::kHasLanes) lanes_ = scene_.lane_forces && drumix::lanes::cpu_has_lanes();
+    integration_lanes_ = scene_.lane_forces && drumix::lanes::cpu_has_lanes();
 #endif
 
     wall_elements_ = collect_wall_elements(scene_.walls);
@@ -369,9 +372,24 @@ class Simulation final : public Engine {
     double max_sq = 0.0;
     double sum_sq = 0.0;  // std::max drops a NaN; a sum keeps it for needs_rebuild to see
     // (max is exact in any order; of the sum only whether it is finite is used)
-    DRUMIX_OMP(omp parallel for num_threads(threads_) schedule(static) if (threads_ > 1)
-                   reduction(max : max_sq) reduction(+ : sum_sq))
-    for (std::size_t i = 0; i < n; ++i) {
+    // With lanes, the beads up to a multiple of four four at a time (the same bits), the rest
+    // one at a time.
+    const std::size_t in_lanes = integration_lanes_ ? n - n % 4 : 0;
+#if DRUMIX_HAVE_LANES
+    if (in_lanes > 0) {
+      const IntegrationArrays arrays = integration_arrays();
+      const std::size_t blocks = (in_lanes + kLaneBlock - 1) / kLaneBlock;
+      DRUMIX_OMP(omp parallel for num_threads(threads_) schedule(static) if (threads_ > 1)
+                     reduction(max : max_sq) reduction(+ : sum_sq))
+      for (std::size_t b = 0; b < blocks; ++b) {
+        const Displacement d = kick_drift_lanes(
+            arrays, b * kLaneBlock, std::min(in_lanes, (b + 1) * kLaneBlock), half, dt_);
+        max_sq = std::max(max_sq, d.max_sq);
+        sum_sq += d.sum_sq;
+      }
+    }
+#endif
+    for (std::size_t i = in_lanes; i < n; ++i) {
       p_.velocity[i] += half * p_.inverse_mass[i] * p_.force[i];
       p_.position[i] += dt_ * p_.velocity[i];
       p_.angular_velocity[i] += half * p_.inverse_inertia[i] * p_.torque[i];
@@ -389,14 +407,39 @@ class Simulation final : public Engine {
     update_wall_poses();
     if (needs_rebuild(max_sq)) rebuild();
     compute_forces(/*update_history=*/true);
-    DRUMIX_OMP(omp parallel for num_threads(threads_) schedule(static) if (threads_ > 1))
-    for (std::size_t i = 0; i < n; ++i) {
+#if DRUMIX_HAVE_LANES
+    if (in_lanes > 0) {
+      const IntegrationArrays arrays = integration_arrays();
+      const std::size_t blocks = (in_lanes + kLaneBlock - 1) / kLaneBlock;
+      DRUMIX_OMP(omp parallel for num_threads(threads_) schedule(static) if (threads_ > 1))
+      for (std::size_t b = 0; b < blocks; ++b) {
+        kick_lanes(arrays, b * kLaneBlock, std::min(in_lanes, (b + 1) * kLaneBlock), half);
+      }
+    }
+#endif
+    for (std::size_t i = in_lanes; i < n; ++i) {
       p_.velocity[i] += half * p_.inverse_mass[i] * p_.force[i];
       p_.angular_velocity[i] += half * p_.inverse_inertia[i] * p_.torque[i];
     }
   }
 
   void update_wall_poses() { dem::update_wall_poses(scene_.walls, time_, poses_); }
+
+#if DRUMIX_HAVE_LANES
+  IntegrationArrays integration_arrays() {
+    static_assert(sizeof(drumix::Vec3) == 3 * sizeof(double), "Vec3 arrays read as 3n doubles");
+    return {p_.inverse_mass.data(),
+            p_.inverse_inertia.data(),
+            p_.radius.data(),
+            p_.force.data()->data(),
+            p_.torque.data()->data(),
+            p_.position_at_build.data()->data(),
+            p_.velocity.data()->data(),
+            p_.position.data()->data(),
+            p_.angular_velocity.data()->data(),
+            spheres_.data()};
+  }
+#endif
 
   // `max_sq`: the largest squared particle displacement since the last build [m2].
   bool needs_rebuild(double max_sq) const {
@@ -1180,6 +1223,9 @@ class Simulation final : public Engine {
   // Pair forces four at a time (run_contacts_lanes): the model has lanes, the CPU AVX2, the scene
   // allows it.
   bool lanes_ = false;
+  bool integration_lanes_ = false;  // the integration passes four beads at a time
+  // Beads per block of the lane integration: the unit its threads share out.
+  static constexpr std::size_t kLaneBlock = 1024;
   std::vector<double> chunk_power_;
   // Per thread of parallel_pair_forces: the first bead of its block (and n at the end), its
   // contacts into later blocks, in row order.
