@@ -14,6 +14,7 @@
 // processors have no lanes. (Eight lanes of AVX-512 were tried on 2026-12-18 on this project's
 // AMD EPYC (Zen 5), bit-identical, and stepped the drum no faster than these four.)
 
+#include <array>
 #include <cstdint>
 
 #if defined(__x86_64__) && defined(__GNUC__)
@@ -169,6 +170,40 @@ DRUMIX_LANES Rows transpose(const Vec3& v) {
 DRUMIX_LANES void store_xyz(double* p, Real row) {
   _mm_storeu_pd(p, _mm256_castpd256_pd128(row));
   _mm_store_sd(p + 2, _mm256_extractf128_pd(row, 1));
+}
+
+// Four 32-bit words, and the words of the lanes set in a 4-bit mask (bit l: lane l) packed to
+// the front in lane order, the rest zero: a branch-free way to append the lanes that pass a
+// test to a list (store all four, advance by kLanesSet[mask]).
+DRUMIX_LANES __m128i load_words(const std::uint32_t* p) {
+  return _mm_loadu_si128(reinterpret_cast<const __m128i*>(p));
+}
+DRUMIX_LANES void store_words(std::uint32_t* p, __m128i words) {
+  _mm_storeu_si128(reinterpret_cast<__m128i*>(p), words);
+}
+// The byte shuffle of pack_words for each mask.
+struct alignas(16) PackControl {
+  std::uint8_t byte[16];
+};
+inline constexpr std::array<PackControl, 16> kPackControls = [] {
+  std::array<PackControl, 16> controls{};
+  for (unsigned mask = 0; mask < 16; ++mask) {
+    unsigned out = 0;
+    for (unsigned l = 0; l < 4; ++l) {
+      if (!(mask >> l & 1u)) continue;
+      for (unsigned b = 0; b < 4; ++b)
+        controls[mask].byte[4 * out + b] = static_cast<std::uint8_t>(4 * l + b);
+      ++out;
+    }
+    for (unsigned b = 4 * out; b < 16; ++b) controls[mask].byte[b] = 0x80;  // a zero byte
+  }
+  return controls;
+}();
+inline constexpr std::array<std::uint8_t, 16> kLanesSet = {0, 1, 1, 2, 1, 2, 2, 3,
+                                                           1, 2, 2, 3, 2, 3, 3, 4};
+DRUMIX_LANES __m128i pack_words(__m128i words, unsigned mask) {
+  return _mm_shuffle_epi8(
+      words, _mm_load_si128(reinterpret_cast<const __m128i*>(kPackControls[mask].byte)));
 }
 
 }  // namespace drumix::lanes

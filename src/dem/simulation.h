@@ -1,6 +1,7 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -603,17 +604,13 @@ class Simulation final : public Engine {
     for (std::uint32_t c = wall_candidates_.candidate_start[i];
          c < wall_candidates_.candidate_start[i + 1]; ++c) {
       const std::uint32_t e = wall_candidates_.candidate_element[c];
-      // Primitives are few and small: straight to their exact queries.
-      if (wall_elements_.distance_bounds[e].none()) {
-        wall_near_[c] = 1;
-        continue;
-      }
       const std::uint32_t wall = wall_elements_.wall_of[e];
       if (wall != body_wall) {
         body = poses_[wall].to_body(scene_.walls[wall].motion.origin, position);
         body_wall = wall;
       }
       // Most candidates are out of reach: the exact query would reject them, at more cost.
+      // (A primitive has no bound, all zero: always near, and straight to its exact query.)
       const geometry::DistanceBound::Parts d = wall_elements_.distance_bounds[e].parts(body);
       const bool near = !geometry::DistanceBound::beyond(d, radius);
       wall_near_[c] = near;
@@ -841,18 +838,18 @@ class Simulation final : public Engine {
       const Real r_sq = dx * dx + dy * dy + dz * dz;
       const Real sum = si.w + sj.w;
       const unsigned now = bits((r_sq < sum * sum) & (r_sq != 0.0));
-      for (std::uint32_t l = 0; l < kWidth; ++l) {
-        q_out[contacts] = q + l;
-        bead_out[contacts] = i[l];
-        contacts += (now >> l) & 1u;
-      }
-      // The four entries' flags as one word, one byte per entry: they rarely change.
+      // The touching lanes' entries and beads packed to the front of four words each, stored
+      // whole (the words past the touching ones are overwritten by the next group's).
       static_assert(kWidth == 4);
+      const __m128i entries =
+          _mm_add_epi32(_mm_set1_epi32(static_cast<int>(q)), _mm_setr_epi32(0, 1, 2, 3));
+      store_words(q_out + contacts, pack_words(entries, now));
+      store_words(bead_out + contacts, pack_words(load_words(i), now));
+      contacts += kLanesSet[now];
+      // The four entries' flags as one word, one byte per entry: they rarely change.
       std::uint32_t flags;
       std::memcpy(&flags, touching + q, sizeof flags);
-      const std::uint32_t now_flags =
-          (now & 1u) | (now & 2u) << 7 | (now & 4u) << 14 | (now & 8u) << 21;
-      if (flags != now_flags) {
+      if (flags != kTouchingFlags[now]) {
         for (std::uint32_t l = 0; l < kWidth; ++l) {
           note_touching(q + l, (now >> l) & 1u, clear_separated);
         }
@@ -996,6 +993,16 @@ class Simulation final : public Engine {
       }
     }
   }
+
+  // Per mask of four touching lanes (bit l: lane l), the four touching_ flags as one
+  // little-endian word (byte l: lane l).
+  static constexpr auto kTouchingFlags = [] {
+    std::array<std::uint32_t, 16> flags{};
+    for (unsigned mask = 0; mask < 16; ++mask) {
+      for (unsigned l = 0; l < 4; ++l) flags[mask] |= (mask >> l & 1u) << (8 * l);
+    }
+    return flags;
+  }();
 
   // One contact's forces as run_contacts_lanes keeps them: x, y, z and a spare double each.
   struct alignas(32) LaneForceRows {
