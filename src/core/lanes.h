@@ -149,16 +149,15 @@ DRUMIX_LANES unsigned bits(Mask m) {
   return static_cast<unsigned>(_mm256_movemask_pd(reinterpret_cast<Real>(m)));
 }
 
-// The inverse of gather_vec3: row l = (x_l, y_l, z_l, 0).
+// The inverse of gather_quad: row l = (x_l, y_l, z_l, w_l).
 struct Rows {
   Real row[kWidth];
 };
-DRUMIX_LANES Rows transpose(const Vec3& v) {
-  const Real zero = splat(0.0);
-  const __m256d t0 = _mm256_unpacklo_pd(v.x, v.y);   // x0 y0 x2 y2
-  const __m256d t1 = _mm256_unpackhi_pd(v.x, v.y);   // x1 y1 x3 y3
-  const __m256d t2 = _mm256_unpacklo_pd(v.z, zero);  // z0 0 z2 0
-  const __m256d t3 = _mm256_unpackhi_pd(v.z, zero);  // z1 0 z3 0
+DRUMIX_LANES Rows transpose(const Quad& q) {
+  const __m256d t0 = _mm256_unpacklo_pd(q.x, q.y);  // x0 y0 x2 y2
+  const __m256d t1 = _mm256_unpackhi_pd(q.x, q.y);  // x1 y1 x3 y3
+  const __m256d t2 = _mm256_unpacklo_pd(q.z, q.w);  // z0 w0 z2 w2
+  const __m256d t3 = _mm256_unpackhi_pd(q.z, q.w);  // z1 w1 z3 w3
   Rows r;
   r.row[0] = _mm256_permute2f128_pd(t0, t2, 0x20);
   r.row[1] = _mm256_permute2f128_pd(t1, t3, 0x20);
@@ -166,6 +165,8 @@ DRUMIX_LANES Rows transpose(const Vec3& v) {
   r.row[3] = _mm256_permute2f128_pd(t1, t3, 0x31);
   return r;
 }
+// The inverse of gather_vec3: row l = (x_l, y_l, z_l, 0).
+DRUMIX_LANES Rows transpose(const Vec3& v) { return transpose(Quad{v.x, v.y, v.z, splat(0.0)}); }
 // x, y, z of a row into p[0..2] (p[3] untouched).
 DRUMIX_LANES void store_xyz(double* p, Real row) {
   _mm_storeu_pd(p, _mm256_castpd256_pd128(row));

@@ -75,15 +75,11 @@ DRUMIX_LANES_ENTRY Displacement kick_drift_lanes(const IntegrationArrays& a, std
     max_sq = drumix::lanes::select(moved_sq > max_sq, moved_sq, max_sq);
     sum_sq = sum_sq + moved_sq;
 
-    const drumix::lanes::Quad q{p.x, p.y, p.z, _mm256_loadu_pd(a.radius + i)};
-    const __m256d t0 = _mm256_unpacklo_pd(q.x, q.y);  // x0 y0 x2 y2
-    const __m256d t1 = _mm256_unpackhi_pd(q.x, q.y);  // x1 y1 x3 y3
-    const __m256d t2 = _mm256_unpacklo_pd(q.z, q.w);  // z0 r0 z2 r2
-    const __m256d t3 = _mm256_unpackhi_pd(q.z, q.w);  // z1 r1 z3 r3
-    _mm256_store_pd(&a.spheres[i].x, _mm256_permute2f128_pd(t0, t2, 0x20));
-    _mm256_store_pd(&a.spheres[i + 1].x, _mm256_permute2f128_pd(t1, t3, 0x20));
-    _mm256_store_pd(&a.spheres[i + 2].x, _mm256_permute2f128_pd(t0, t2, 0x31));
-    _mm256_store_pd(&a.spheres[i + 3].x, _mm256_permute2f128_pd(t1, t3, 0x31));
+    const drumix::lanes::Rows spheres =
+        drumix::lanes::transpose(drumix::lanes::Quad{p.x, p.y, p.z, _mm256_loadu_pd(a.radius + i)});
+    for (int l = 0; l < drumix::lanes::kWidth; ++l) {
+      _mm256_store_pd(&a.spheres[i + static_cast<std::size_t>(l)].x, spheres.row[l]);
+    }
   }
   Displacement out;
   for (int l = 0; l < drumix::lanes::kWidth; ++l) {

@@ -44,8 +44,9 @@ struct DistanceBound {
   }
 
   // The bound's square, for point p [m²].
-  double squared(const Vec3& p) const noexcept {
-    const Parts d = parts(p);
+  double squared(const Vec3& p) const noexcept { return squared(parts(p)); }
+  // The same from p's parts(p).
+  static double squared(const Parts& d) noexcept {
     return d.across * d.across + d.outside * d.outside;
   }
 
@@ -78,7 +79,7 @@ struct DistanceBound {
   // The same from p's parts(p).
   static bool beyond(const Parts& d, double distance) noexcept {
     const double reach = distance * (1.0 + 1e-9) + 1e-12;
-    return d.across * d.across + d.outside * d.outside > reach * reach;
+    return squared(d) > reach * reach;
   }
 };
 

@@ -16,23 +16,37 @@ double exact_distance(const Triangle& tri, const Vec3& p) {
   return (p - closest_feature(tri, p).point).norm();
 }
 
+// Random points and triangles around the size of a drum mesh's facets [m].
+class RandomGeometry {
+ public:
+  explicit RandomGeometry(std::uint64_t seed) : random_(seed) {}
+  Vec3 vec() { return Vec3(unit_(random_), unit_(random_), unit_(random_)); }
+  // A triangle within 10 mm of its first vertex, near the origin; its third side `thin` times
+  // as long (thin slivers for thin < 1).
+  Triangle triangle(double thin = 1.0) {
+    Triangle tri;
+    tri.v[0] = 0.1 * vec();
+    tri.v[1] = tri.v[0] + 0.01 * vec();
+    tri.v[2] = tri.v[0] + 0.01 * vec() * thin;
+    return tri;
+  }
+
+ private:
+  std::mt19937_64 random_;
+  std::uniform_real_distribution<double> unit_{-1.0, 1.0};
+};
+
 // The bound is what lets the contact loops skip a candidate, so it must never exceed the true
 // distance: if it did, a touching bead would lose its wall contact.
 TEST(DistanceBound, NeverExceedsTheTrueDistanceAndIsTightOverTheFace) {
-  std::mt19937_64 random(20261217);
-  std::uniform_real_distribution<double> unit(-1.0, 1.0);
-  const auto vec = [&] { return Vec3(unit(random), unit(random), unit(random)); };
+  RandomGeometry random(20261217);
   int tight = 0;
   for (int t = 0; t < 2000; ++t) {
-    Triangle tri;
-    // Thin slivers as well as fat triangles, around the size of a drum mesh's facets [m].
-    const Vec3 origin = 0.1 * vec();
-    tri.v[0] = origin;
-    tri.v[1] = origin + 0.01 * vec();
-    tri.v[2] = origin + 0.01 * vec() * (t % 3 == 0 ? 0.01 : 1.0);
+    // Thin slivers as well as fat triangles.
+    const Triangle tri = random.triangle(t % 3 == 0 ? 0.01 : 1.0);
     const DistanceBound bound = distance_bound(tri);
     for (int s = 0; s < 50; ++s) {
-      const Vec3 p = origin + 0.02 * vec();
+      const Vec3 p = tri.v[0] + 0.02 * random.vec();
       const double exact = exact_distance(tri, p);
       const double lower = std::sqrt(bound.squared(p));
       EXPECT_LE(lower, exact * (1.0 + 1e-12) + 1e-15) << "triangle " << t << " point " << s;
@@ -80,26 +94,20 @@ TEST(DistanceBound, OtherElementsAndDegenerateTrianglesAreNeverSkipped) {
 // nothing else of the triangle): the same point, normal and distance as the exact query, to
 // rounding; a centre projecting outside is left to the exact query.
 TEST(DistanceBound, FacePointIsTheExactQuerysFaceContact) {
-  std::mt19937_64 random(20261218);
-  std::uniform_real_distribution<double> unit(-1.0, 1.0);
-  const auto vec = [&] { return Vec3(unit(random), unit(random), unit(random)); };
+  RandomGeometry random(20261218);
   constexpr double kReach = 0.004;  // a bead's radius [m]
   int over_face = 0;
   int touching = 0;
   for (int t = 0; t < 2000; ++t) {
-    Triangle tri;
-    const Vec3 origin = 0.1 * vec();
-    tri.v[0] = origin;
-    tri.v[1] = origin + 0.01 * vec();
-    tri.v[2] = origin + 0.01 * vec();
+    const Triangle tri = random.triangle();
     const DistanceBound bound = distance_bound(tri);
     for (int s = 0; s < 50; ++s) {
-      const Vec3 p = origin + 0.01 * vec();
+      const Vec3 p = tri.v[0] + 0.01 * random.vec();
       std::optional<ClosestPoint> face;
       const bool decided = bound.face_point(p, kReach, face);
       const TriangleFeature feature = closest_feature(tri, p).feature;
       const auto exact = closest_point(tri, p, kReach);
-      const double exact_distance = (p - closest_feature(tri, p).point).norm();
+      const double true_distance = exact_distance(tri, p);
       if (!decided) {
         // Projecting outside: the closest point is on an edge or vertex (or, at a tie, on both).
         EXPECT_TRUE(feature != TriangleFeature::kFace || bound.parts(p).outside < 1e-15)
@@ -108,11 +116,11 @@ TEST(DistanceBound, FacePointIsTheExactQuerysFaceContact) {
       }
       ++over_face;
       EXPECT_TRUE(feature == TriangleFeature::kFace ||
-                  exact_distance - std::abs(bound.parts(p).across) < 1e-15)
+                  true_distance - std::abs(bound.parts(p).across) < 1e-15)
           << "triangle " << t << " point " << s;
       ASSERT_EQ(face.has_value(), exact.has_value()) << "triangle " << t << " point " << s;
       if (!face) {
-        EXPECT_GT(exact_distance, kReach * (1.0 - 1e-12));
+        EXPECT_GT(true_distance, kReach * (1.0 - 1e-12));
         continue;
       }
       ++touching;
