@@ -114,7 +114,8 @@ class Simulation final : public Engine {
     total += bytes(wall_candidates_.candidate_start) + bytes(wall_candidates_.candidate_element) +
              bytes(wall_candidates_.candidate_slot) + bytes(wall_candidates_.slot_start) +
              bytes(wall_candidates_.slot_group) + bytes(wall_history_) + bytes(slot_touching_) +
-             bytes(slot_now_) + bytes(wall_near_);
+             bytes(slot_now_) + bytes(wall_near_) + bytes(wall_beads_) +
+             bytes(chunk_wall_bead_start_);
     total += bytes(spheres_) + bytes(contact_q_) + bytes(contact_bead_) + bytes(pair_owner_);
     total += bytes(previous_pairs_.row_start) + bytes(previous_pairs_.partner) +
              bytes(previous_touching_);
@@ -539,6 +540,18 @@ class Simulation final : public Engine {
                          slot_touching_);
     slot_now_.assign(wall_candidates_.slot_group.size(), 0);
     wall_near_.assign(wall_candidates_.candidate_element.size(), 0);
+    // The beads with wall candidates, in order, and where each chunk of kChunk beads starts
+    // among them (compute_forces).
+    wall_beads_.clear();
+    chunk_wall_bead_start_.assign(1, 0);
+    for (std::uint32_t i = 0; i < n; ++i) {
+      if (wall_candidates_.candidate_start[i] != wall_candidates_.candidate_start[i + 1]) {
+        wall_beads_.push_back(i);
+      }
+      if ((i + 1) % kChunk == 0 || i + 1 == n) {
+        chunk_wall_bead_start_.push_back(static_cast<std::uint32_t>(wall_beads_.size()));
+      }
+    }
 
     p_.position_at_build = p_.position;
     time_at_build_ = time_;
@@ -571,14 +584,16 @@ class Simulation final : public Engine {
       double power = 0.0;
       const std::uint32_t last = static_cast<std::uint32_t>(std::min(n, (c + 1) * kChunk));
       const auto first = static_cast<std::uint32_t>(c * kChunk);
-      for (std::uint32_t i = first; i < last; ++i) {
-        p_.force[i] += p_.mass[i] * scene_.gravity;
-        if (mark_walls_) mark_near_walls(i);
+      for (std::uint32_t i = first; i < last; ++i) p_.force[i] += p_.mass[i] * scene_.gravity;
+      // Most beads have no wall candidate: only those that have are visited.
+      const std::uint32_t* wall_bead = wall_beads_.data();
+      const std::uint32_t wall_first = chunk_wall_bead_start_[c];
+      const std::uint32_t wall_last = chunk_wall_bead_start_[c + 1];
+      if (mark_walls_) {
+        for (std::uint32_t b = wall_first; b < wall_last; ++b) mark_near_walls(wall_bead[b]);
       }
-      // (Most beads have no wall candidate: the test is here, not behind a call.)
-      const std::uint32_t* candidate_start = wall_candidates_.candidate_start.data();
-      for (std::uint32_t i = first; i < last; ++i) {
-        if (candidate_start[i] != candidate_start[i + 1]) power += wall_forces(i, update_history);
+      for (std::uint32_t b = wall_first; b < wall_last; ++b) {
+        power += wall_forces(wall_bead[b], update_history);
       }
       chunk_power_[c] = power;
     }
@@ -1248,9 +1263,11 @@ class Simulation final : public Engine {
   std::vector<History> wall_history_;
   std::vector<std::uint8_t> slot_touching_;
   std::vector<std::uint8_t> slot_now_;
-  std::vector<std::uint8_t> wall_near_;  // per candidate: within reach this step (pass 1)
-  bool mark_walls_ = false;              // some element has a distance bound: run pass 1
-                                         // (not with reference_search)
+  std::vector<std::uint8_t> wall_near_;    // per candidate: within reach this step (pass 1)
+  std::vector<std::uint32_t> wall_beads_;  // beads with wall candidates, in order
+  std::vector<std::uint32_t> chunk_wall_bead_start_;  // per chunk, its first in wall_beads_
+  bool mark_walls_ = false;  // some element has a distance bound: run pass 1
+                             // (not with reference_search)
 
   double time_at_build_ = 0.0;
   std::uint64_t builds_ = 0;
