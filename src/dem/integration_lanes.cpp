@@ -66,6 +66,9 @@ DRUMIX_LANES_ENTRY Displacement kick_drift_lanes(const IntegrationArrays& a, std
     for (int k = 0; k < 3; ++k) x.r[k] = x.r[k] + dt_lanes * v.r[k];
     store_packed(a.position + c, x);
     kick(a.angular_velocity, a.inverse_inertia, a.torque, half_lanes, i);
+    const Packed zero{{_mm256_setzero_pd(), _mm256_setzero_pd(), _mm256_setzero_pd()}};
+    store_packed(a.force + c, zero);
+    store_packed(a.torque + c, zero);
 
     const drumix::lanes::Vec3 p = unpack(x);
     const drumix::lanes::Vec3 b = unpack(load_packed(a.position_at_build + c));

@@ -25,8 +25,8 @@ struct IntegrationArrays {
   const double* inverse_mass;
   const double* inverse_inertia;
   const double* radius;
-  const double* force;
-  const double* torque;
+  double* force;   // read by both passes; the opening pass then clears it for compute_forces
+  double* torque;  // likewise
   const double* position_at_build;
   double* velocity;
   double* position;
@@ -35,7 +35,8 @@ struct IntegrationArrays {
 };
 
 #if DRUMIX_HAVE_LANES
-// The opening half kick and the drift of beads first .. last − 1.
+// The opening half kick and the drift of beads first .. last − 1; their forces and torques are
+// then set to zero (the step's force loop adds to them), while their lines are in the cache.
 DRUMIX_LANES_ENTRY Displacement kick_drift_lanes(const IntegrationArrays& a, std::size_t first,
                                                  std::size_t last, double half, double dt);
 // The closing half kick of beads first .. last − 1.

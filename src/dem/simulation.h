@@ -395,6 +395,8 @@ class Simulation final : public Engine {
       p_.velocity[i] += half * p_.inverse_mass[i] * p_.force[i];
       p_.position[i] += dt_ * p_.velocity[i];
       p_.angular_velocity[i] += half * p_.inverse_inertia[i] * p_.torque[i];
+      p_.force[i] = drumix::Vec3::Zero();
+      p_.torque[i] = drumix::Vec3::Zero();
       const drumix::Vec3& x = p_.position[i];
       spheres_[i].x = x.x();
       spheres_[i].y = x.y();
@@ -408,7 +410,7 @@ class Simulation final : public Engine {
     time_ = static_cast<double>(step_) * dt_;
     update_wall_poses();
     if (needs_rebuild(max_sq)) rebuild();
-    compute_forces(/*update_history=*/true);
+    compute_forces(/*update_history=*/true, /*cleared=*/true);
 #if DRUMIX_HAVE_LANES
     if (in_lanes > 0) {
       const IntegrationArrays arrays = integration_arrays();
@@ -561,12 +563,17 @@ class Simulation final : public Engine {
 
   // ---- forces ----
 
-  void compute_forces(bool update_history) {
+  // The forces and torques of all beads from their contacts, walls and gravity. `cleared`: the
+  // step's opening pass has already set them to zero (in the same pass that read them last),
+  // which spares a pass over both arrays.
+  void compute_forces(bool update_history, bool cleared = false) {
     const std::size_t n = p_.size();
-    DRUMIX_OMP(omp parallel for num_threads(threads_) schedule(static) if (threads_ > 1))
-    for (std::size_t i = 0; i < n; ++i) {
-      p_.force[i] = drumix::Vec3::Zero();
-      p_.torque[i] = drumix::Vec3::Zero();
+    if (!cleared) {
+      DRUMIX_OMP(omp parallel for num_threads(threads_) schedule(static) if (threads_ > 1))
+      for (std::size_t i = 0; i < n; ++i) {
+        p_.force[i] = drumix::Vec3::Zero();
+        p_.torque[i] = drumix::Vec3::Zero();
+      }
     }
     if (threads_ > 1) {
       parallel_pair_forces(update_history);
