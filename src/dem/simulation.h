@@ -1157,9 +1157,14 @@ class Simulation final : public Engine {
     point = cp->point;
     wall_velocity = drumix::Vec3::Zero();
     if (pose.moving) {
-      point = motion.origin + pose.rotation * (cp->point - motion.origin);
+      // (Subexpressions evaluated one by one, so that GCC inlines Eigen's products and cross.)
+      const drumix::Vec3 body_offset = cp->point - motion.origin;
+      const drumix::Vec3 turned = pose.rotation * body_offset;
+      point = motion.origin + turned;
       normal = pose.rotation * cp->normal;
-      wall_velocity = pose.angular_speed * motion.axis.cross(point - motion.origin);
+      const drumix::Vec3 arm = point - motion.origin;
+      const drumix::Vec3 around = motion.axis.cross(arm);
+      wall_velocity = pose.angular_speed * around;
     }
     k = contact::wall_kinematics_along(pi, normal, delta, wall_velocity);
     return true;

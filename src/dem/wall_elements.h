@@ -31,8 +31,13 @@ struct WallPose {
   // World point x in the wall's body frame (its elements' frame), for a wall turning about
   // `origin`: the engine's contacts and the candidate search use the same expression, so both
   // agree on who is within reach.
+  // (Each step evaluated on its own: GCC does not inline Eigen's product of a nested
+  // expression, and the contact loops call this once per near candidate. The same operations.)
   drumix::Vec3 to_body(const drumix::Vec3& origin, const drumix::Vec3& x) const {
-    return moving ? drumix::Vec3(origin + rotation.transpose() * (x - origin)) : x;
+    if (!moving) return x;
+    const drumix::Vec3 offset = x - origin;
+    const drumix::Vec3 turned = rotation.transpose() * offset;
+    return origin + turned;
   }
 };
 
