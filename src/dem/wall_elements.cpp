@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <string>
+#include <unordered_map>
 
 #include "core/error.h"
 
@@ -14,14 +15,17 @@ WallElements collect_wall_elements(const std::vector<Wall>& walls) {
     if (!wall.history_groups.empty() && wall.history_groups.size() != wall.elements.size()) {
       throw drumix::Error("wall '" + wall.name + "'", "one history group per element needed");
     }
+    // This wall's groups so far, by their number within the wall (a search of out.groups for
+    // each element made loading a mesh grow with the square of its triangles).
+    std::unordered_map<std::uint32_t, std::uint32_t> group_of_local;
     for (std::uint32_t e = 0; e < wall.elements.size(); ++e) {
       const std::uint32_t local = wall.history_groups.empty() ? e : wall.history_groups[e];
       WallElementRef ref{wall.elements[e], w, 0, geometry::body_bounds(wall.elements[e]),
                          geometry::invariant_under(wall.elements[e], wall.motion)};
-      const auto key = std::make_pair(w, local);
-      const auto it = std::find(out.groups.begin(), out.groups.end(), key);
-      ref.group = static_cast<std::uint32_t>(it - out.groups.begin());
-      if (it == out.groups.end()) out.groups.push_back(key);
+      const auto [it, added] =
+          group_of_local.try_emplace(local, static_cast<std::uint32_t>(out.groups.size()));
+      ref.group = it->second;
+      if (added) out.groups.emplace_back(w, local);
       out.elements.push_back(ref);
       out.distance_bounds.push_back(geometry::distance_bound(wall.elements[e]));
       out.wall_of.push_back(w);
