@@ -974,13 +974,15 @@ class Simulation final : public Engine {
                                              const std::uint32_t* bead_list, std::uint32_t contacts,
                                              std::uint32_t end_bead, const CrossingForce* kept) {
     using namespace drumix::lanes;
-    const std::uint32_t* partner = pairs_.partner.data();
     drumix::Vec3* force = p_.force.data();
     drumix::Vec3* torque = p_.torque.data();
     drumix::Vec3 force_i = drumix::Vec3::Zero();
     drumix::Vec3 torque_i = drumix::Vec3::Zero();
     // This thread's chunk of forces (and 4 beyond, for the last group's unused lanes).
     LaneForceRows lane_forces[kLaneChunk + kWidth];
+    // Their partners j, as lane_forces_of read them: the sums below then need not look them up
+    // again through q_list and the list (two dependent loads a contact).
+    std::uint32_t lane_partner[kLaneChunk + kWidth];
     for (std::uint32_t chunk = 0; chunk < contacts; chunk += kLaneChunk) {
       const std::uint32_t chunk_end = std::min(contacts, chunk + kLaneChunk);
       for (std::uint32_t first = chunk; first < chunk_end; first += kWidth) {
@@ -990,10 +992,11 @@ class Simulation final : public Engine {
              k < std::min(contacts, first + kPrefetchAhead + kWidth); ++k) {
           __builtin_prefetch(&history_[q_list[k]]);
         }
-        lane_forces_of(q_list, bead_list, first, chunk_end, end_bead, &lane_forces[first - chunk]);
+        lane_forces_of(q_list, bead_list, first, chunk_end, end_bead, &lane_forces[first - chunk],
+                       &lane_partner[first - chunk]);
       }
       for (std::uint32_t k = chunk; k < chunk_end; ++k) {
-        const std::uint32_t j = partner[q_list[k]];
+        const std::uint32_t j = lane_partner[k - chunk];
         if (j >= end_bead) {
           force_i += kept->force_i;
           torque_i += kept->torque_i;
@@ -1035,23 +1038,24 @@ class Simulation final : public Engine {
   static constexpr std::uint32_t kLaneChunk = 64;      // contacts; 6 KiB of forces, in L1
   static constexpr std::uint32_t kPrefetchAhead = 16;  // contacts
 
-  // The forces of contacts first .. first + 3 (those before `end`) into out[0..3], and their
-  // histories written back (except for contacts with a partner at or beyond end_bead).
+  // The forces of contacts first .. first + 3 (those before `end`) into out[0..3] and their
+  // partners into out_partner[0..3], and their histories written back (except for contacts with
+  // a partner at or beyond end_bead).
   DRUMIX_LANES void lane_forces_of(const std::uint32_t* q_list, const std::uint32_t* bead_list,
                                    std::uint32_t first, std::uint32_t end, std::uint32_t end_bead,
-                                   LaneForceRows* out) {
+                                   LaneForceRows* out, std::uint32_t* out_partner) {
     // With one class of bead (a mono-disperse bed) every lane has the same coefficients: the
     // compiler then loads each once instead of gathering four.
     if (pair_coefficients_.size() == 1) {
-      lane_forces_with<true>(q_list, bead_list, first, end, end_bead, out);
+      lane_forces_with<true>(q_list, bead_list, first, end, end_bead, out, out_partner);
     } else {
-      lane_forces_with<false>(q_list, bead_list, first, end, end_bead, out);
+      lane_forces_with<false>(q_list, bead_list, first, end, end_bead, out, out_partner);
     }
   }
   template <bool kOneClass>
   DRUMIX_LANES void lane_forces_with(const std::uint32_t* q_list, const std::uint32_t* bead_list,
                                      std::uint32_t first, std::uint32_t end, std::uint32_t end_bead,
-                                     LaneForceRows* out) {
+                                     LaneForceRows* out, std::uint32_t* out_partner) {
     using namespace drumix::lanes;
     const std::uint32_t* partner = pairs_.partner.data();
     const Sphere* spheres = spheres_.data();
@@ -1073,6 +1077,7 @@ class Simulation final : public Engine {
                        : &pair_coefficients(particle_class[i[l]], particle_class[j[l]]);
       h[l] = &history_[q];
       keep[l] = k <= last && j[l] < end_bead;
+      out_partner[l] = j[l];
     }
     // Positions and radii from spheres_ (the same values as position and radius), in one aligned
     // record per bead.
