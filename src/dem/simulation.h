@@ -592,15 +592,13 @@ class Simulation final : public Engine {
       const std::uint32_t last = static_cast<std::uint32_t>(std::min(n, (c + 1) * kChunk));
       const auto first = static_cast<std::uint32_t>(c * kChunk);
       for (std::uint32_t i = first; i < last; ++i) p_.force[i] += p_.mass[i] * scene_.gravity;
-      // Most beads have no wall candidate: only those that have are visited.
-      const std::uint32_t* wall_bead = wall_beads_.data();
-      const std::uint32_t wall_first = chunk_wall_bead_start_[c];
-      const std::uint32_t wall_last = chunk_wall_bead_start_[c + 1];
-      if (mark_walls_) {
-        for (std::uint32_t b = wall_first; b < wall_last; ++b) mark_near_walls(wall_bead[b]);
-      }
-      for (std::uint32_t b = wall_first; b < wall_last; ++b) {
-        power += wall_forces(wall_bead[b], update_history);
+#if DRUMIX_HAVE_LANES
+      if (lanes_) {
+        power += chunk_wall_forces_avx2(c, update_history);
+      } else
+#endif
+      {
+        power += chunk_wall_forces(c, update_history);
       }
       chunk_power_[c] = power;
     }
@@ -611,12 +609,34 @@ class Simulation final : public Engine {
     }
   }
 
+  // The wall forces of chunk c's beads (those with wall candidates): pass 1, then pass 2;
+  // returns their power [W].
+  DRUMIX_ALWAYS_INLINE double chunk_wall_forces(std::size_t c, bool update_history) {
+    double power = 0.0;
+    const std::uint32_t* wall_bead = wall_beads_.data();
+    const std::uint32_t wall_first = chunk_wall_bead_start_[c];
+    const std::uint32_t wall_last = chunk_wall_bead_start_[c + 1];
+    if (mark_walls_) {
+      for (std::uint32_t b = wall_first; b < wall_last; ++b) mark_near_walls(wall_bead[b]);
+    }
+    for (std::uint32_t b = wall_first; b < wall_last; ++b) {
+      power += wall_forces(wall_bead[b], update_history);
+    }
+    return power;
+  }
+#if DRUMIX_HAVE_LANES
+  // The same compiled for AVX2 (where the CPU has it): the scalar code, in VEX encoding.
+  DRUMIX_LANES_ENTRY double chunk_wall_forces_avx2(std::size_t c, bool update_history) {
+    return chunk_wall_forces(c, update_history);
+  }
+#endif
+
   // Pass 1 of the wall forces of bead i: which of its candidates are within reach now, into
   // wall_near_, with their elements fetched into the cache. The elements are large (a mesh
   // triangle carries its neighbours' edge and vertex directions) and a bed touches them in no
   // order the cache can guess: reading each one only when its contact is computed cost half
   // the wall forces' time in cache misses.
-  void mark_near_walls(std::uint32_t i) {
+  DRUMIX_ALWAYS_INLINE void mark_near_walls(std::uint32_t i) {
     const drumix::Vec3& position = p_.position[i];
     const double radius = p_.radius[i];
     // The bead's centre in the frame of the last wall seen: a bead's candidates come by group,
@@ -651,7 +671,7 @@ class Simulation final : public Engine {
   }
 
   // Pass 2: the wall contacts of bead i, added to its force and torque; returns their power [W].
-  double wall_forces(std::uint32_t i, bool update_history) {
+  DRUMIX_ALWAYS_INLINE double wall_forces(std::uint32_t i, bool update_history) {
     double power = 0.0;
     const contact::ParticleState pi{p_.position[i], p_.velocity[i], p_.angular_velocity[i],
                                     p_.radius[i]};
@@ -1138,9 +1158,8 @@ class Simulation final : public Engine {
   // max_distance: a triangle's face straight from its distance bound when the centre projects
   // onto it (most mesh contacts, at a fraction of the exact query's cost and none of its reads
   // of the large element), else the element's exact query.
-  std::optional<geometry::ClosestPoint> element_closest_point(std::uint32_t e,
-                                                              const drumix::Vec3& body,
-                                                              double max_distance) const {
+  DRUMIX_ALWAYS_INLINE std::optional<geometry::ClosestPoint> element_closest_point(
+      std::uint32_t e, const drumix::Vec3& body, double max_distance) const {
     std::optional<geometry::ClosestPoint> face;
     if (wall_elements_.distance_bounds[e].face_point(body, max_distance, face)) return face;
     return geometry::closest_point(wall_elements_.elements[e].element, body, max_distance);
@@ -1149,10 +1168,10 @@ class Simulation final : public Engine {
   // The contact of particle i with a wall element, if they overlap: its kinematics, the contact
   // point and the wall's velocity there, all in the world frame.
   // `body` is pi's centre in the wall's body frame (WallPose::to_body).
-  bool wall_contact(std::uint32_t e, std::uint32_t wall, const WallPose& pose,
-                    const contact::ParticleState& pi, const drumix::Vec3& body,
-                    contact::PairKinematics& k, drumix::Vec3& point,
-                    drumix::Vec3& wall_velocity) const {
+  DRUMIX_ALWAYS_INLINE bool wall_contact(std::uint32_t e, std::uint32_t wall, const WallPose& pose,
+                                         const contact::ParticleState& pi, const drumix::Vec3& body,
+                                         contact::PairKinematics& k, drumix::Vec3& point,
+                                         drumix::Vec3& wall_velocity) const {
     const auto& motion = scene_.walls[wall].motion;
     const auto cp = element_closest_point(e, body, pi.radius);
     if (!cp) return false;
