@@ -535,7 +535,8 @@ class Simulation final : public Engine {
       list_every_wall_element(wall_elements_, poses_, n, wall_candidates_);
     } else {
       wall_candidate_builder_.build(grid, scene_.walls, wall_elements_, poses_, time_, p_.position,
-                                    p_.radius, max_radius_, wall_margin, wall_candidates_);
+                                    p_.radius, max_radius_, wall_margin, wall_candidates_,
+                                    threads_);
     }
     carry_wall_histories(wall_candidates_, order, keep_history ? old_slot_start : no_old_slots,
                          old_slot_group, old_wall_history, old_slot_touching, wall_history_,
@@ -584,29 +585,58 @@ class Simulation final : public Engine {
 
     // Gravity, then the walls, bead by bead. The walls' power is summed per fixed chunk of beads
     // and the chunks in order, so the work done by the walls is the same on any thread count.
+    // Each thread takes a run of consecutive chunks with an equal share of the wall candidates
+    // (where the walls cost) and of the beads: the candidates gather where the bed meets the
+    // drum and the paddles, so equal numbers of chunks are unequal work.
     const std::size_t chunks = (n + kChunk - 1) / kChunk;
     chunk_power_.assign(chunks, 0.0);
-    DRUMIX_OMP(omp parallel for num_threads(threads_) schedule(static) if (threads_ > 1))
-    for (std::size_t c = 0; c < chunks; ++c) {
-      double power = 0.0;
-      const std::uint32_t last = static_cast<std::uint32_t>(std::min(n, (c + 1) * kChunk));
-      const auto first = static_cast<std::uint32_t>(c * kChunk);
-      for (std::uint32_t i = first; i < last; ++i) p_.force[i] += p_.mass[i] * scene_.gravity;
-#if DRUMIX_HAVE_LANES
-      if (lanes_) {
-        power += chunk_wall_forces_avx2(c, update_history);
-      } else
-#endif
-      {
-        power += chunk_wall_forces(c, update_history);
+    DRUMIX_OMP(omp parallel num_threads(threads_) if (threads_ > 1)) {
+      const auto [chunk_first, chunk_end] =
+          wall_chunks_of_thread(chunks, drumix::thread_index(), drumix::team_size());
+      for (std::size_t c = chunk_first; c < chunk_end; ++c) {
+        chunk_power_[c] = chunk_forces(c, update_history);
       }
-      chunk_power_[c] = power;
     }
     if (update_history) {
       double power = 0.0;
       for (const double p : chunk_power_) power += p;
       work_by_walls_ += power * dt_;
     }
+  }
+
+  // Thread t's run of chunks [first, end) among `chunks` for a team of `team`: the chunks up to
+  // the one in which the running weight (a bead's wall candidates count 8, the bead itself 1)
+  // passes t / team of the whole.
+  std::pair<std::size_t, std::size_t> wall_chunks_of_thread(std::size_t chunks, int t,
+                                                            int team) const {
+    if (team <= 1) return {0, chunks};
+    const std::size_t n = p_.size();
+    const std::uint32_t* candidate_start = wall_candidates_.candidate_start.data();
+    const auto weight_before = [&](std::size_t c) {  // the weight of chunks 0 .. c - 1
+      const std::size_t bead = std::min(n, c * kChunk);
+      return static_cast<double>(bead) + 8.0 * candidate_start[bead];
+    };
+    const double total = weight_before(chunks);
+    const auto boundary = [&](int k) {  // the first chunk of thread k
+      if (k >= team) return chunks;
+      const double target = total * k / team;
+      std::size_t c = 0;
+      while (c < chunks && weight_before(c + 1) <= target) ++c;
+      return c;
+    };
+    return {boundary(t), boundary(t + 1)};
+  }
+
+  // Gravity and the walls for chunk c's beads; returns the walls' power [W].
+  double chunk_forces(std::size_t c, bool update_history) {
+    const std::size_t n = p_.size();
+    const std::uint32_t last = static_cast<std::uint32_t>(std::min(n, (c + 1) * kChunk));
+    const auto first = static_cast<std::uint32_t>(c * kChunk);
+    for (std::uint32_t i = first; i < last; ++i) p_.force[i] += p_.mass[i] * scene_.gravity;
+#if DRUMIX_HAVE_LANES
+    if (lanes_) return chunk_wall_forces_avx2(c, update_history);
+#endif
+    return chunk_wall_forces(c, update_history);
   }
 
   // The wall forces of chunk c's beads (those with wall candidates): pass 1, then pass 2;

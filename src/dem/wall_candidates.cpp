@@ -4,6 +4,7 @@
 #include <array>
 #include <utility>
 
+#include "core/parallel.h"
 #include "geometry/aabb.h"
 
 namespace dem {
@@ -22,8 +23,9 @@ void start_candidates(std::size_t particles, WallCandidates& out) {
 // Particle i's candidates `found` (in group order), each in its group's slot: one history slot
 // per group.
 void append_candidates(const std::vector<WallElementRef>& elements, std::uint32_t i,
-                       const std::vector<std::uint32_t>& found, WallCandidates& out) {
-  for (const std::uint32_t e : found) {
+                       const std::uint32_t* found, std::size_t count, WallCandidates& out) {
+  for (std::size_t k = 0; k < count; ++k) {
+    const std::uint32_t e = found[k];
     if (out.slot_group.size() == out.slot_start[i] || out.slot_group.back() != elements[e].group) {
       out.slot_group.push_back(elements[e].group);
     }
@@ -41,7 +43,7 @@ void WallCandidateBuilder::build(const CellGrid& grid, const std::vector<Wall>& 
                                  const std::vector<WallPose>& poses, double time,
                                  const std::vector<drumix::Vec3>& positions,
                                  const std::vector<double>& radius, double max_radius,
-                                 double margin, WallCandidates& out) {
+                                 double margin, WallCandidates& out, int threads) {
   const std::vector<WallElementRef>& elements = wall_elements.elements;
   const std::size_t n = positions.size();
   const std::size_t cells = grid.cell_count();
@@ -91,32 +93,60 @@ void WallCandidateBuilder::build(const CellGrid& grid, const std::vector<Wall>& 
     }
   }
 
-  start_candidates(n, out);
-  auto& found = found_;
-  for (std::uint32_t i = 0; i < n; ++i) {
+  // Each thread searches a contiguous range of particles into its own list (each particle's
+  // candidates in group order, then element order, and their count); the lists are then
+  // appended in particle order, so the result is the same on any thread count.
+  const int teams = std::max(1, threads);
+  found_.resize(static_cast<std::size_t>(teams));
+  found_count_.resize(n);
+  std::size_t searched_by = 1;  // the team OpenMP actually gave
+  DRUMIX_OMP(omp parallel num_threads(teams) if (teams > 1)) {
+    const auto t = static_cast<std::size_t>(drumix::thread_index());
+    const std::size_t team = static_cast<std::size_t>(drumix::team_size());
+    if (t == 0) searched_by = team;
+    std::vector<std::uint32_t>& found = found_[t];
     found.clear();
-    const std::uint32_t c = grid.cell_of(positions[i]);
-    for (std::uint32_t m = cell_start[c]; m < cell_start[c + 1]; ++m) {
-      const std::uint32_t e = cell_elements[m];
-      const auto& ref = elements[e];
-      const drumix::Vec3 body =
-          poses[ref.wall].to_body(walls[ref.wall].motion.origin, positions[i]);
-      if (geometry::within_reach(ref.element, body, radius[i] + margin)) {
-        found.push_back(e);
+    for (std::size_t i = n * t / team; i < n * (t + 1) / team; ++i) {
+      const std::size_t first = found.size();
+      const std::uint32_t c = grid.cell_of(positions[i]);
+      for (std::uint32_t m = cell_start[c]; m < cell_start[c + 1]; ++m) {
+        const std::uint32_t e = cell_elements[m];
+        const auto& ref = elements[e];
+        const drumix::Vec3 body =
+            poses[ref.wall].to_body(walls[ref.wall].motion.origin, positions[i]);
+        if (geometry::within_reach(ref.element, body, radius[i] + margin)) {
+          found.push_back(e);
+        }
       }
+      std::sort(found.begin() + static_cast<std::ptrdiff_t>(first), found.end(),
+                [&](std::uint32_t a, std::uint32_t b) {
+                  return std::make_pair(elements[a].group, a) <
+                         std::make_pair(elements[b].group, b);
+                });
+      found_count_[i] = static_cast<std::uint32_t>(found.size() - first);
     }
-    // Group order, then element order.
-    std::sort(found.begin(), found.end(), [&](std::uint32_t a, std::uint32_t b) {
-      return std::make_pair(elements[a].group, a) < std::make_pair(elements[b].group, b);
-    });
-    append_candidates(elements, i, found, out);
+  }
+  start_candidates(n, out);
+  const std::size_t team = searched_by;
+  for (std::size_t t = 0; t < team; ++t) {
+    const std::uint32_t* next = found_[t].data();
+    for (std::size_t i = n * t / team; i < n * (t + 1) / team; ++i) {
+      append_candidates(elements, static_cast<std::uint32_t>(i), next, found_count_[i], out);
+      next += found_count_[i];
+    }
   }
 }
 
 std::size_t WallCandidateBuilder::memory_bytes() const {
   return cell_start_.capacity() * sizeof(cell_start_[0]) + ranges_.capacity() * sizeof(ranges_[0]) +
          binned_.capacity() +
-         (cell_elements_.capacity() + fill_.capacity() + found_.capacity()) * sizeof(std::uint32_t);
+         (cell_elements_.capacity() + fill_.capacity() + found_count_.capacity()) *
+             sizeof(std::uint32_t) +
+         [&] {
+           std::size_t bytes = 0;
+           for (const auto& f : found_) bytes += f.capacity() * sizeof(std::uint32_t);
+           return bytes;
+         }();
 }
 
 void list_every_wall_element(const WallElements& elements, const std::vector<WallPose>& poses,
@@ -130,7 +160,7 @@ void list_every_wall_element(const WallElements& elements, const std::vector<Wal
   });
   start_candidates(particles, out);
   for (std::uint32_t i = 0; i < particles; ++i) {
-    append_candidates(elements.elements, i, active, out);
+    append_candidates(elements.elements, i, active.data(), active.size(), out);
   }
 }
 

@@ -33,11 +33,12 @@ struct WallCandidates {
 class WallCandidateBuilder {
  public:
   // Candidates of the particles at `positions` (radii `radius`) among the active elements of
-  // `walls` as they stand at `time` (`poses`), into `out`.
+  // `walls` as they stand at `time` (`poses`), into `out`, searched on `threads` threads (the
+  // same result on any count).
   void build(const CellGrid& grid, const std::vector<Wall>& walls, const WallElements& elements,
              const std::vector<WallPose>& poses, double time,
              const std::vector<drumix::Vec3>& positions, const std::vector<double>& radius,
-             double max_radius, double margin, WallCandidates& out);
+             double max_radius, double margin, WallCandidates& out, int threads = 1);
 
   // Bytes held by the working arrays.
   std::size_t memory_bytes() const;
@@ -46,10 +47,11 @@ class WallCandidateBuilder {
   // Working arrays, reused from one build to the next.
   std::vector<std::uint32_t> cell_start_;  // per cell, its first entry in cell_elements_
   std::vector<std::pair<std::array<int, 3>, std::array<int, 3>>> ranges_;  // per element, its cells
-  std::vector<std::uint8_t> binned_;          // per element: inside the grid and active
-  std::vector<std::uint32_t> cell_elements_;  // the elements of each cell
-  std::vector<std::uint32_t> fill_;           // per cell, the next free entry while binning
-  std::vector<std::uint32_t> found_;          // one particle's candidates
+  std::vector<std::uint8_t> binned_;               // per element: inside the grid and active
+  std::vector<std::uint32_t> cell_elements_;       // the elements of each cell
+  std::vector<std::uint32_t> fill_;                // per cell, the next free entry while binning
+  std::vector<std::vector<std::uint32_t>> found_;  // per thread, its particles' candidates
+  std::vector<std::uint32_t> found_count_;         // per particle, how many it has
 };
 
 // The oracle for WallCandidateBuilder (scene option reference_search): every active element is a
