@@ -118,6 +118,20 @@ TEST(WallCandidates, EachParticleGetsTheActiveElementsWithinReachInGroupOrder) {
   }
   EXPECT_GT(listed, 500u);  // box faces and paddle faces both near some particles
   EXPECT_GT(builder.memory_bytes(), 0u);
+
+  // On several threads (each searching a range of particles): the very same lists. Without
+  // OpenMP the build runs on one thread and this compares it with itself.
+  for (const int threads : {2, 3, 7}) {
+    WallCandidateBuilder threaded_builder;
+    WallCandidates threaded;
+    threaded_builder.build(grid, walls, elements, poses, time, positions, radius, 0.004, skin,
+                           threaded, threads);
+    EXPECT_EQ(threaded.candidate_start, out.candidate_start) << threads << " threads";
+    EXPECT_EQ(threaded.candidate_element, out.candidate_element) << threads << " threads";
+    EXPECT_EQ(threaded.candidate_slot, out.candidate_slot) << threads << " threads";
+    EXPECT_EQ(threaded.slot_start, out.slot_start) << threads << " threads";
+    EXPECT_EQ(threaded.slot_group, out.slot_group) << threads << " threads";
+  }
 }
 
 TEST(WallElements, HistoryGroupsMustMatchTheElements) {
