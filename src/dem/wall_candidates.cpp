@@ -99,14 +99,16 @@ void WallCandidateBuilder::build(const CellGrid& grid, const std::vector<Wall>& 
   const int teams = std::max(1, threads);
   found_.resize(static_cast<std::size_t>(teams));
   found_count_.resize(n);
-  std::size_t searched_by = 1;  // the team OpenMP actually gave
+  std::size_t team = 1;  // the team OpenMP actually gave
+  // The first particle of thread t in a team of `of` (thread `of` ends the last range).
+  const auto first_of = [n](std::size_t t, std::size_t of) { return n * t / of; };
   DRUMIX_OMP(omp parallel num_threads(teams) if (teams > 1)) {
     const auto t = static_cast<std::size_t>(drumix::thread_index());
-    const std::size_t team = static_cast<std::size_t>(drumix::team_size());
-    if (t == 0) searched_by = team;
+    const auto size = static_cast<std::size_t>(drumix::team_size());
+    if (t == 0) team = size;
     std::vector<std::uint32_t>& found = found_[t];
     found.clear();
-    for (std::size_t i = n * t / team; i < n * (t + 1) / team; ++i) {
+    for (std::size_t i = first_of(t, size); i < first_of(t + 1, size); ++i) {
       const std::size_t first = found.size();
       const std::uint32_t c = grid.cell_of(positions[i]);
       for (std::uint32_t m = cell_start[c]; m < cell_start[c + 1]; ++m) {
@@ -127,10 +129,9 @@ void WallCandidateBuilder::build(const CellGrid& grid, const std::vector<Wall>& 
     }
   }
   start_candidates(n, out);
-  const std::size_t team = searched_by;
   for (std::size_t t = 0; t < team; ++t) {
     const std::uint32_t* next = found_[t].data();
-    for (std::size_t i = n * t / team; i < n * (t + 1) / team; ++i) {
+    for (std::size_t i = first_of(t, team); i < first_of(t + 1, team); ++i) {
       append_candidates(elements, static_cast<std::uint32_t>(i), next, found_count_[i], out);
       next += found_count_[i];
     }
@@ -138,15 +139,10 @@ void WallCandidateBuilder::build(const CellGrid& grid, const std::vector<Wall>& 
 }
 
 std::size_t WallCandidateBuilder::memory_bytes() const {
+  std::size_t words = cell_elements_.capacity() + fill_.capacity() + found_count_.capacity();
+  for (const auto& found : found_) words += found.capacity();
   return cell_start_.capacity() * sizeof(cell_start_[0]) + ranges_.capacity() * sizeof(ranges_[0]) +
-         binned_.capacity() +
-         (cell_elements_.capacity() + fill_.capacity() + found_count_.capacity()) *
-             sizeof(std::uint32_t) +
-         [&] {
-           std::size_t bytes = 0;
-           for (const auto& f : found_) bytes += f.capacity() * sizeof(std::uint32_t);
-           return bytes;
-         }();
+         binned_.capacity() + words * sizeof(std::uint32_t);
 }
 
 void list_every_wall_element(const WallElements& elements, const std::vector<WallPose>& poses,

@@ -1,6 +1,5 @@
 #include "dem/wall_elements.h"
 
-#include <algorithm>
 #include <string>
 #include <unordered_map>
 
