@@ -20,6 +20,7 @@
 #include "core/lanes.h"
 #include "core/parallel.h"
 #include "core/random.h"
+#include "core/ready_flag.h"
 #include "dem/cell_grid.h"
 #include "dem/contact_tables.h"
 #include "dem/engine.h"
@@ -115,14 +116,14 @@ class Simulation final : public Engine {
              bytes(wall_candidates_.candidate_slot) + bytes(wall_candidates_.slot_start) +
              bytes(wall_candidates_.slot_group) + bytes(wall_history_) + bytes(slot_touching_) +
              bytes(slot_now_) + bytes(wall_near_) + bytes(wall_beads_) +
-             bytes(chunk_wall_bead_start_);
+             bytes(chunk_wall_bead_start_) + bytes(wall_bead_power_);
     total += bytes(spheres_) + bytes(contact_q_) + bytes(contact_bead_) + bytes(pair_owner_);
     total += bytes(previous_pairs_.row_start) + bytes(previous_pairs_.partner) +
              bytes(previous_touching_);
     total += pair_list_builder_.memory_bytes() + bytes(scratch_order_) + bytes(scratch_keys_) +
              wall_candidate_builder_.memory_bytes();
-    total += bytes(chunk_power_) + bytes(block_start_);
-    for (const auto& c : crossing_) total += bytes(c);
+    total += bytes(chunk_power_) + bytes(block_start_) + bytes(block_tail_);
+    for (const auto& c : crossing_) total += bytes(c.q) + bytes(c.bead) + bytes(c.forces);
     return total;
   }
 
@@ -410,17 +411,8 @@ class Simulation final : public Engine {
     time_ = static_cast<double>(step_) * dt_;
     update_wall_poses();
     if (needs_rebuild(max_sq)) rebuild();
-    compute_forces(/*update_history=*/true, /*cleared=*/true);
-#if DRUMIX_HAVE_LANES
-    if (in_lanes > 0) {
-      const IntegrationArrays arrays = integration_arrays();
-      const std::size_t blocks = (in_lanes + kLaneBlock - 1) / kLaneBlock;
-      DRUMIX_OMP(omp parallel for num_threads(threads_) schedule(static) if (threads_ > 1))
-      for (std::size_t b = 0; b < blocks; ++b) {
-        kick_lanes(arrays, b * kLaneBlock, std::min(in_lanes, (b + 1) * kLaneBlock), half);
-      }
-    }
-#endif
+    // The closing half kick of the beads in lanes runs as their forces are done.
+    compute_forces(/*update_history=*/true, /*cleared=*/true, /*kick_end=*/in_lanes);
     for (std::size_t i = in_lanes; i < n; ++i) {
       p_.velocity[i] += half * p_.inverse_mass[i] * p_.force[i];
       p_.angular_velocity[i] += half * p_.inverse_inertia[i] * p_.torque[i];
@@ -559,6 +551,7 @@ class Simulation final : public Engine {
     p_.position_at_build = p_.position;
     time_at_build_ = time_;
     ++builds_;
+    bead_split_team_ = 0;
     sync_spheres();
   }
 
@@ -566,8 +559,9 @@ class Simulation final : public Engine {
 
   // The forces and torques of all beads from their contacts, walls and gravity. `cleared`: the
   // step's opening pass has already set them to zero (in the same pass that read them last),
-  // which spares a pass over both arrays.
-  void compute_forces(bool update_history, bool cleared = false) {
+  // which spares a pass over both arrays. Beads 0 .. kick_end - 1 (a multiple of four, beads in
+  // lanes) then get the step's closing half kick.
+  void compute_forces(bool update_history, bool cleared = false, std::size_t kick_end = 0) {
     const std::size_t n = p_.size();
     if (!cleared) {
       DRUMIX_OMP(omp parallel for num_threads(threads_) schedule(static) if (threads_ > 1))
@@ -576,26 +570,24 @@ class Simulation final : public Engine {
         p_.torque[i] = drumix::Vec3::Zero();
       }
     }
+    const std::size_t chunks = (n + kChunk - 1) / kChunk;
+    chunk_power_.assign(chunks, 0.0);
     if (threads_ > 1) {
-      parallel_pair_forces(update_history);
+      parallel_forces(update_history, kick_end);
     } else {
       detect_pair_contacts();
       pair_forces(update_history);
-    }
-
-    // Gravity, then the walls, bead by bead. The walls' power is summed per fixed chunk of beads
-    // and the chunks in order, so the work done by the walls is the same on any thread count.
-    // Each thread takes a run of consecutive chunks with an equal share of the wall candidates
-    // (where the walls cost) and of the beads: the candidates gather where the bed meets the
-    // drum and the paddles, so equal numbers of chunks are unequal work.
-    const std::size_t chunks = (n + kChunk - 1) / kChunk;
-    chunk_power_.assign(chunks, 0.0);
-    DRUMIX_OMP(omp parallel num_threads(threads_) if (threads_ > 1)) {
-      const auto [chunk_first, chunk_end] =
-          wall_chunks_of_thread(chunks, drumix::thread_index(), drumix::team_size());
-      for (std::size_t c = chunk_first; c < chunk_end; ++c) {
-        chunk_power_[c] = chunk_forces(c, update_history);
+      // Gravity, then the walls, bead by bead. The walls' power is summed per fixed chunk of
+      // beads and the chunks in order, so the work done by the walls is the same on any thread
+      // count.
+      for (std::size_t c = 0; c < chunks; ++c) {
+        const std::uint32_t first = static_cast<std::uint32_t>(c * kChunk);
+        const std::uint32_t last = static_cast<std::uint32_t>(std::min(n, (c + 1) * kChunk));
+        add_gravity(first, last);
+        chunk_power_[c] = wall_forces_of(chunk_wall_bead_start_[c], chunk_wall_bead_start_[c + 1],
+                                         update_history, nullptr);
       }
+      kick_beads(0, kick_end);
     }
     if (update_history) {
       double power = 0.0;
@@ -604,60 +596,210 @@ class Simulation final : public Engine {
     }
   }
 
-  // Thread t's run of chunks [first, end) among `chunks` for a team of `team`: the chunks up to
-  // the one in which the running weight (a bead's wall candidates count 8, the bead itself 1)
-  // passes t / team of the whole.
-  std::pair<std::size_t, std::size_t> wall_chunks_of_thread(std::size_t chunks, int t,
-                                                            int team) const {
-    if (team <= 1) return {0, chunks};
-    const std::size_t n = p_.size();
+  // compute_forces on several threads, with the same result bit for bit, in one parallel region.
+  // The serial pair forces (detect_pair_contacts + pair_forces) add contact (i, j) (i < j, rows
+  // by i) to bead j at once (force[j] -= F) and to bead i with the rest of i's row; so bead b
+  // gets -F of its contacts as a partner in row order, then the sum of its own row, then gravity
+  // and its walls. Here each thread takes a block of consecutive beads (about equal shares of
+  // the whole step's work, split_beads) and runs that same order over it, except for the few
+  // contacts whose partner lies in a later block (near a block boundary, as the beads are sorted
+  // along the cell grid): (A) each thread computes those first and keeps them; (B) once every
+  // earlier block has done (A), each thread adds the ones aimed at its block, from earlier
+  // blocks in row order, then runs its rows, taking the kept forces where its own contacts cross
+  // out. Its beads' forces are then complete: the same thread adds gravity and their walls and
+  // kicks them, with no barrier in between (a thread reads no bead of an earlier block, and the
+  // later blocks' beads it reads in (A) are kicked only after (A)). Every bead thus sums in the
+  // serial order, and every contact is computed once.
+  void parallel_forces(bool update_history, std::size_t kick_end) {
+    const std::uint32_t n = static_cast<std::uint32_t>(p_.size());
+    const std::size_t entries = pairs_.size();
+    if (contact_q_.size() < entries) contact_q_.resize(entries);
+    if (contact_bead_.size() < entries) contact_bead_.resize(entries);
+    if (wall_bead_power_.size() < wall_beads_.size()) wall_bead_power_.resize(wall_beads_.size());
+    const std::uint32_t* row_start = pairs_.row_start.data();
+    const std::uint32_t* partner = pairs_.partner.data();
+    drumix::Vec3* force = p_.force.data();
+    drumix::Vec3* torque = p_.torque.data();
+    const std::uint64_t generation = ++forces_generation_;
+
+    DRUMIX_OMP(omp parallel num_threads(threads_)) {
+      const int team = drumix::team_size();
+      DRUMIX_OMP(omp single) {
+        if (bead_split_team_ != team) split_beads(team);
+        crossing_.resize(static_cast<std::size_t>(team));
+        if (crossing_done_.size() < static_cast<std::size_t>(team)) {
+          crossing_done_ = std::vector<drumix::ReadyFlag>(static_cast<std::size_t>(team));
+        }
+      }  // (an implicit barrier)
+      const auto t = static_cast<std::size_t>(drumix::thread_index());
+      const std::uint32_t first_bead = block_start_[t];
+      const std::uint32_t end_bead = block_start_[t + 1];
+      // The block's touching pairs, in its own parts of contact_q_ and contact_bead_: first those
+      // of its tail, the rows from the first one with a partner in a later block, which the
+      // later blocks wait for; then those of the rows before.
+      const std::uint32_t tail_bead = block_tail_[t];
+      std::uint32_t* tail_q = contact_q_.data() + row_start[tail_bead];
+      std::uint32_t* tail_bead_of = contact_bead_.data() + row_start[tail_bead];
+      const std::uint32_t tail_contacts =
+          detect_contacts_any(tail_bead, end_bead, tail_q, tail_bead_of);
+      // (A) The contacts reaching into a later block.
+      BlockCrossing& crossing = crossing_[t];
+      crossing.q.clear();
+      crossing.bead.clear();
+      for (std::uint32_t k = 0; k < tail_contacts; ++k) {
+        if (partner[tail_q[k]] < end_bead) continue;
+        crossing.q.push_back(tail_q[k]);
+        crossing.bead.push_back(tail_bead_of[k]);
+      }
+      crossing_forces_any(crossing, update_history);
+      crossing_done_[t].set(generation);
+      std::uint32_t* head_q = contact_q_.data() + row_start[first_bead];
+      std::uint32_t* head_bead_of = contact_bead_.data() + row_start[first_bead];
+      const std::uint32_t head_contacts =
+          detect_contacts_any(first_bead, tail_bead, head_q, head_bead_of);
+      // (B) First what earlier blocks' rows gave this block's beads, in row order...
+      for (std::size_t s = 0; s < t; ++s) {
+        crossing_done_[s].wait_for(generation);
+        for (const CrossingForce& c : crossing_[s].forces) {
+          if (c.j < first_bead || c.j >= end_bead) continue;
+          force[c.j] -= c.force_i;
+          torque[c.j] += c.torque_j;
+        }
+      }
+      // ... then this block's rows, as pair_forces runs them (none before the tail crosses out),
+      run_contacts_any(head_q, head_bead_of, head_contacts, update_history, end_bead, nullptr);
+      run_contacts_any(tail_q, tail_bead_of, tail_contacts, update_history, end_bead,
+                       crossing.forces.data());
+      // ... then gravity and the walls, as compute_forces adds them, and the kick.
+      add_gravity(first_bead, end_bead);
+      block_wall_forces(first_bead, end_bead, update_history);
+      kick_beads(first_bead, std::min<std::size_t>(end_bead, kick_end));
+    }
+    // The chunks that two threads shared: their beads' powers summed in order, as one thread
+    // sums a whole chunk.
+    for (std::size_t k = 1; k + 1 < block_start_.size(); ++k) {
+      const std::uint32_t b = block_start_[k];
+      if (b % kChunk == 0 || b >= n) continue;
+      const std::size_t c = b / kChunk;
+      double power = 0.0;
+      for (std::uint32_t w = chunk_wall_bead_start_[c]; w < chunk_wall_bead_start_[c + 1]; ++w) {
+        power += wall_bead_power_[w];
+      }
+      chunk_power_[c] = power;
+    }
+  }
+
+  // Gravity and the walls of beads first .. end - 1 (a thread's block): a chunk wholly inside
+  // gets its walls' power into chunk_power_, the beads of a chunk the block shares with another
+  // theirs into wall_bead_power_ (parallel_forces sums them).
+  void block_wall_forces(std::uint32_t first, std::uint32_t end, bool update_history) {
+    if (first >= end) return;
+    const std::uint32_t* wall_bead = wall_beads_.data();
+    for (std::size_t c = first / kChunk; c <= (end - 1) / kChunk; ++c) {
+      const std::uint32_t chunk_first = static_cast<std::uint32_t>(c * kChunk);
+      const std::uint32_t chunk_end =
+          static_cast<std::uint32_t>(std::min(p_.size(), (c + 1) * kChunk));
+      std::uint32_t w_first = chunk_wall_bead_start_[c];
+      std::uint32_t w_end = chunk_wall_bead_start_[c + 1];
+      if (first <= chunk_first && chunk_end <= end) {
+        chunk_power_[c] = wall_forces_of(w_first, w_end, update_history, nullptr);
+        continue;
+      }
+      w_first = static_cast<std::uint32_t>(
+          std::lower_bound(wall_bead + w_first, wall_bead + w_end, first) - wall_bead);
+      w_end = static_cast<std::uint32_t>(
+          std::lower_bound(wall_bead + w_first, wall_bead + w_end, end) - wall_bead);
+      wall_forces_of(w_first, w_end, update_history, wall_bead_power_.data());
+    }
+  }
+
+  // Thread k's block for a team of `team`, from block_start_[k] to block_start_[k + 1] (n for
+  // the last): runs of consecutive beads (multiples of kBlockAlign, so that two threads share
+  // no cache line of the bead arrays, nor a group of four in lanes) with about equal shares of
+  // parallel_forces' work. That work is estimated, bead by bead, from what the last build left:
+  // its list entries (each tested for overlap), the touching ones among them (each a force),
+  // its wall candidates and the bead itself (gravity and the kick), weighed by what each cost
+  // on one core of the bi-disperse configuration C bed (docs/benchmarks.md).
+  void split_beads(int team) {
+    const std::uint32_t n = static_cast<std::uint32_t>(p_.size());
+    const std::uint32_t* row_start = pairs_.row_start.data();
     const std::uint32_t* candidate_start = wall_candidates_.candidate_start.data();
-    const auto weight_before = [&](std::size_t c) {  // the weight of chunks 0 .. c - 1
-      const std::size_t bead = std::min(n, c * kChunk);
-      return static_cast<double>(bead) + 8.0 * candidate_start[bead];
+    const std::uint8_t* touching = touching_.data();
+    const auto weight = [&](std::uint32_t i) {
+      std::uint32_t touching_entries = 0;
+      for (std::uint32_t q = row_start[i]; q < row_start[i + 1]; ++q)
+        touching_entries += touching[q];
+      return kEntryCost * (row_start[i + 1] - row_start[i]) + kContactCost * touching_entries +
+             kCandidateCost * (candidate_start[i + 1] - candidate_start[i]) + kBeadCost;
     };
-    const double total = weight_before(chunks);
-    const auto boundary = [&](int k) {  // the first chunk of thread k
-      if (k >= team) return chunks;
+    double total = 0.0;
+    for (std::uint32_t i = 0; i < n; ++i) total += weight(i);
+    block_start_.assign(static_cast<std::size_t>(team) + 1, n);
+    block_start_[0] = 0;
+    double before = 0.0;  // the weight of beads 0 .. i - 1
+    std::uint32_t i = 0;
+    for (int k = 1; k < team; ++k) {
       const double target = total * k / team;
-      std::size_t c = 0;
-      while (c < chunks && weight_before(c + 1) <= target) ++c;
-      return c;
-    };
-    return {boundary(t), boundary(t + 1)};
+      while (i < n && before + weight(i) <= target) before += weight(i++);
+      const std::uint32_t aligned = i - i % kBlockAlign;
+      block_start_[static_cast<std::size_t>(k)] = std::max(block_start_[k - 1u], aligned);
+    }
+    // Each block's tail: its rows from the first one whose last (largest) partner lies beyond
+    // the block.
+    block_tail_.assign(static_cast<std::size_t>(team), 0);
+    for (std::size_t k = 0; k < static_cast<std::size_t>(team); ++k) {
+      const std::uint32_t end = block_start_[k + 1];
+      std::uint32_t tail = end;
+      for (std::uint32_t b = block_start_[k]; b < end; ++b) {
+        if (row_start[b + 1] > row_start[b] && pairs_.partner[row_start[b + 1] - 1] >= end) {
+          tail = b;
+          break;
+        }
+      }
+      block_tail_[k] = tail;
+    }
+    bead_split_team_ = team;
   }
 
-  // Gravity and the walls for chunk c's beads; returns the walls' power [W].
-  double chunk_forces(std::size_t c, bool update_history) {
-    const std::size_t n = p_.size();
-    const std::uint32_t last = static_cast<std::uint32_t>(std::min(n, (c + 1) * kChunk));
-    const auto first = static_cast<std::uint32_t>(c * kChunk);
-    for (std::uint32_t i = first; i < last; ++i) p_.force[i] += p_.mass[i] * scene_.gravity;
+  void add_gravity(std::uint32_t first, std::uint32_t end) {
+    for (std::uint32_t i = first; i < end; ++i) p_.force[i] += p_.mass[i] * scene_.gravity;
+  }
+
+  // The closing half kick of beads first .. end - 1 (in lanes; a multiple of four apart).
+  void kick_beads([[maybe_unused]] std::size_t first, [[maybe_unused]] std::size_t end) {
 #if DRUMIX_HAVE_LANES
-    if (lanes_) return chunk_wall_forces_avx2(c, update_history);
+    if (first < end) kick_lanes(integration_arrays(), first, end, 0.5 * dt_);
 #endif
-    return chunk_wall_forces(c, update_history);
   }
 
-  // The wall forces of chunk c's beads (those with wall candidates): pass 1, then pass 2;
-  // returns their power [W].
-  DRUMIX_ALWAYS_INLINE double chunk_wall_forces(std::size_t c, bool update_history) {
+  // The wall forces of wall_beads_[w_first .. w_end - 1]: pass 1, then pass 2; returns their
+  // power [W], the sum bead after bead, and with `bead_power` keeps each bead's there too.
+  double wall_forces_of(std::uint32_t w_first, std::uint32_t w_end, bool update_history,
+                        double* bead_power) {
+#if DRUMIX_HAVE_LANES
+    if (lanes_) return wall_forces_of_avx2(w_first, w_end, update_history, bead_power);
+#endif
+    return wall_forces_of_any(w_first, w_end, update_history, bead_power);
+  }
+  DRUMIX_ALWAYS_INLINE double wall_forces_of_any(std::uint32_t w_first, std::uint32_t w_end,
+                                                 bool update_history, double* bead_power) {
     double power = 0.0;
     const std::uint32_t* wall_bead = wall_beads_.data();
-    const std::uint32_t wall_first = chunk_wall_bead_start_[c];
-    const std::uint32_t wall_last = chunk_wall_bead_start_[c + 1];
     if (mark_walls_) {
-      for (std::uint32_t b = wall_first; b < wall_last; ++b) mark_near_walls(wall_bead[b]);
+      for (std::uint32_t b = w_first; b < w_end; ++b) mark_near_walls(wall_bead[b]);
     }
-    for (std::uint32_t b = wall_first; b < wall_last; ++b) {
-      power += wall_forces(wall_bead[b], update_history);
+    for (std::uint32_t b = w_first; b < w_end; ++b) {
+      const double p = wall_forces(wall_bead[b], update_history);
+      if (bead_power != nullptr) bead_power[b] = p;
+      power += p;
     }
     return power;
   }
 #if DRUMIX_HAVE_LANES
   // The same compiled for AVX2 (where the CPU has it): the scalar code, in VEX encoding.
-  DRUMIX_LANES_ENTRY double chunk_wall_forces_avx2(std::size_t c, bool update_history) {
-    return chunk_wall_forces(c, update_history);
+  DRUMIX_LANES_ENTRY double wall_forces_of_avx2(std::uint32_t w_first, std::uint32_t w_end,
+                                                bool update_history, double* bead_power) {
+    return wall_forces_of_any(w_first, w_end, update_history, bead_power);
   }
 #endif
 
@@ -738,74 +880,6 @@ class Simulation final : public Engine {
     return power;
   }
 
-  // The pair forces on several threads, with the same result as detect_pair_contacts +
-  // pair_forces bit for bit. Those add contact (i, j) (i < j, rows by i) to bead j at once
-  // (force[j] -= F) and to bead i with the rest of i's row; so bead b gets -F of its contacts as
-  // a partner in row order, then the sum of its own row. Here each thread takes a block of
-  // consecutive rows (about equal shares of the list) and runs that same loop over it, except
-  // for the few contacts whose partner lies in a later block (near a block boundary, as the
-  // beads are sorted along the cell grid): (A) each thread computes those first and keeps them;
-  // (B) after a barrier each thread adds the ones aimed at its block, from earlier blocks in row
-  // order, then runs its rows, taking the kept forces where its own contacts cross out. Every
-  // bead thus sums in the serial order, and every contact is computed once.
-  void parallel_pair_forces(bool update_history) {
-    const std::uint32_t n = static_cast<std::uint32_t>(p_.size());
-    const std::size_t entries = pairs_.size();
-    if (contact_q_.size() < entries) contact_q_.resize(entries);
-    if (contact_bead_.size() < entries) contact_bead_.resize(entries);
-    const std::uint32_t* row_start = pairs_.row_start.data();
-    const std::uint32_t* partner = pairs_.partner.data();
-    drumix::Vec3* force = p_.force.data();
-    drumix::Vec3* torque = p_.torque.data();
-
-    DRUMIX_OMP(omp parallel num_threads(threads_)) {
-      const int team = drumix::team_size();
-      DRUMIX_OMP(omp single) {
-        block_start_.assign(static_cast<std::size_t>(team) + 1, n);
-        block_start_[0] = 0;
-        for (int b = 1; b < team; ++b) {
-          const std::size_t target = entries * static_cast<std::size_t>(b) / team;
-          const auto at = std::lower_bound(pairs_.row_start.begin(), pairs_.row_start.end() - 1,
-                                           static_cast<std::uint32_t>(target));
-          block_start_[static_cast<std::size_t>(b)] =
-              std::max(block_start_[static_cast<std::size_t>(b) - 1],
-                       static_cast<std::uint32_t>(at - pairs_.row_start.begin()));
-        }
-        crossing_.resize(static_cast<std::size_t>(team));
-      }  // (an implicit barrier)
-      const auto t = static_cast<std::size_t>(drumix::thread_index());
-      const std::uint32_t first_bead = block_start_[t];
-      const std::uint32_t end_bead = block_start_[t + 1];
-      // This block's touching pairs, in its own parts of contact_q_ and contact_bead_.
-      std::uint32_t* block_q = contact_q_.data() + row_start[first_bead];
-      std::uint32_t* block_bead = contact_bead_.data() + row_start[first_bead];
-      const std::uint32_t contacts = detect_contacts_any(first_bead, end_bead, block_q, block_bead);
-      // (A) The contacts reaching into a later block.
-      std::vector<CrossingForce>& crossing = crossing_[t];
-      crossing.clear();
-      for (std::uint32_t k = 0; k < contacts; ++k) {
-        const std::uint32_t q = block_q[k];
-        if (partner[q] < end_bead) continue;
-        const std::uint32_t i = block_bead[k];
-        const contact::ParticleState pi{p_.position[i], p_.velocity[i], p_.angular_velocity[i],
-                                        p_.radius[i]};
-        const auto f = pair_force(i, pi, q, update_history);
-        crossing.push_back({partner[q], f.force_i, f.torque_i, f.torque_j});
-      }
-      DRUMIX_OMP(omp barrier)
-      // (B) First what earlier blocks' rows gave this block's beads, in row order...
-      for (std::size_t s = 0; s < t; ++s) {
-        for (const CrossingForce& c : crossing_[s]) {
-          if (c.j < first_bead || c.j >= end_bead) continue;
-          force[c.j] -= c.force_i;
-          torque[c.j] += c.torque_j;
-        }
-      }
-      // ... then this block's rows, as pair_forces runs them.
-      run_contacts_any(block_q, block_bead, contacts, update_history, end_bead, crossing.data());
-    }
-  }
-
   // Pass 1 of the pair forces: which listed pairs overlap now, into contact_q_ and contact_bead_.
   void detect_pair_contacts() {
     // At most one contact per list entry.
@@ -815,14 +889,60 @@ class Simulation final : public Engine {
                                          contact_q_.data(), contact_bead_.data());
   }
 
-  // A contact of parallel_pair_forces' block that reaches into a later block: its partner and
-  // its forces.
+  // A contact of parallel_forces' block that reaches into a later block: its partner and its
+  // forces.
   struct CrossingForce {
     std::uint32_t j;
     drumix::Vec3 force_i;
     drumix::Vec3 torque_i;
     drumix::Vec3 torque_j;
   };
+  // A block's contacts into later blocks, in row order: list entries, beads i, forces.
+  struct BlockCrossing {
+    std::vector<std::uint32_t> q;
+    std::vector<std::uint32_t> bead;
+    std::vector<CrossingForce> forces;
+  };
+
+  // The forces of a block's contacts into later blocks (parallel_forces' step A), four at a time
+  // where the CPU and the model allow (the same bits).
+  void crossing_forces_any(BlockCrossing& crossing, bool update_history) {
+    crossing.forces.clear();
+#if DRUMIX_HAVE_LANES
+    if constexpr (Model::kHasLanes) {
+      if (lanes_ && update_history) {
+        crossing_forces_lanes(crossing);
+        return;
+      }
+    }
+#endif
+    for (std::size_t k = 0; k < crossing.q.size(); ++k) {
+      const std::uint32_t i = crossing.bead[k];
+      const std::uint32_t q = crossing.q[k];
+      const contact::ParticleState pi{p_.position[i], p_.velocity[i], p_.angular_velocity[i],
+                                      p_.radius[i]};
+      const auto f = pair_force(i, pi, q, update_history);
+      crossing.forces.push_back({pairs_.partner[q], f.force_i, f.torque_i, f.torque_j});
+    }
+  }
+#if DRUMIX_HAVE_LANES
+  DRUMIX_LANES_ENTRY void crossing_forces_lanes(BlockCrossing& crossing) {
+    using namespace drumix::lanes;
+    const auto count = static_cast<std::uint32_t>(crossing.q.size());
+    LaneForceRows f[kWidth];
+    std::uint32_t j[kWidth];
+    for (std::uint32_t first = 0; first < count; first += kWidth) {
+      // (Every partner lies below the no-bead mark: every history is written.)
+      lane_forces_of(crossing.q.data(), crossing.bead.data(), first, count,
+                     std::numeric_limits<std::uint32_t>::max(), f, j);
+      for (std::uint32_t l = 0; l < kWidth && first + l < count; ++l) {
+        crossing.forces.push_back({j[l], Eigen::Map<const drumix::Vec3>(f[l].force_i),
+                                   Eigen::Map<const drumix::Vec3>(f[l].torque_i),
+                                   Eigen::Map<const drumix::Vec3>(f[l].torque_j)});
+      }
+    }
+  }
+#endif
 
   // detect_contacts, four list entries at a time where the CPU allows (the same result).
   std::uint32_t detect_contacts_any(std::uint32_t first_bead, std::uint32_t end_bead,
@@ -1315,10 +1435,25 @@ class Simulation final : public Engine {
   // Beads per block of the lane integration: the unit its threads share out.
   static constexpr std::size_t kLaneBlock = 1024;
   std::vector<double> chunk_power_;
-  // Per thread of parallel_pair_forces: the first bead of its block (and n at the end), its
-  // contacts into later blocks, in row order.
+  std::vector<double> wall_bead_power_;  // per wall bead, where a chunk is split (parallel_forces)
+  // Per thread of parallel_forces: the first bead of its block (and n at the end) for a team of
+  // bead_split_team_ (0: to be split again, after a build), its contacts into later blocks, in
+  // row order, and whether those are done, for this call (the call's generation).
   std::vector<std::uint32_t> block_start_;
-  std::vector<std::vector<CrossingForce>> crossing_;
+  int bead_split_team_ = 0;
+  std::vector<BlockCrossing> crossing_;
+  // Per thread: the first bead of its block's tail, the rows from the first one with a partner
+  // in a later block (split_beads).
+  std::vector<std::uint32_t> block_tail_;
+  std::vector<drumix::ReadyFlag> crossing_done_;
+  std::uint64_t forces_generation_ = 0;
+  // split_beads' estimate of the work of a bead's list entry, touching pair, wall candidate and
+  // of the bead itself, in units of a list entry.
+  static constexpr double kEntryCost = 1.0;
+  static constexpr double kContactCost = 14.0;
+  static constexpr double kCandidateCost = 20.0;
+  static constexpr double kBeadCost = 1.0;
+  static constexpr std::uint32_t kBlockAlign = 8;  // beads: 192 bytes of a Vec3 array
 
   // Walls: elements, history groups (wall, local group), current poses, per-particle candidates
   // and history slots (one per group a particle is near).
