@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -122,7 +123,7 @@ class Simulation final : public Engine {
              bytes(previous_touching_);
     total += pair_list_builder_.memory_bytes() + bytes(scratch_order_) + bytes(scratch_keys_) +
              wall_candidate_builder_.memory_bytes();
-    total += bytes(chunk_power_) + bytes(block_start_) + bytes(block_tail_);
+    total += bytes(chunk_power_) + bytes(block_start_) + bytes(block_tail_) + bytes(chunk_work_);
     for (const auto& c : crossing_) total += bytes(c.q) + bytes(c.bead) + bytes(c.forces);
     return total;
   }
@@ -381,14 +382,27 @@ class Simulation final : public Engine {
 #if DRUMIX_HAVE_LANES
     if (in_lanes > 0) {
       const IntegrationArrays arrays = integration_arrays();
-      const std::size_t blocks = (in_lanes + kLaneBlock - 1) / kLaneBlock;
-      DRUMIX_OMP(omp parallel for num_threads(threads_) schedule(static) if (threads_ > 1)
-                     reduction(max : max_sq) reduction(+ : sum_sq))
-      for (std::size_t b = 0; b < blocks; ++b) {
-        const Displacement d = kick_drift_lanes(
-            arrays, b * kLaneBlock, std::min(in_lanes, (b + 1) * kLaneBlock), half, dt_);
-        max_sq = std::max(max_sq, d.max_sq);
-        sum_sq += d.sum_sq;
+      // On several threads each takes the block of beads it had in the last step's forces
+      // (parallel_forces), whose arrays its core's caches still hold.
+      if (threads_ > 1 && bead_split_team_ != threads_) {
+        chunk_work_.resize((n + kChunk - 1) / kChunk);
+        chunk_works();
+        split_beads(threads_);
+      }
+      DRUMIX_OMP(omp parallel num_threads(threads_) if (threads_ > 1)
+                     reduction(max : max_sq) reduction(+ : sum_sq)) {
+        const auto t = static_cast<std::size_t>(drumix::thread_index());
+        const auto team = static_cast<std::size_t>(drumix::team_size());
+        // (A team smaller than asked for takes equal shares.)
+        const bool split = team > 1 && team == static_cast<std::size_t>(bead_split_team_);
+        const std::size_t first = split ? block_start_[t] : in_lanes / 4 * t / team * 4;
+        const std::size_t end = split ? block_start_[t + 1] : in_lanes / 4 * (t + 1) / team * 4;
+        if (first < std::min(end, in_lanes)) {
+          const Displacement d =
+              kick_drift_lanes(arrays, first, std::min(end, in_lanes), half, dt_);
+          max_sq = std::max(max_sq, d.max_sq);
+          sum_sq += d.sum_sq;
+        }
       }
     }
 #endif
@@ -622,16 +636,21 @@ class Simulation final : public Engine {
     drumix::Vec3* torque = p_.torque.data();
     const std::uint64_t generation = ++forces_generation_;
 
+    chunk_work_.resize((p_.size() + kChunk - 1) / kChunk);
     DRUMIX_OMP(omp parallel num_threads(threads_)) {
       const int team = drumix::team_size();
-      DRUMIX_OMP(omp single) {
-        if (bead_split_team_ != team) split_beads(team);
-        crossing_.resize(static_cast<std::size_t>(team));
-        if (crossing_done_.size() < static_cast<std::size_t>(team)) {
-          crossing_done_ = std::vector<drumix::ReadyFlag>(static_cast<std::size_t>(team));
-        }
-      }  // (an implicit barrier)
+      // (Every thread reads bead_split_team_ before the single below can change it.)
+      if (bead_split_team_ != team) {
+        chunk_works();                                 // (an implicit barrier)
+        DRUMIX_OMP(omp single) { split_beads(team); }  // (an implicit barrier)
+      }
       const auto t = static_cast<std::size_t>(drumix::thread_index());
+      // The block's tail, once for each split.
+      if (block_tail_generation_[t] != split_generation_) {
+        block_tail_[t] = first_crossing_row(block_start_[t], block_start_[t + 1]);
+        block_tail_generation_[t] = split_generation_;
+      }
+      const auto started = std::chrono::steady_clock::now();  // (about 30 ns)
       const std::uint32_t first_bead = block_start_[t];
       const std::uint32_t end_bead = block_start_[t + 1];
       // The block's touching pairs, in its own parts of contact_q_ and contact_bead_: first those
@@ -674,6 +693,8 @@ class Simulation final : public Engine {
       add_gravity(first_bead, end_bead);
       block_wall_forces(first_bead, end_bead, update_history);
       kick_beads(first_bead, std::min<std::size_t>(end_bead, kick_end));
+      block_busy_[t] +=
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     }
     // The chunks that two threads shared: their beads' powers summed in order, as one thread
     // sums a whole chunk.
@@ -716,49 +737,106 @@ class Simulation final : public Engine {
   // Thread k's block for a team of `team`, from block_start_[k] to block_start_[k + 1] (n for
   // the last): runs of consecutive beads (multiples of kBlockAlign, so that two threads share
   // no cache line of the bead arrays, nor a group of four in lanes) with about equal shares of
-  // parallel_forces' work. That work is estimated, bead by bead, from what the last build left:
-  // its list entries (each tested for overlap), the touching ones among them (each a force),
-  // its wall candidates and the bead itself (gravity and the kick), weighed by what each cost
-  // on one core of the bi-disperse configuration C bed (docs/benchmarks.md).
+  // parallel_forces' work, from bead_work() and chunk_work_ (its sums per chunk, which
+  // chunk_works() fills).
   void split_beads(int team) {
-    const std::uint32_t n = static_cast<std::uint32_t>(p_.size());
-    const std::uint32_t* row_start = pairs_.row_start.data();
-    const std::uint32_t* candidate_start = wall_candidates_.candidate_start.data();
-    const std::uint8_t* touching = touching_.data();
-    const auto weight = [&](std::uint32_t i) {
-      std::uint32_t touching_entries = 0;
-      for (std::uint32_t q = row_start[i]; q < row_start[i + 1]; ++q)
-        touching_entries += touching[q];
-      return kEntryCost * (row_start[i + 1] - row_start[i]) + kContactCost * touching_entries +
-             kCandidateCost * (candidate_start[i + 1] - candidate_start[i]) + kBeadCost;
-    };
-    double total = 0.0;
-    for (std::uint32_t i = 0; i < n; ++i) total += weight(i);
-    block_start_.assign(static_cast<std::size_t>(team) + 1, n);
-    block_start_[0] = 0;
-    double before = 0.0;  // the weight of beads 0 .. i - 1
-    std::uint32_t i = 0;
-    for (int k = 1; k < team; ++k) {
-      const double target = total * k / team;
-      while (i < n && before + weight(i) <= target) before += weight(i++);
-      const std::uint32_t aligned = i - i % kBlockAlign;
-      block_start_[static_cast<std::size_t>(k)] = std::max(block_start_[k - 1u], aligned);
+    const auto threads = static_cast<std::size_t>(team);
+    // Each thread's share of the estimated work: equal at first, then corrected by how long each
+    // took since the last split for the work it had. The estimate's costs vary from one region
+    // of a bed to another (the walls cost more where they are meshes, say), and the blocks,
+    // whatever they are, give the same bits.
+    if (block_share_.size() != threads) {
+      block_share_.assign(threads, 1.0 / team);
+      block_work_.assign(threads, 0.0);
+    } else {
+      std::vector<double> rate(threads, 0.0);
+      double rate_sum = 0.0;
+      bool measured = true;
+      for (std::size_t k = 0; k < threads; ++k) {
+        measured = measured && block_busy_[k] > 0.0 && block_work_[k] > 0.0;
+        if (measured) rate[k] = block_work_[k] / block_busy_[k];
+        rate_sum += rate[k];
+      }
+      if (measured) {  // halfway to the shares that would have taken equal times
+        for (std::size_t k = 0; k < threads; ++k) {
+          block_share_[k] = 0.5 * block_share_[k] + 0.5 * rate[k] / rate_sum;
+        }
+      }
     }
-    // Each block's tail: its rows from the first one whose last (largest) partner lies beyond
-    // the block.
-    block_tail_.assign(static_cast<std::size_t>(team), 0);
-    for (std::size_t k = 0; k < static_cast<std::size_t>(team); ++k) {
-      const std::uint32_t end = block_start_[k + 1];
-      std::uint32_t tail = end;
-      for (std::uint32_t b = block_start_[k]; b < end; ++b) {
-        if (row_start[b + 1] > row_start[b] && pairs_.partner[row_start[b + 1] - 1] >= end) {
-          tail = b;
+    block_busy_.assign(threads, 0.0);
+    const std::uint32_t n = static_cast<std::uint32_t>(p_.size());
+    double total = 0.0;
+    for (const double w : chunk_work_) total += w;
+    block_start_.assign(threads + 1, n);
+    block_start_[0] = 0;
+    std::vector<double> work_before(threads + 1, total);  // at each block's start
+    work_before[0] = 0.0;
+    double before = 0.0;  // the work of beads 0 .. i - 1
+    double target = 0.0;
+    std::uint32_t i = 0;
+    for (std::size_t k = 1; k < threads; ++k) {
+      target += total * block_share_[k - 1];
+      while (i < n) {
+        const std::size_t c = i / kChunk;
+        if (i % kChunk == 0 && before + chunk_work_[c] <= target) {  // a whole chunk
+          before += chunk_work_[c];
+          i = static_cast<std::uint32_t>(std::min<std::size_t>(n, (c + 1) * kChunk));
+        } else if (before + bead_work(i) <= target) {
+          before += bead_work(i++);
+        } else {
           break;
         }
       }
-      block_tail_[k] = tail;
+      block_start_[k] = std::max(block_start_[k - 1], i - i % kBlockAlign);
+      work_before[k] = before;
     }
+    for (std::size_t k = 0; k < threads; ++k) block_work_[k] = work_before[k + 1] - work_before[k];
+    // What each thread of parallel_forces keeps.
+    crossing_.resize(threads);
+    block_tail_.resize(threads);
+    block_tail_generation_.resize(threads, 0);
+    if (crossing_done_.size() < threads) crossing_done_ = std::vector<drumix::ReadyFlag>(threads);
+    ++split_generation_;
     bead_split_team_ = team;
+  }
+
+  // The estimated work of bead i in parallel_forces, from what the last build left: its list
+  // entries (each tested for overlap), the touching ones among them (each a force), its wall
+  // candidates and the bead itself (gravity and the kick), weighed by what each cost on one core
+  // of the bi-disperse configuration C bed (docs/benchmarks.md).
+  double bead_work(std::uint32_t i) const {
+    const std::uint32_t* row_start = pairs_.row_start.data();
+    const std::uint32_t* candidate_start = wall_candidates_.candidate_start.data();
+    std::uint32_t touching_entries = 0;
+    for (std::uint32_t q = row_start[i]; q < row_start[i + 1]; ++q)
+      touching_entries += touching_[q];
+    return kEntryCost * (row_start[i + 1] - row_start[i]) + kContactCost * touching_entries +
+           kCandidateCost * (candidate_start[i + 1] - candidate_start[i]) + kBeadCost;
+  }
+
+  // chunk_work_: each chunk's bead_work summed, on the calling team (in a parallel region) or
+  // alone.
+  void chunk_works() {
+    const std::size_t n = p_.size();
+    const std::size_t chunks = (n + kChunk - 1) / kChunk;
+    DRUMIX_OMP(omp for schedule(static))
+    for (std::size_t c = 0; c < chunks; ++c) {
+      double w = 0.0;
+      for (std::size_t i = c * kChunk; i < std::min(n, (c + 1) * kChunk); ++i) {
+        w += bead_work(static_cast<std::uint32_t>(i));
+      }
+      chunk_work_[c] = w;
+    }
+  }
+
+  // The first row of beads first .. end - 1 whose last (largest) partner lies at or beyond end:
+  // the block's tail in parallel_forces (end if none).
+  std::uint32_t first_crossing_row(std::uint32_t first, std::uint32_t end) const {
+    const std::uint32_t* row_start = pairs_.row_start.data();
+    for (std::uint32_t b = first; b < end; ++b) {
+      if (row_start[b + 1] > row_start[b] && pairs_.partner[row_start[b + 1] - 1] >= end) return b;
+    }
+    return end;
   }
 
   void add_gravity(std::uint32_t first, std::uint32_t end) {
@@ -1432,8 +1510,6 @@ class Simulation final : public Engine {
   // allows it.
   bool lanes_ = false;
   bool integration_lanes_ = false;  // the integration passes four beads at a time
-  // Beads per block of the lane integration: the unit its threads share out.
-  static constexpr std::size_t kLaneBlock = 1024;
   std::vector<double> chunk_power_;
   std::vector<double> wall_bead_power_;  // per wall bead, where a chunk is split (parallel_forces)
   // Per thread of parallel_forces: the first bead of its block (and n at the end) for a team of
@@ -1441,10 +1517,18 @@ class Simulation final : public Engine {
   // row order, and whether those are done, for this call (the call's generation).
   std::vector<std::uint32_t> block_start_;
   int bead_split_team_ = 0;
+  // Per thread: its share of the estimated work (split_beads), the estimated work of its block
+  // and the time it has spent on it since [s].
+  std::vector<double> block_share_;
+  std::vector<double> block_work_;
+  std::vector<double> block_busy_;
+  std::vector<double> chunk_work_;      // per chunk of beads, its estimated work (chunk_works)
+  std::uint64_t split_generation_ = 0;  // how many splits so far
   std::vector<BlockCrossing> crossing_;
   // Per thread: the first bead of its block's tail, the rows from the first one with a partner
   // in a later block (split_beads).
   std::vector<std::uint32_t> block_tail_;
+  std::vector<std::uint64_t> block_tail_generation_;  // per thread, the split of its block_tail_
   std::vector<drumix::ReadyFlag> crossing_done_;
   std::uint64_t forces_generation_ = 0;
   // split_beads' estimate of the work of a bead's list entry, touching pair, wall candidate and
