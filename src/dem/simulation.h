@@ -117,13 +117,15 @@ class Simulation final : public Engine {
              bytes(wall_candidates_.candidate_slot) + bytes(wall_candidates_.slot_start) +
              bytes(wall_candidates_.slot_group) + bytes(wall_history_) + bytes(slot_touching_) +
              bytes(slot_now_) + bytes(wall_near_) + bytes(wall_beads_) +
-             bytes(chunk_wall_bead_start_) + bytes(wall_bead_power_);
+             bytes(chunk_wall_bead_start_);
     total += bytes(spheres_) + bytes(contact_q_) + bytes(contact_bead_) + bytes(pair_owner_);
     total += bytes(previous_pairs_.row_start) + bytes(previous_pairs_.partner) +
              bytes(previous_touching_);
     total += pair_list_builder_.memory_bytes() + bytes(scratch_order_) + bytes(scratch_keys_) +
              wall_candidate_builder_.memory_bytes();
-    total += bytes(chunk_power_) + bytes(block_start_) + bytes(block_tail_) + bytes(chunk_work_);
+    total += bytes(chunk_power_) + bytes(block_start_) + bytes(block_tail_) + bytes(chunk_work_) +
+             bytes(block_tail_generation_) + bytes(block_share_) + bytes(block_work_) +
+             bytes(block_busy_) + bytes(crossing_done_) + bytes(wall_bead_power_);
     for (const auto& c : crossing_) total += bytes(c.q) + bytes(c.bead) + bytes(c.forces);
     return total;
   }
@@ -383,17 +385,12 @@ class Simulation final : public Engine {
     if (in_lanes > 0) {
       const IntegrationArrays arrays = integration_arrays();
       // On several threads each takes the block of beads it had in the last step's forces
-      // (parallel_forces), whose arrays its core's caches still hold.
-      if (threads_ > 1 && bead_split_team_ != threads_) {
-        chunk_work_.resize((n + kChunk - 1) / kChunk);
-        chunk_works();
-        split_beads(threads_);
-      }
+      // (parallel_forces), whose arrays its core's caches still hold; before the first, equal
+      // shares.
       DRUMIX_OMP(omp parallel num_threads(threads_) if (threads_ > 1)
                      reduction(max : max_sq) reduction(+ : sum_sq)) {
         const auto t = static_cast<std::size_t>(drumix::thread_index());
         const auto team = static_cast<std::size_t>(drumix::team_size());
-        // (A team smaller than asked for takes equal shares.)
         const bool split = team > 1 && team == static_cast<std::size_t>(bead_split_team_);
         const std::size_t first = split ? block_start_[t] : in_lanes / 4 * t / team * 4;
         const std::size_t end = split ? block_start_[t + 1] : in_lanes / 4 * (t + 1) / team * 4;
@@ -622,8 +619,9 @@ class Simulation final : public Engine {
   // blocks in row order, then runs its rows, taking the kept forces where its own contacts cross
   // out. Its beads' forces are then complete: the same thread adds gravity and their walls and
   // kicks them, with no barrier in between (a thread reads no bead of an earlier block, and the
-  // later blocks' beads it reads in (A) are kicked only after (A)). Every bead thus sums in the
-  // serial order, and every contact is computed once.
+  // later blocks' beads it reads in (A) are kicked only after (A); in (B) it reads none of
+  // them, not even in the dropped lanes of its crossing contacts, lane_forces_with). Every bead
+  // thus sums in the serial order, and every contact is computed once.
   void parallel_forces(bool update_history, std::size_t kick_end) {
     const std::uint32_t n = static_cast<std::uint32_t>(p_.size());
     const std::size_t entries = pairs_.size();
@@ -736,8 +734,8 @@ class Simulation final : public Engine {
 
   // Thread k's block for a team of `team`, from block_start_[k] to block_start_[k + 1] (n for
   // the last): runs of consecutive beads (multiples of kBlockAlign, so that two threads share
-  // no cache line of the bead arrays, nor a group of four in lanes) with about equal shares of
-  // parallel_forces' work, from bead_work() and chunk_work_ (its sums per chunk, which
+  // hardly a cache line of the bead arrays, and no group of four in lanes) with about equal shares
+  // of parallel_forces' work, from bead_work() and chunk_work_ (its sums per chunk, which
   // chunk_works() fills).
   void split_beads(int team) {
     const auto threads = static_cast<std::size_t>(team);
@@ -757,10 +755,10 @@ class Simulation final : public Engine {
         if (measured) rate[k] = block_work_[k] / block_busy_[k];
         rate_sum += rate[k];
       }
-      if (measured) {  // halfway to the shares that would have taken equal times
-        for (std::size_t k = 0; k < threads; ++k) {
-          block_share_[k] = 0.5 * block_share_[k] + 0.5 * rate[k] / rate_sum;
-        }
+      for (std::size_t k = 0; k < threads; ++k) {
+        // Halfway to the shares that would have taken equal times; equal again when a block
+        // was empty (too few beads for the team), which gives nothing to correct from.
+        block_share_[k] = measured ? 0.5 * block_share_[k] + 0.5 * rate[k] / rate_sum : 1.0 / team;
       }
     }
     block_busy_.assign(threads, 0.0);
@@ -814,8 +812,8 @@ class Simulation final : public Engine {
            kCandidateCost * (candidate_start[i + 1] - candidate_start[i]) + kBeadCost;
   }
 
-  // chunk_work_: each chunk's bead_work summed, on the calling team (in a parallel region) or
-  // alone.
+  // chunk_work_: each chunk's bead_work summed, shared out among the team of the parallel
+  // region that calls it.
   void chunk_works() {
     const std::size_t n = p_.size();
     const std::size_t chunks = (n + kChunk - 1) / kChunk;
@@ -1174,7 +1172,7 @@ class Simulation final : public Engine {
   // The contacts q_list[k] of beads bead_list[k] (k < contacts, in list order), row by row: bead
   // i's sums stay in registers over its row and are added to it at the row's end (a flat loop
   // adding to force[i] per contact was 10 % slower), each partner j gets -F at once. Contacts
-  // whose partner lies at or beyond `end_bead` were computed beforehand (parallel_pair_forces):
+  // whose partner lies at or beyond `end_bead` were computed beforehand (parallel_forces):
   // their forces come from `kept`, in order, and only i's side is added here.
   DRUMIX_ALWAYS_INLINE void run_contacts(const std::uint32_t* q_list,
                                          const std::uint32_t* bead_list, std::uint32_t contacts,
@@ -1294,13 +1292,21 @@ class Simulation final : public Engine {
                                    LaneForceRows* out, std::uint32_t* out_partner) {
     // With one class of bead (a mono-disperse bed) every lane has the same coefficients: the
     // compiler then loads each once instead of gathering four.
+    // A block that ends before the last bead may have partners in a later block (kMayCross).
+    const bool may_cross = end_bead < p_.size();
     if (pair_coefficients_.size() == 1) {
-      lane_forces_with<true>(q_list, bead_list, first, end, end_bead, out, out_partner);
+      if (may_cross) {
+        lane_forces_with<true, true>(q_list, bead_list, first, end, end_bead, out, out_partner);
+      } else {
+        lane_forces_with<true, false>(q_list, bead_list, first, end, end_bead, out, out_partner);
+      }
+    } else if (may_cross) {
+      lane_forces_with<false, true>(q_list, bead_list, first, end, end_bead, out, out_partner);
     } else {
-      lane_forces_with<false>(q_list, bead_list, first, end, end_bead, out, out_partner);
+      lane_forces_with<false, false>(q_list, bead_list, first, end, end_bead, out, out_partner);
     }
   }
-  template <bool kOneClass>
+  template <bool kOneClass, bool kMayCross>
   DRUMIX_LANES void lane_forces_with(const std::uint32_t* q_list, const std::uint32_t* bead_list,
                                      std::uint32_t first, std::uint32_t end, std::uint32_t end_bead,
                                      LaneForceRows* out, std::uint32_t* out_partner) {
@@ -1336,12 +1342,15 @@ class Simulation final : public Engine {
     const double* pwi[kWidth];
     const double* pwj[kWidth];
     for (int l = 0; l < kWidth; ++l) {
+      // A partner at or beyond end_bead belongs to a later thread's block, which may be kicking
+      // it by now (parallel_forces): its lane, whose force is dropped, reads bead i instead.
+      const std::uint32_t read_j = !kMayCross || j[l] < end_bead ? j[l] : i[l];
       psi[l] = &spheres[i[l]].x;
-      psj[l] = &spheres[j[l]].x;
+      psj[l] = &spheres[read_j].x;
       pvi[l] = velocity[i[l]].data();
-      pvj[l] = velocity[j[l]].data();
+      pvj[l] = velocity[read_j].data();
       pwi[l] = omega[i[l]].data();
-      pwj[l] = omega[j[l]].data();
+      pwj[l] = omega[read_j].data();
     }
     const Quad si = gather_quad(psi);
     const Quad sj = gather_quad(psj);
@@ -1526,7 +1535,7 @@ class Simulation final : public Engine {
   std::uint64_t split_generation_ = 0;  // how many splits so far
   std::vector<BlockCrossing> crossing_;
   // Per thread: the first bead of its block's tail, the rows from the first one with a partner
-  // in a later block (split_beads).
+  // in a later block (first_crossing_row, once per split).
   std::vector<std::uint32_t> block_tail_;
   std::vector<std::uint64_t> block_tail_generation_;  // per thread, the split of its block_tail_
   std::vector<drumix::ReadyFlag> crossing_done_;
