@@ -15,9 +15,9 @@ struct ThreadModel {
 };
 
 // The two-thread efficiency that plans assume: bench/thread_scaling.sh on the study's largest
-// bed (full-size drum, configuration C, bi-disperse), 2-core AMD EPYC VM, 2026-12-17
-// (docs/benchmarks.md).
-inline constexpr double kMeasuredTwoThreadEfficiency = 0.85;
+// bed (full-size drum, configuration C, bi-disperse), 2-core AMD EPYC VM, 2026-12-24: 0.88 and
+// 0.86 in two runs, the lower kept (docs/benchmarks.md).
+inline constexpr double kMeasuredTwoThreadEfficiency = 0.86;
 
 struct Makespan {
   double hours = 0.0;           // until the last job ends
