@@ -116,6 +116,9 @@ void WallCandidateBuilder::build(const CellGrid& grid, const std::vector<Wall>& 
         const auto& ref = elements[e];
         const drumix::Vec3 body =
             poses[ref.wall].to_body(walls[ref.wall].motion.origin, positions[i]);
+        // Most elements of the cell are out of reach, which a triangle's distance bound tells
+        // at a fraction of the exact test's cost (and never wrongly).
+        if (wall_elements.distance_bounds[e].beyond(body, radius[i] + margin)) continue;
         if (geometry::within_reach(ref.element, body, radius[i] + margin)) {
           found.push_back(e);
         }
