@@ -47,9 +47,11 @@ struct Study {
   std::string results_folder() const { return "results/" + name; }
 };
 
-// The engine's throughput the plan's estimates assume [particle-steps per second and core],
-// measured with bench/engine_drum_bench on the study's beds (docs/cluster.md, docs/benchmarks.md).
-inline constexpr double kEstimatedParticleStepsPerSecond = 8e6;
+// The engine's throughput the plan's estimates assume [particle-steps per second and core]: the
+// whole protocol (fill, settle, rotation, sampling) of the study's largest bed, bi-disperse
+// configuration C, by bench/drum_protocol_vs_liggghts.sh on one core of a 2-core AMD EPYC VM,
+// 2026-12-24: 1.42e7 (mono plain 1.52e7), rounded down (docs/cluster.md, docs/benchmarks.md).
+inline constexpr double kEstimatedParticleStepsPerSecond = 1.4e7;
 
 // Reads, validates (schema; then the base job and every case as a drum job; factor paths against
 // the job schema) and expands a study. Throws drumix::Error "FILE: /json/pointer: problem".
