@@ -124,8 +124,8 @@ class Simulation final : public Engine {
     total += pair_list_builder_.memory_bytes() + bytes(scratch_order_) + bytes(scratch_keys_) +
              wall_candidate_builder_.memory_bytes();
     total += bytes(chunk_power_) + bytes(block_start_) + bytes(block_tail_) + bytes(chunk_work_) +
-             bytes(block_tail_generation_) + bytes(block_share_) + bytes(block_work_) +
-             bytes(block_busy_) + bytes(crossing_done_) + bytes(wall_bead_power_);
+             bytes(block_share_) + bytes(block_work_) + bytes(block_busy_) + bytes(crossing_done_) +
+             bytes(wall_bead_power_);
     for (const auto& c : crossing_) total += bytes(c.q) + bytes(c.bead) + bytes(c.forces);
     return total;
   }
@@ -637,16 +637,13 @@ class Simulation final : public Engine {
     chunk_work_.resize((p_.size() + kChunk - 1) / kChunk);
     DRUMIX_OMP(omp parallel num_threads(threads_)) {
       const int team = drumix::team_size();
+      const auto t = static_cast<std::size_t>(drumix::thread_index());
       // (Every thread reads bead_split_team_ before the single below can change it.)
       if (bead_split_team_ != team) {
         chunk_works();                                 // (an implicit barrier)
         DRUMIX_OMP(omp single) { split_beads(team); }  // (an implicit barrier)
-      }
-      const auto t = static_cast<std::size_t>(drumix::thread_index());
-      // The block's tail, once for each split.
-      if (block_tail_generation_[t] != split_generation_) {
+        // Each thread finds its new block's tail.
         block_tail_[t] = first_crossing_row(block_start_[t], block_start_[t + 1]);
-        block_tail_generation_[t] = split_generation_;
       }
       const auto started = std::chrono::steady_clock::now();  // (about 30 ns)
       const std::uint32_t first_bead = block_start_[t];
@@ -792,9 +789,7 @@ class Simulation final : public Engine {
     // What each thread of parallel_forces keeps.
     crossing_.resize(threads);
     block_tail_.resize(threads);
-    block_tail_generation_.resize(threads, 0);
     if (crossing_done_.size() < threads) crossing_done_ = std::vector<drumix::ReadyFlag>(threads);
-    ++split_generation_;
     bead_split_team_ = team;
   }
 
@@ -1527,17 +1522,15 @@ class Simulation final : public Engine {
   std::vector<std::uint32_t> block_start_;
   int bead_split_team_ = 0;
   // Per thread: its share of the estimated work (split_beads), the estimated work of its block
-  // and the time it has spent on it since [s].
+  // and the time it has spent on that block since the split [s].
   std::vector<double> block_share_;
   std::vector<double> block_work_;
   std::vector<double> block_busy_;
-  std::vector<double> chunk_work_;      // per chunk of beads, its estimated work (chunk_works)
-  std::uint64_t split_generation_ = 0;  // how many splits so far
+  std::vector<double> chunk_work_;  // per chunk of beads, its estimated work (chunk_works)
   std::vector<BlockCrossing> crossing_;
   // Per thread: the first bead of its block's tail, the rows from the first one with a partner
-  // in a later block (first_crossing_row, once per split).
+  // in a later block (first_crossing_row, after each split).
   std::vector<std::uint32_t> block_tail_;
-  std::vector<std::uint64_t> block_tail_generation_;  // per thread, the split of its block_tail_
   std::vector<drumix::ReadyFlag> crossing_done_;
   std::uint64_t forces_generation_ = 0;
   // split_beads' estimate of the work of a bead's list entry, touching pair, wall candidate and
