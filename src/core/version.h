@@ -15,6 +15,6 @@ namespace drumix {
 // Version of the physics: the engine's models, the drum protocol and the sampling. Hashed into
 // every job id, so that a change of physics gives new jobs and old results are never reused for
 // them. Bump it with any change that alters a job's numbers.
-inline constexpr const char* kModelVersion = "drumix-model-1";
+inline constexpr const char* kModelVersion = "drumix-model-2";
 
 }  // namespace drumix

@@ -47,7 +47,8 @@ std::vector<Wall> drum_walls(const DrumShape& drum) {
     const double tip = drum.shaft_radius + paddle.length;
     geometry::OrientedBox box;
     box.center = 0.5 * (root + tip) * radial + Vec3(0.0, 0.5 * drum.width, 0.0);
-    box.half_extents = Vec3(0.5 * (tip - root), 0.5 * drum.width, 0.5 * paddle.thickness);
+    box.half_extents =
+        Vec3(0.5 * (tip - root), 0.5 * paddle.span * drum.width, 0.5 * paddle.thickness);
     box.axes.col(0) = radial;
     box.axes.col(1) = Vec3::UnitY();
     box.axes.col(2) = radial.cross(Vec3::UnitY());

@@ -11,6 +11,7 @@ struct Paddle {
   double angle_deg = 0.0;  // direction from the axis at rest, from +x towards +z [deg]
   double length = 0.0;     // radial length from the shaft surface [m]
   double thickness = 0.0;  // [m]
+  double span = 1.0;       // share of the drum's width it spans, centred at mid-width
 };
 
 // A horizontal drum in the drum frame of the LIGGGHTS anchors: axis +y through x = z = 0, the

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "job/bed_overlap.h"
 #include "job/drum_scene.h"
 #include "job/fill_measure.h"
 #include "mixing/bed_surface.h"
@@ -130,6 +131,7 @@ std::vector<Sample> BedSampler::sample(double rotation_time, const dem::Engine& 
     add("fill_surface_height", "all", fill->surface_height);
     add("fill_bulk_packing", "all", fill->bulk_packing);
   }
+  if (rotation_time == 0.0) add("fill_max_overlap", "all", largest_overlap(engine));
   return out;
 }
 

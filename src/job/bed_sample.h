@@ -51,6 +51,8 @@ class BedSampler {
   //   froude                      omega^2 R / g at the drum's current speed
   //   fill_fraction, fill_solid_fraction, fill_surface_height [m], fill_bulk_packing
   //                               at rotation time 0 only: the fill the bed got (measure_fill)
+  //   fill_max_overlap            at rotation time 0 only: the largest bead-bead overlap over the
+  //                               smaller bead's radius (largest_overlap)
   std::vector<Sample> sample(double rotation_time, const dem::Engine& engine) const;
 
   const std::vector<mixing::Region>& regions() const { return regions_; }

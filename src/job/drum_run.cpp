@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "job/bed_overlap.h"
 #include "job/drum_scene.h"
 
 namespace job {
@@ -23,21 +24,6 @@ constexpr std::uint64_t kChunkSteps = 500;
 // Fewer steps per contact than this is unstable for the contact stiffness: the integrator then
 // gains energy in every collision (its stability limit is about 1.6 steps per half period).
 constexpr double kMinStepsPerContact = 5.0;
-
-// The largest overlap (as a fraction of the bead's radius) between beads, and with walls, of the
-// engine's state: every pair in contact is listed by the engine.
-double largest_overlap(const dem::Engine& engine) {
-  const auto& p = engine.particles();
-  double worst = 0.0;
-  for (const auto& [a, b] : engine.contacts()) {
-    const std::size_t i = engine.index_of(a);
-    const std::size_t j = engine.index_of(b);
-    const double gap = (p.position[i] - p.position[j]).norm();
-    const double overlap = p.radius[i] + p.radius[j] - gap;
-    worst = std::max(worst, overlap / std::min(p.radius[i], p.radius[j]));
-  }
-  return worst;
-}
 
 // Fails when a bead is outside the drum by more than its radius (it went through a wall).
 void check_contained(const study::DrumJob& job, const dem::Engine& engine) {
@@ -203,6 +189,16 @@ DrumJobSummary run_drum_job(const study::DrumJob& job, DrumJobSink& sink,
                                 std::to_string(summary.rest_energy_at_rotation) +
                                 " J/kg > rest_energy " + std::to_string(job.protocol.rest_energy) +
                                 " J/kg; settle longer");
+      }
+      // A bed can be still and yet hold beads pressed deep into each other, wedged between
+      // paddles; rotation would start by releasing that stored energy, which no poured bed has.
+      const double overlap = largest_overlap(*engine);
+      if (overlap > job.protocol.rest_overlap) {
+        throw drumix::Error(job.file + ": /protocol/rest_overlap",
+                            "the bed holds locked-in compression when rotation should start: two "
+                            "beads overlap by " +
+                                std::to_string(overlap) + " of the smaller one's radius > " +
+                                "rest_overlap " + std::to_string(job.protocol.rest_overlap));
       }
     }
     if (next_sample <= sample_count && now == sample_step(next_sample)) {

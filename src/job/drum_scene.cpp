@@ -38,7 +38,7 @@ dem::DrumShape drum_shape(const study::DrumJob& job) {
   drum.spin.omega = job.rotation.rpm * 2.0 * std::numbers::pi / 60.0;
   drum.shaft_radius = job.drum.shaft_radius;
   for (const auto& p : job.drum.paddles)
-    drum.paddles.push_back({p.angle_deg, p.length, p.thickness});
+    drum.paddles.push_back({p.angle_deg, p.length, p.thickness, p.span});
   return drum;
 }
 

@@ -80,8 +80,11 @@ std::optional<FillMeasurement> measure_fill(const study::DrumJob& job,
   }
   const auto solid_at = [&](const Vec3& p) { return !beads.clear(p, 0.0, 0.0); };
 
-  // The grid, a third of the small diameter apart. Internals (shaft, paddles) span the drum's
-  // width, so whether a point is near one is decided once per (x, z), at mid-width.
+  // The grid, a third of the small diameter apart. Internals (shaft, paddles) are taken as they are
+  // at mid-width, so whether a point is near one is decided once per (x, z). Paddles narrower than
+  // the drum (paddle_span < 1) then count over the whole width: the measured fill of such a bed
+  // reads low by their share of the cross-section times (1 - span), about 0.02 for configuration
+  // C at span 0.5.
   const double h = small / 3.0;
   const int n = static_cast<int>(std::ceil(2.0 * R / h));
   const auto coordinate = [&](int i) { return -R + (i + 0.5) * h; };

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "core/random.h"
@@ -73,8 +74,12 @@ std::vector<dem::ParticleInit> PouredFiller::next_wave(const dem::Particles* exi
   const double large = std::max(job_->bed.diameters[0], job_->bed.diameters[1]);
   BedOccupancy occupied(2.0 * large);
   if (existing) {
-    // Only beads that can reach the inlets matter.
-    const double below = inlet_floor_ - 2.0 * large;
+    // Only beads that can reach the inlets matter. With internals the inlets reach down into the
+    // bed (the space the internals shadow, below), so every bead does: a new bead placed without
+    // checking the beads already in a pocket between paddles overlaps them, and the pocket's walls
+    // hold that overlap as locked-in compression through settling.
+    const double below =
+        internals_.empty() ? inlet_floor_ - 2.0 * large : -std::numeric_limits<double>::infinity();
     for (std::size_t i = 0; i < existing->size(); ++i) {
       if (existing->position[i].z() >= below) {
         occupied.add(existing->position[i], existing->radius[i]);

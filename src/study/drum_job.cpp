@@ -130,6 +130,20 @@ class DrumJobReader {
       if (given.contains("shaft_radius")) drum.shaft_radius = given["shaft_radius"];
       if (given.contains("wall_material")) drum.wall_material_name = given["wall_material"];
       if (given.contains("paddles")) read_paddles(given["paddles"], 1.0);
+    }
+    // Shorter or narrower paddles than the drum file's, as a factor of a study can ask for. Folded
+    // into each paddle, so a drum at the defaults resolves, and hashes, as before these keys.
+    const auto drum_value = [&](const char* key) {
+      return given.is_object() && given.contains(key) ? given[key].get<double>()
+                                                      : spec.value(key, 1.0);
+    };
+    const double length_scale = drum_value("paddle_length_scale");
+    const double span = drum_value("paddle_span");
+    for (auto& p : drum.paddles) {
+      p.length *= length_scale;
+      p.span = span;
+    }
+    if (given.is_object()) {
       if (given.contains("stl")) {
         const fs::path base = fs::path(doc_.path).parent_path();
         for (std::size_t k = 0; k < given["stl"].size(); ++k) {
@@ -282,6 +296,7 @@ class DrumJobReader {
     job.protocol.fill_time = p.value("fill_time", 1.0);
     job.protocol.settle_time = p.value("settle_time", 1.0);
     job.protocol.rest_energy = p.value("rest_energy", 1e-4);
+    job.protocol.rest_overlap = p.value("rest_overlap", job.protocol.rest_overlap);
     job.protocol.fill =
         p.value("fill", "poured") == "lattice" ? FillMethod::kLattice : FillMethod::kPoured;
     const json r = root_.value("rotation", json::object());
@@ -392,8 +407,10 @@ class DrumJobReader {
   static json resolved_spec(const DrumJob& job) {
     json paddles = json::array();
     for (const auto& p : job.drum.paddles) {
-      paddles.push_back(
-          {{"angle_deg", p.angle_deg}, {"length", p.length}, {"thickness", p.thickness}});
+      json paddle = {{"angle_deg", p.angle_deg}, {"length", p.length}, {"thickness", p.thickness}};
+      // Only a paddle short of the full width says so: full-width paddles keep their job ids.
+      if (p.span != 1.0) paddle["span"] = p.span;
+      paddles.push_back(paddle);
     }
     json grids = json::array();
     for (const auto& g : job.sampling.lacey) {
@@ -431,7 +448,8 @@ class DrumJobReader {
           {"fill", job.protocol.fill == FillMethod::kLattice ? "lattice" : "poured"},
           {"fill_time", job.protocol.fill_time},
           {"settle_time", job.protocol.settle_time},
-          {"rest_energy", job.protocol.rest_energy}}},
+          {"rest_energy", job.protocol.rest_energy},
+          {"rest_overlap", job.protocol.rest_overlap}}},
         {"rotation",
          {{"rpm", job.rotation.rpm},
           {"duration", job.rotation.duration},
@@ -487,7 +505,7 @@ double drum_volume(const DrumSpec& drum) {
 double free_volume(const DrumSpec& drum) {
   double volume = drum_volume(drum);
   volume -= kPi * drum.shaft_radius * drum.shaft_radius * drum.width;
-  for (const auto& p : drum.paddles) volume -= p.length * p.thickness * drum.width;
+  for (const auto& p : drum.paddles) volume -= p.length * p.thickness * p.span * drum.width;
   return volume;
 }
 

@@ -19,6 +19,7 @@ struct PaddleSpec {
   double angle_deg = 0.0;  // direction from the axis at rest, from +x towards +z [deg]
   double length = 0.0;     // radial length from the shaft surface [m]
   double thickness = 0.0;  // [m]
+  double span = 1.0;       // share of the drum's width it spans, centred at mid-width
 };
 
 struct DrumSpec {
@@ -73,6 +74,10 @@ struct ProtocolSpec {
   double fill_time = 1.0;     // [s] with the splitter in place
   double settle_time = 1.0;   // [s] after its removal
   double rest_energy = 1e-4;  // [J/kg] kinetic energy per unit bed mass counted as at rest
+  // The largest bead-bead overlap a bed at rest may hold, as a fraction of the smaller bead's
+  // radius: a poured bed in the drum without internals, which carries the whole bed's weight,
+  // holds at most ~0.03; a deeper one is compression locked in by the fill.
+  double rest_overlap = 0.1;
 };
 
 struct RotationSpec {

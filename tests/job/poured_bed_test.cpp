@@ -6,6 +6,9 @@
 // - its fill fraction (bulk volume below the free surface over the drum's free volume) is the
 //   requested 0.7 within 0.02 (absolute); with paddles that bulk includes the voids beneath beads
 //   resting on them, which this bound shows to stay small;
+// - no two beads overlap by more than 0.1 of the smaller one's radius: the bed holds no
+//   compression locked in by the fill (the job refuses to rotate such a bed,
+//   protocol.rest_overlap);
 // - the species start segregated: nearest-neighbour index below 0.08 in the study's drum. A
 //   perfectly side-by-side bed has an index of its own, from the beads at the interface whose
 //   twelve nearest neighbours reach across it, and that share grows with the bead-to-drum ratio:
@@ -71,9 +74,14 @@ TEST_P(PouredBed, IsALooseRandomPackingFilledAsRequestedAndSegregated) {
   EXPECT_LE(solid, 0.62);
   EXPECT_NEAR(fill, 0.7, 0.02);
   EXPECT_LT(values.at("nn"), GetParam().drum_scale < 1.0 ? 0.1 : 0.08);
+  // At rest: no compression locked in between paddles. The drum without internals, which carries
+  // the whole bed's weight, holds its deepest contact at ~0.03 of the smaller radius.
+  ASSERT_TRUE(values.count("fill_max_overlap"));
+  EXPECT_LT(values.at("fill_max_overlap"), 0.1);
   RecordProperty("fill_fraction", std::to_string(fill));
   RecordProperty("fill_solid_fraction", std::to_string(solid));
   RecordProperty("nn", std::to_string(values.at("nn")));
+  RecordProperty("fill_max_overlap", std::to_string(values.at("fill_max_overlap")));
 }
 
 std::string bed_name(const ::testing::TestParamInfo<Bed>& info) { return name_of(info.param); }
