@@ -24,6 +24,7 @@ enum Column {
   kReference,
   kTheirs,
   kOurs,
+  kVerdict,
   kSign,
   kRanking,
   kInside,
@@ -69,7 +70,21 @@ std::string levels_run(std::size_t run, std::size_t all) {
   return run < all ? fmt::format(" ({} of {} levels run)", run, all) : "";
 }
 
-void percent_change_row(const FindingData& data, std::vector<std::string>& row,
+// The headline verdict on a published % change. A published case is one run, so with scope
+// "numbers" their value is set against the 95 % prediction interval of one run of each of our
+// cases; a scaled study's numbers are not the source's, and only its sign and ranking are read.
+std::string change_verdict(const Change& one_run, double theirs, bool numbers) {
+  if (!numbers) return "numbers not comparable (scaled study): read sign and ranking";
+  const std::string ours = one_run.half_width ? fmt::format("ours {:+.2f} ± {:.2f} % for one run",
+                                                            one_run.percent, *one_run.half_width)
+                                              : fmt::format("ours {:+.2f} %", one_run.percent);
+  if (!one_run.half_width) return fmt::format("no interval (one run each): {}", ours);
+  const double difference = theirs - one_run.percent;
+  if (std::abs(difference) <= *one_run.half_width) return fmt::format("consistent ({})", ours);
+  return fmt::format("differs by {:+.2f} points ({})", difference, ours);
+}
+
+void percent_change_row(const FindingData& data, bool numbers, std::vector<std::string>& row,
                         std::optional<double>& ours) {
   const auto& f = data.finding;
   const double theirs = f.value.value_or(0.0);
@@ -78,13 +93,16 @@ void percent_change_row(const FindingData& data, std::vector<std::string>& row,
   const LevelEstimate* reference = level_of(data, f.reference);
   if (!level || !reference || level->estimate.n == 0 || reference->estimate.n == 0) {
     row[kOurs] = "not run";
+    row[kVerdict] = "not run";
     return;
   }
   const Change c = percent_change(level->estimate, reference->estimate);
   ours = c.percent;
   row[kOurs] = c.half_width ? fmt::format("{:+.2f} ± {:.2f} %", c.percent, *c.half_width)
                             : fmt::format("{:+.2f} % (one run: no interval)", c.percent);
-  row[kSign] = sign(c.percent) == sign(theirs) ? "agrees" : "differs";
+  row[kVerdict] =
+      change_verdict(single_run_change(level->estimate, reference->estimate), theirs, numbers);
+  row[kSign] = sign(c.percent) == sign(theirs) ? "same sign" : "opposite sign";
   if (c.half_width && !c.distinguishable()) row[kSign] += " (ours within run-to-run noise)";
   if (!c.half_width) {
     row[kInside] = "no interval";
@@ -100,6 +118,7 @@ void optimum_row(const FindingData& data, std::vector<std::string>& row) {
   auto run = measured(data);
   if (run.empty()) {
     row[kOurs] = "not run";
+    row[kVerdict] = "not run";
     return;
   }
   std::stable_sort(run.begin(), run.end(), [](const LevelEstimate* a, const LevelEstimate* b) {
@@ -120,7 +139,9 @@ void optimum_row(const FindingData& data, std::vector<std::string>& row) {
   row[kOurs] += levels_run(run.size(), data.levels.size());
   if (f.level && best.level == *f.level) {
     row[kRanking] = "same level";
+    row[kVerdict] = "same optimum";
   } else {
+    row[kVerdict] = fmt::format("different optimum (ours {})", best.level);
     std::string rank = "not run";
     for (std::size_t k = 0; k < run.size(); ++k) {
       if (f.level && run[k]->level == *f.level) rank = fmt::format("{} of {}", k + 1, run.size());
@@ -135,6 +156,7 @@ void spread_bound_row(const FindingData& data, std::vector<std::string>& row) {
   const auto run = measured(data);
   if (run.size() < 2) {
     row[kOurs] = "not run (fewer than two levels)";
+    row[kVerdict] = "not run";
     return;
   }
   std::vector<Estimate> estimates;
@@ -149,9 +171,13 @@ void spread_bound_row(const FindingData& data, std::vector<std::string>& row) {
     row[kInside] = bound > high  ? "outside: ours below the bound"
                    : bound < low ? "outside: ours above the bound"
                                  : "inside";
+    row[kVerdict] = bound > high  ? "consistent: ours below the bound"
+                    : bound < low ? "differs: ours above the bound"
+                                  : "undecided: the bound lies inside our interval";
   } else {
     row[kOurs] = fmt::format("{:.2f} % (one run: no interval)", value);
     row[kInside] = "no interval (" + side + ")";
+    row[kVerdict] = "no interval (" + side + ")";
   }
   row[kOurs] += levels_run(run.size(), data.levels.size());
 }
@@ -219,11 +245,8 @@ void rank_percent_changes(const std::vector<FindingData>& findings,
     } else {
       const double rho = spearman(theirs, mine);
       const std::string r = std::isnan(rho) ? "n/a" : fmt::format("{:.2f}", rho);
-      const std::string their_order = order_of(labels, theirs);
-      const std::string our_order = order_of(labels, mine);
-      cell = their_order == our_order ? fmt::format("same order (Spearman {}): {}", r, their_order)
-                                      : fmt::format("differs (Spearman {}): theirs {}; ours {}", r,
-                                                    their_order, our_order);
+      cell = fmt::format("ours: {}; theirs: {}; Spearman rho {}", order_of(labels, mine),
+                         order_of(labels, theirs), r);
       if (labels.size() < members.size()) {
         cell += fmt::format(" ({} of {} measured)", labels.size(), members.size());
       }
@@ -269,11 +292,25 @@ double spearman(const std::vector<double>& a, const std::vector<double>& b) {
   return sab / std::sqrt(saa * sbb);
 }
 
-ComparisonTable compare_with_published(const std::vector<FindingData>& findings) {
+ComparisonTable compare_with_published(const std::vector<FindingData>& findings,
+                                       const std::string& scope) {
   ComparisonTable table;
-  table.columns = {"finding",   "block",  "factor", "with", "kind",    "level",
-                   "reference", "theirs", "ours",   "sign", "ranking", "theirs in our interval",
-                   "where",     "quote"};
+  table.columns = {"finding",
+                   "block",
+                   "factor",
+                   "with",
+                   "kind",
+                   "level",
+                   "reference",
+                   "theirs",
+                   "ours",
+                   "verdict",
+                   "sign",
+                   "ranking",
+                   "theirs in our interval",
+                   "where",
+                   "quote"};
+  const bool numbers = scope == "numbers";
   std::vector<std::optional<double>> ours(findings.size());
   for (std::size_t k = 0; k < findings.size(); ++k) {
     const auto& data = findings[k];
@@ -289,7 +326,7 @@ ComparisonTable compare_with_published(const std::vector<FindingData>& findings)
     row[kWhere] = f.where;
     row[kQuote] = f.quote;
     if (f.kind == "percent_change") {
-      percent_change_row(data, row, ours[k]);
+      percent_change_row(data, numbers, row, ours[k]);
     } else if (f.kind == "optimum") {
       optimum_row(data, row);
     } else {

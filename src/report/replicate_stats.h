@@ -32,6 +32,12 @@ struct Change {
 };
 Change percent_change(const Estimate& level, const Estimate& reference);
 
+// The % change that one new run of `level` against one new run of `reference` would show, with
+// the half width of its 95 % prediction interval: as percent_change, but each case's variance is
+// that of a single run about our mean, s² (1 + 1/n), not of the mean. A published case that is one
+// run is compared with this. No interval unless both have two values or more.
+Change single_run_change(const Estimate& level, const Estimate& reference);
+
 // Student's t quantile t(0.975, df) for df > 0 (df need not be whole: Welch's is not).
 double t975(double df);
 

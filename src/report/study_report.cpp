@@ -815,7 +815,8 @@ class StudyReport {
         data.push_back({finding, finding_levels(finding, blocks, by_job)});
       }
     }
-    const ComparisonTable comparison = compare_with_published(data);
+    const ComparisonTable comparison =
+        compare_with_published(data, published ? published->scope : std::string());
     const Table table{comparison.columns, comparison.rows};
     const std::string title =
         fmt::format("{}: comparison with the published findings", study_.name);
@@ -832,8 +833,12 @@ class StudyReport {
           "in the finding's block, among the cases at the finding's \"with\" levels; a % change "
           "± the half width of its 95 % interval (delta method, Welch's degrees of freedom, as "
           "block_N_factors); a spread with its 95 % interval [low, high] by a parametric "
-          "bootstrap (docs/replicates.md). Ranking: a block's changes of one factor ordered "
-          "largest first, theirs against ours.",
+          "bootstrap (docs/replicates.md). Verdict: a published case is one run, so with scope "
+          "\"numbers\" their % change is set against the 95 % prediction interval of one run of "
+          "each of our cases (each case's variance s² (1 + 1/n)): \"consistent\" when it lies "
+          "inside, else \"differs by\" their value less ours. Sign: whether the two changes "
+          "have the same sign, nothing more. Ranking: a block's changes of one factor ordered "
+          "largest first, ours beside theirs, with Spearman's rank correlation.",
           index_, region_, averaging());
     }
     if (format.empty() || format == "md") {

@@ -170,23 +170,24 @@ TEST_F(ComparisonReport, EveryKindOfFindingBesideOurs) {
   // 60 vs 16: +30 % against their +45 %: the sign agrees, their number is outside our interval.
   EXPECT_EQ(rows[0]["theirs"], "+45.00 %");
   EXPECT_THAT(rows[0]["ours"].get<std::string>(), HasSubstr("+30.00 ± "));
-  EXPECT_EQ(rows[0]["sign"], "agrees");
+  EXPECT_EQ(rows[0]["sign"], "same sign");
   EXPECT_EQ(rows[0]["theirs in our interval"], "outside");
+  EXPECT_EQ(rows[0]["verdict"], "numbers not comparable (scaled study): read sign and ranking");
   // 60 vs 48: +8.33 ± 3.9 %: their +5 % is inside.
   EXPECT_THAT(rows[1]["ours"].get<std::string>(), HasSubstr("+8.33 ± 3.9"));
   EXPECT_EQ(rows[1]["theirs in our interval"], "inside");
   // The two changes of 60 rpm rank the other speeds alike.
-  EXPECT_EQ(rows[0]["ranking"], "same order (Spearman 1.00): 16 > 48");
+  EXPECT_EQ(rows[0]["ranking"], "ours: 16 > 48; theirs: 16 > 48; Spearman rho 1.00");
   EXPECT_EQ(rows[1]["ranking"], rows[0]["ranking"]);
   // C against the ordinary drum within each dispersity, one run each.
   EXPECT_EQ(rows[2]["with"], "bed.dispersity=mono");
   EXPECT_EQ(rows[2]["ours"], "+15.00 % (one run: no interval)");
-  EXPECT_EQ(rows[2]["sign"], "agrees");
+  EXPECT_EQ(rows[2]["sign"], "same sign");
   EXPECT_EQ(rows[2]["theirs in our interval"], "no interval");
   EXPECT_EQ(rows[2]["ranking"], "") << "alone in its group";
   EXPECT_EQ(rows[3]["with"], "bed.dispersity=bi");
   EXPECT_EQ(rows[3]["ours"], "-10.00 % (one run: no interval)");
-  EXPECT_EQ(rows[3]["sign"], "differs");
+  EXPECT_EQ(rows[3]["sign"], "opposite sign");
   // Optima: 60 rpm is ours too, and stands out of 48 rpm; the abstract's 48 rpm is not.
   EXPECT_EQ(rows[4]["ranking"], "same level");
   EXPECT_THAT(rows[4]["ours"].get<std::string>(),
@@ -196,9 +197,9 @@ TEST_F(ComparisonReport, EveryKindOfFindingBesideOurs) {
   EXPECT_EQ(rows[5]["ranking"], "differs (ours 60; theirs ranks 2 of 3 in ours)");
   EXPECT_EQ(rows[5]["theirs in our interval"], "n/a");
   // Rolling friction: the levels against mu_r 0 rank the other way round.
-  EXPECT_EQ(rows[6]["sign"], "agrees");
-  EXPECT_EQ(rows[7]["sign"], "differs");
-  EXPECT_EQ(rows[7]["ranking"], "differs (Spearman -1.00): theirs 0.01 > 0.025; ours 0.025 > 0.01");
+  EXPECT_EQ(rows[6]["sign"], "same sign");
+  EXPECT_EQ(rows[7]["sign"], "opposite sign");
+  EXPECT_EQ(rows[7]["ranking"], "ours: 0.025 > 0.01; theirs: 0.01 > 0.025; Spearman rho -1.00");
   // Spread 0.015 / 0.99833 = 1.50 %, tight: above a 0.85 % bound, below a 2 % one.
   EXPECT_THAT(rows[8]["ours"].get<std::string>(), HasSubstr("1.50 % ["));
   EXPECT_EQ(rows[8]["theirs"], "≤ 0.85 %");
@@ -211,10 +212,53 @@ TEST_F(ComparisonReport, EveryKindOfFindingBesideOurs) {
   EXPECT_THAT(md, HasSubstr("**Only signs and rankings are comparable.**"));
   EXPECT_THAT(md, HasSubstr("48 rpm \\| the best")) << "a '|' in a cell is escaped";
   const std::string csv = read(dir_ / "report/comparison.csv");
-  EXPECT_THAT(csv, HasSubstr("finding,block,factor,with,kind,level,reference,theirs,ours,sign"));
+  EXPECT_THAT(csv,
+              HasSubstr("finding,block,factor,with,kind,level,reference,theirs,ours,verdict,sign"));
   // The rolling-friction block's spread in block_3_factors carries its interval too.
   EXPECT_THAT(read(dir_ / "report/block_3_factors.csv"),
               HasSubstr("spread (max - min) / mean of the level means,,,\"0.0150 [0.01"));
+}
+
+// The committed full-size mono block as it stood on 2026-12-17 (results/paper-full-mono, the fill
+// before drumix-model-2): mean nn of the ordinary drum 0.4208, 0.4109, 0.4305 and of
+// configuration C 0.7001, 0.6945, 0.6989 over three runs each, against the published +15.36 %.
+// Ours +65.86 %; one run of each case predicts it within ± t(0.975, 2.13) x 4.534 = ± 18.4
+// (each case's variance s² (1 + 1/3), delta method, Welch's df), so the verdict is that the
+// published number differs, by -50.5 points, though the signs are the same.
+TEST_F(ComparisonReport, APublishedNumberFourTimesOursDiffersThoughItsSignIsTheSame) {
+  {
+    store::ResultsDatabase db((dir_ / "study.sqlite").string());
+    db.register_study("s", "s.json", "{}", {"drum"});
+    std::vector<store::BlockMember> members;
+    const auto drum = [](const std::string& name) {
+      return std::vector<store::JobFactor>{{"drum", name, std::nullopt}};
+    };
+    add_case(db, members, 0, "case 1", drum("ordinary"), {0.4208, 0.4109, 0.4305});
+    add_case(db, members, 0, "case 4", drum("C"), {0.7001, 0.6945, 0.6989});
+    db.register_blocks("s",
+                       {{"Table 2, cases 1-4",
+                         "factorial",
+                         {{"drum", {{"ordinary", std::nullopt}, {"C", std::nullopt}}}},
+                         {}}},
+                       members);
+    store::PublishedRecord published{"the study", "", "numbers", {}};
+    published.findings.push_back(change(0, "Table 2, cases 1-4", "drum", "C", "ordinary", 15.36));
+    db.register_published("s", published);
+  }
+  store::ResultsDatabase db((dir_ / "study.sqlite").string(),
+                            store::ResultsDatabase::Mode::kReadOnly);
+  write_study_report(db, (dir_ / "report").string(), "");
+  const json rows = json::parse(read(dir_ / "report/comparison.json"))["findings"];
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_THAT(rows[0]["ours"].get<std::string>(), HasSubstr("+65.86 ± "));
+  const std::string verdict = rows[0]["verdict"];
+  EXPECT_THAT(verdict, HasSubstr("differs by -50.50 points (ours +65.86 ± "));
+  const double half_width = t975(2.1315) * 4.5339;
+  EXPECT_THAT(verdict, HasSubstr(fmt::format("± {:.1f}", half_width)));
+  EXPECT_NEAR(half_width, 18.4, 0.2);
+  EXPECT_EQ(rows[0]["sign"], "same sign");
+  EXPECT_EQ(rows[0]["theirs in our interval"], "outside");
+  EXPECT_THAT(read(dir_ / "report/comparison.md"), ::testing::Not(HasSubstr("agrees")));
 }
 
 TEST_F(ComparisonReport, StudyWithoutFindingsSaysSo) {

@@ -51,5 +51,19 @@ TEST(ReplicateStats, PercentChangeIntervalByDeltaMethodAndWelch) {
   EXPECT_FALSE(percent_change(estimate({1.2}), estimate({1.0, 1.1})).half_width);
 }
 
+TEST(ReplicateStats, OneNewRunIsPredictedWithTheRunsSpreadNotTheMeans) {
+  // As above, but each case's variance is that of one new run, s² (1 + 1/3) = 4 s²/3: four times
+  // the mean's, so the standard error doubles (18.037) with the same Welch df (3.8740, both
+  // cases scaled alike); half width 2.8124 x 18.037 = 50.73.
+  const Change c = single_run_change(estimate({1.1, 1.2, 1.3}), estimate({0.9, 1.0, 1.1}));
+  EXPECT_NEAR(c.percent, 20.0, 1e-9);
+  ASSERT_TRUE(c.half_width);
+  EXPECT_NEAR(
+      *c.half_width,
+      2.0 * *percent_change(estimate({1.1, 1.2, 1.3}), estimate({0.9, 1.0, 1.1})).half_width, 1e-9);
+  EXPECT_NEAR(*c.half_width, 50.73, 0.01);
+  EXPECT_FALSE(single_run_change(estimate({1.2}), estimate({1.0, 1.1})).half_width);
+}
+
 }  // namespace
 }  // namespace report
