@@ -18,8 +18,8 @@
 #     exists (and --refill does not name the case) the fill is not rerun, and its timing is
 #     taken from the log of the run that made it (log.fill_CASE, time.fill_CASE; that run's date
 #     and load average are printed). The bi fill takes 12-15 min on this machine.
-#     Configuration C is LIGGGHTS' STL meshes of drum, shaft and 8 zero-thickness paddles
-#     (decks/make_geometry.py).
+#     Configuration C is LIGGGHTS' STL meshes of drum, shaft and the 8 paddles of
+#     jobs/drums/C.json (decks/make_geometry.py makes them from that file).
 #  2. drumix: build/bench/drum_protocol_bench (job::run_drum_job with job::DrumJobOutput, i.e.
 #     exactly `drumix simulate JOB --out DIR`) on the same case: the same counts (bed.counts),
 #     time step (time_step.value) and skin (neighbour.skin 0.002), default sampling (every 0.5 s)
@@ -95,10 +95,11 @@ for case in "${cases[@]}"; do
 
   # ---- LIGGGHTS: fill + settle (the decks' in.fill; cache shared with run_reference.sh) -------
   cp "$DECKS"/*.in "$DECKS"/in.* "$DECKS"/make_geometry.py "$wd"/
-  (cd "$wd" && python3 make_geometry.py 0.001 >/dev/null)
+  cp "$REPO/jobs/drums/C.json" "$wd/drum_C.json"
+  (cd "$wd" && python3 make_geometry.py 0.001 drum_C.json >/dev/null)
   fill_stamp() {
     (cd "$wd" && sha256sum in.fill common_materials.in "geom_${geom}_fill.in" \
-      "geom_${geom}_nosplit.in" make_geometry.py | awk '{print $1}')
+      "geom_${geom}_nosplit.in" make_geometry.py drum_C.json | awk '{print $1}')
     echo "r1=$r1 r2=$r2 n1=$n1 n2=$n2 dt=$dt"
   }
   # a fill of this case still running (e.g. started by run_reference.sh): wait for its restart

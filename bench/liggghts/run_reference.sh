@@ -91,13 +91,14 @@ run_liggghts() {
 # the decks are the reference inputs: copy them fresh into the work dir every time
 cp "$DECKS"/*.in "$DECKS"/in.* "$DECKS"/make_geometry.py "$WD"/
 cd "$WD"
-# meshes + paddle exclusion regions (1 mm half-thickness slabs, as in the anchor runs)
-python3 make_geometry.py 0.001 >/dev/null
+# meshes from the study's drum file + paddle exclusion regions (1 mm margin slabs)
+cp "$REPO/jobs/drums/C.json" drum_C.json
+python3 make_geometry.py 0.001 drum_C.json >/dev/null
 
 # inputs that determine the settled bed; recorded so a stale cache can be noticed
 fill_stamp() {
     sha256sum in.fill common_materials.in "geom_${GEOM}_fill.in" "geom_${GEOM}_nosplit.in" \
-        make_geometry.py | awk '{print $1}'
+        make_geometry.py drum_C.json | awk '{print $1}'
     echo "r1=$R1 r2=$R2 n1=$N1 n2=$N2 dt=$DT"
 }
 
