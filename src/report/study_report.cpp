@@ -699,9 +699,16 @@ class StudyReport {
                            std::map<std::string, std::vector<const CaseRow*>>& runs,
                            const std::map<std::string, const CaseRow*>& by_job) const {
     Table t;
-    t.columns = {
-        "factor", "level", "with", "runs", "mean " + index_, "reference", "change vs reference [%]",
-        "verdict"};
+    t.columns = {"factor",
+                 "level",
+                 "with",
+                 "runs",
+                 "mean " + index_,
+                 "reference",
+                 "change vs reference [%]",
+                 "verdict",
+                 "change of the final value [%]",
+                 "change of the maximum [%]"};
     const auto value_of = [&](const std::string& label, const std::string& factor) {
       return level_of(block, label, factor, by_job);
     };
@@ -728,17 +735,30 @@ class StudyReport {
           const bool is_reference = label == reference_case;
           std::string change;
           std::string verdict;
+          std::string final_change;
+          std::string max_change;
+          const auto change_text = [](const Change& c) {
+            return c.half_width ? fmt::format("{:+.1f} ± {:.1f}", c.percent, *c.half_width)
+                                : fmt::format("{:+.1f} (no interval)", c.percent);
+          };
           if (!is_reference && level.n > 0 && ref.n > 0) {
             const Change c = percent_change(level, ref);
-            change = c.half_width ? fmt::format("{:+.1f} ± {:.1f}", c.percent, *c.half_width)
-                                  : fmt::format("{:+.1f} (no interval)", c.percent);
+            change = change_text(c);
             verdict = !c.half_width         ? "one run: no interval"
                       : c.distinguishable() ? "distinguishable from run-to-run noise"
                                             : "within run-to-run noise";
+            // The same runs read by the other measures a "% improvement" may mean.
+            final_change = change_text(
+                percent_change(statistic_estimate(runs[label], &CaseRow::final_value),
+                               statistic_estimate(runs[reference_case], &CaseRow::final_value)));
+            max_change = change_text(
+                percent_change(statistic_estimate(runs[label], &CaseRow::max),
+                               statistic_estimate(runs[reference_case], &CaseRow::max)));
           }
           t.rows.push_back({factor.factor, value_of(label, factor.factor), others,
                             std::to_string(level.n), with_interval(level, 4),
-                            is_reference ? "(reference)" : reference, change, verdict});
+                            is_reference ? "(reference)" : reference, change, verdict, final_change,
+                            max_change});
         }
         if (factor.factor == "contact.rolling_friction" && level_means.size() >= 2) {
           const Spread spread = spread_of_means(level_means);
@@ -750,7 +770,8 @@ class StudyReport {
                    : fmt::format("{:.4f}", spread.value),
                "", "",
                interval ? "95 % interval: parametric bootstrap of the level means"
-                        : "one run: no interval"});
+                        : "one run: no interval",
+               "", ""});
         }
       }
     }
@@ -858,8 +879,12 @@ class StudyReport {
   }
 
   static Estimate mean_estimate(const std::vector<const CaseRow*>& rows) {
+    return statistic_estimate(rows, &CaseRow::mean);
+  }
+  static Estimate statistic_estimate(const std::vector<const CaseRow*>& rows,
+                                     double CaseRow::*statistic) {
     std::vector<double> values;
-    for (const auto* r : rows) values.push_back(r->mean);
+    for (const auto* r : rows) values.push_back(r->*statistic);
     return estimate(values);
   }
 

@@ -65,8 +65,10 @@ TEST(BlockReport, CasesAndEffectsWithIntervalsPerBlock) {
   EXPECT_THAT(cases, HasSubstr("rpm 8,8,3,1.0000 ± 0.2484,"));
   EXPECT_THAT(cases, HasSubstr("rpm 16,16,3,1.2000 ± 0.2484,"));
   const std::string factors = read(dir / "report/block_1_factors.csv");
+  // Each run's index is the same at every sample, so its final value and maximum change alike.
   EXPECT_THAT(factors, HasSubstr("rotation.rpm,16,,3,1.2000 ± 0.2484,8,+20.0 ± 25.4,within "
-                                 "run-to-run noise"));
+                                 "run-to-run noise,+20.0 ± 25.4,+20.0 ± 25.4\n"));
+  EXPECT_THAT(factors, HasSubstr("change of the final value [%],change of the maximum [%]"));
   EXPECT_THAT(factors, HasSubstr("rotation.rpm,8,,3,1.0000 ± 0.2484,(reference),,"));
   EXPECT_THAT(read(dir / "report/block_2_cases.csv"), HasSubstr("alone,16,1,1.1000 (one run),"));
   // Two blocks: no table or figure pooled over both (the 16 rpm level would mix them).
