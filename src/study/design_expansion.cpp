@@ -315,6 +315,19 @@ std::vector<ExpandedJob> expand_design(const nlohmann::json& base_job,
     }
     auto block_cases =
         factorial ? factorial_cases(block, b, pointer, at) : explicit_cases(block, b, pointer, at);
+    // The report pools a block's runs by case label: two cases of one label would be read as
+    // replicates of one case.
+    std::map<std::string, std::size_t> labels;
+    for (std::size_t k = 0; k < block_cases.size(); ++k) {
+      const auto [first, fresh] = labels.emplace(block_cases[k].label, k);
+      if (!fresh) {
+        const std::string where =
+            factorial ? pointer + "/case_labels/" + std::to_string(k) : block_cases[k].pointer;
+        at.fail(where, "the label '" + block_cases[k].label + "' is already case " +
+                           std::to_string(first->second + 1) +
+                           "'s in this block: each case of a block needs its own label");
+      }
+    }
     cases.insert(cases.end(), std::make_move_iterator(block_cases.begin()),
                  std::make_move_iterator(block_cases.end()));
   }

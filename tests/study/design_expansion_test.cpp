@@ -342,4 +342,22 @@ TEST(DesignExpansion, BadReplicatesAreReportedAtTheirPointer) {
 }
 
 }  // namespace
+TEST(DesignExpansion, TwoCasesOfOneLabelInABlockAreRefused) {
+  // The report pools runs by label: 16 and 32 rpm both labelled x would read as one case of two
+  // runs, and the comparison would name that mixture's speed the optimum.
+  const std::string listed = error_of(R"([{"cases": [
+      {"label": "x", "set": {"rotation.rpm": 16}},
+      {"label": "x", "set": {"rotation.rpm": 32}}]}])");
+  EXPECT_NE(listed.find("/design/0/cases/1"), std::string::npos) << listed;
+  EXPECT_NE(listed.find("'x'"), std::string::npos) << listed;
+  const std::string factorial =
+      error_of(R"([{"factors": {"rotation.rpm": [16, 32]}, "case_labels": ["x", "x"]}])");
+  EXPECT_NE(factorial.find("/design/0/case_labels/1"), std::string::npos) << factorial;
+  // One label in two blocks is two cases, each in its own block.
+  EXPECT_EQ(expand(R"([{"cases": [{"label": "x", "set": {"rotation.rpm": 16}}]},
+                       {"cases": [{"label": "x", "set": {"rotation.rpm": 32}}]}])")
+                .size(),
+            2u);
+}
+
 }  // namespace study
