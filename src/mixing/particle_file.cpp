@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <set>
 #include <sstream>
@@ -151,6 +152,12 @@ void append_particle(const LineReader& reader, const std::vector<std::string_vie
                 std::string(fields[col.radius]));
   }
   const long long type = parse_integer(reader, fields[col.type], "type");
+  // Types are ints downstream: a larger one would wrap onto another type and move its beads to
+  // another species without a word.
+  if (type < std::numeric_limits<int>::min() || type > std::numeric_limits<int>::max()) {
+    reader.fail("column 'type': " + std::string(fields[col.type]) + " is out of range (at most " +
+                std::to_string(std::numeric_limits<int>::max()) + ")");
+  }
   frame.positions.push_back(p);
   frame.radii.push_back(radius);
   frame.types.push_back(static_cast<int>(type));

@@ -2,9 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <filesystem>
 #include <fstream>
-#include <unistd.h>
 
 #include "core/error.h"
 
@@ -127,6 +127,10 @@ TEST(ParticleFile, BadDumpInputNamesLineAndProblem) {
             ":2 column 'TIMESTEP': 'five' is not an integer");
   EXPECT_EQ(error_location("empty.dump", "", ParticleFileFormat::kLiggghts),
             ":1 the file is empty");
+  // 4294967298 would wrap to type 2 as a 32-bit int and join that species.
+  EXPECT_EQ(error_location("wide.dump", head + "ITEM: ATOMS id type x y z radius\n1 1 0 0 0 1\n"
+                                               "2 4294967298 0 0 0 1\n"),
+            ":11 column 'type': 4294967298 is out of range (at most 2147483647)");
 }
 
 TEST(ParticleFile, MissingFileIsAnError) {
