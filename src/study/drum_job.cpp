@@ -5,11 +5,15 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <functional>
+#include <iterator>
 #include <numbers>
 
 #include "contact/rayleigh_time.h"
 #include "core/error.h"
 #include "study/embedded_schemas.h"
+#include "study/job_id.h"
 #include "study/job_limits.h"
 #include "study/packing_table.h"
 #include "study/safe_name.h"
@@ -90,16 +94,19 @@ class DrumJobReader {
   void read_drum(DrumSpec& drum) {
     const json& given = root_["drum"];
     json spec = json::object();
+    JsonDocument drum_file;  // the jobs/drums/ file the drum comes from, if any
     double scale = 1.0;
     if (given.is_string()) {
       drum.name = given.get<std::string>();
-      spec = library_document(doc_, at_ + "/drum", "drums", drum.name, drum_schema_text()).root;
+      drum_file = library_document(doc_, at_ + "/drum", "drums", drum.name, drum_schema_text());
+      spec = drum_file.root;
     } else {
       drum.name = "custom";
       if (given.contains("like")) {
         drum.name = given["like"].get<std::string>();
-        spec =
-            library_document(doc_, at_ + "/drum/like", "drums", drum.name, drum_schema_text()).root;
+        drum_file =
+            library_document(doc_, at_ + "/drum/like", "drums", drum.name, drum_schema_text());
+        spec = drum_file.root;
         scale = given.value("scale", 1.0);
       } else if (given.contains("scale")) {
         fail("/drum/scale", "scale applies to a named drum: give `like` too");
@@ -143,18 +150,32 @@ class DrumJobReader {
       p.length *= length_scale;
       p.span = span;
     }
-    if (given.is_object()) {
-      if (given.contains("stl")) {
-        const fs::path base = fs::path(doc_.path).parent_path();
-        for (std::size_t k = 0; k < given["stl"].size(); ++k) {
-          fs::path file = given["stl"][k].get<std::string>();
-          if (file.is_relative()) file = base / file;
-          if (!fs::is_regular_file(file)) {
-            fail("/drum/stl/" + std::to_string(k), "no such file: " + file.string());
+    // STL internals: the job's own list, else the drum file's, each relative to its file.
+    const auto read_stl =
+        [&](const json& list, const std::string& base_file,
+            const std::function<void(const std::string&, const std::string&)>& refuse) {
+          drum.stl_files.clear();
+          drum.stl_digests.clear();
+          const fs::path base = fs::path(base_file).parent_path();
+          for (std::size_t k = 0; k < list.size(); ++k) {
+            fs::path file = list[k].get<std::string>();
+            if (file.is_relative()) file = base / file;
+            const std::string at = "/stl/" + std::to_string(k);
+            if (!fs::is_regular_file(file)) refuse(at, "no such file: " + file.string());
+            std::ifstream in(file, std::ios::binary);
+            const std::string bytes((std::istreambuf_iterator<char>(in)), {});
+            if (!in.good() && !in.eof()) refuse(at, "cannot read " + file.string());
+            drum.stl_files.push_back(fs::absolute(file).lexically_normal().string());
+            drum.stl_digests.push_back(sha256_hex(bytes));
           }
-          drum.stl_files.push_back(fs::absolute(file).lexically_normal().string());
-        }
-      }
+        };
+    if (given.is_object() && given.contains("stl")) {
+      read_stl(given["stl"], doc_.path,
+               [&](const std::string& at, const std::string& what) { fail("/drum" + at, what); });
+    } else if (spec.contains("stl")) {
+      read_stl(spec["stl"], drum_file.path, [&](const std::string& at, const std::string& what) {
+        fail_at(drum_file, at, what);
+      });
     }
     drum.wall_material = read_material(doc_, at_ + "/drum", drum.wall_material_name);
     const double reach = drum.shaft_radius;
@@ -426,7 +447,9 @@ class DrumJobReader {
           {"wall_material", material_json(job.drum.wall_material)},
           {"shaft_radius", job.drum.shaft_radius},
           {"paddles", paddles},
-          {"stl", job.drum.stl_files}}},
+          // The meshes by their contents: a study moved to another folder keeps its ids, and
+          // an edited mesh gets new ones.
+          {"stl", job.drum.stl_digests}}},
         {"bed",
          {{"dispersity", b.dispersity == Dispersity::kBi ? "bi" : "mono"},
           {"diameters", b.diameters},

@@ -31,7 +31,8 @@ struct DrumSpec {
   contact::Material wall_material;
   double shaft_radius = 0.0;
   std::vector<PaddleSpec> paddles;
-  std::vector<std::string> stl_files;  // absolute paths; internals rotating with the drum
+  std::vector<std::string> stl_files;    // absolute paths; internals rotating with the drum
+  std::vector<std::string> stl_digests;  // SHA-256 of each file's bytes, which the job id hashes
   double radius() const { return 0.5 * diameter; }
 };
 

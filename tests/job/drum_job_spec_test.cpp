@@ -4,6 +4,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
 #include <cmath>
@@ -290,6 +291,70 @@ TEST(DrumJobResolution, ScaledNamedDrumScalesEveryLength) {
   EXPECT_DOUBLE_EQ(job.drum.paddles[1].length, 0.05);
   EXPECT_DOUBLE_EQ(job.drum.paddles[1].thickness, 0.002);
   EXPECT_DOUBLE_EQ(job.drum.paddles[1].angle_deg, 67.5);  // angles are not lengths
+}
+
+TEST(DrumJobResolution, ShorterAndNarrowerPaddlesWithIdsKeptAtTheDefaults) {
+  const auto plain = resolve({{"kind", "drum"}, {"drum", "C"}});
+  const auto defaults =
+      resolve({{"kind", "drum"},
+               {"drum", {{"like", "C"}, {"paddle_length_scale", 1}, {"paddle_span", 1}}}});
+  EXPECT_EQ(defaults.resolved, plain.resolved) << "the new keys at their defaults move no id";
+  const auto half =
+      resolve({{"kind", "drum"}, {"drum", {{"like", "C"}, {"paddle_length_scale", 0.5}}}});
+  EXPECT_DOUBLE_EQ(half.drum.paddles[1].length, 0.05);      // 0.1 from the shaft surface, halved
+  EXPECT_DOUBLE_EQ(half.drum.paddles[1].thickness, 0.004);  // thickness kept
+  const auto middle = resolve({{"kind", "drum"}, {"drum", {{"like", "C"}, {"paddle_span", 0.5}}}});
+  EXPECT_DOUBLE_EQ(middle.drum.paddles[0].span, 0.5);
+  EXPECT_EQ(middle.resolved["drum"]["paddles"][0]["span"], 0.5);
+  EXPECT_FALSE(plain.resolved["drum"]["paddles"][0].contains("span"));
+  // Narrower paddles take less of the drum, so the bed gets more beads.
+  EXPECT_GT(middle.bed.counts[0], plain.bed.counts[0]);
+}
+
+// A drum of jobs/drums/ style with an STL list, beside a job that names it, in a temporary folder.
+struct MeshDrumFolder {
+  explicit MeshDrumFolder(const std::string& name) {
+    dir = fs::temp_directory_path() / ("drumix-stl-" + std::to_string(::getpid()) + "-" + name);
+    fs::remove_all(dir);
+    fs::create_directories(dir / "drums");
+    std::ofstream(dir / "drums" / "mesh.json")
+        << R"({"name": "mesh", "diameter": 0.2, "width": 0.1, "stl": ["baffle.stl"]})";
+    write_mesh(0.02);
+  }
+  ~MeshDrumFolder() { fs::remove_all(dir); }
+  void write_mesh(double x) const {
+    std::ofstream(dir / "drums" / "baffle.stl")
+        << "solid b\nfacet normal 0 0 1\nouter loop\nvertex " << x
+        << " 0.01 -0.05\nvertex 0.05 0.01 -0.05\nvertex 0.05 0.09 -0.05\nendloop\nendfacet\n"
+           "endsolid b\n";
+  }
+  study::DrumJob resolve_here() const {
+    const json j = {{"kind", "drum"}, {"drum", "mesh"}, {"bed", {{"counts", {10, 10}}}}};
+    return study::resolve_drum_job(study::JsonDocument{(dir / "job.json").string(), j}, j);
+  }
+  fs::path dir;
+};
+
+TEST(DrumJobResolution, ADrumFilesStlListIsReadAndHashedByContents) {
+  const MeshDrumFolder here("here");
+  const auto job = here.resolve_here();
+  ASSERT_EQ(job.drum.stl_files.size(), 1u) << "the drum file's stl list is read";
+  EXPECT_EQ(fs::path(job.drum.stl_files[0]), here.dir / "drums" / "baffle.stl");
+  // The same files in another folder: the same resolved spec, so the same id.
+  const MeshDrumFolder there("there");
+  EXPECT_EQ(there.resolve_here().resolved, job.resolved);
+  EXPECT_EQ(job.resolved.dump().find(here.dir.string()), std::string::npos) << "no path hashed";
+  // An edited mesh is another job.
+  there.write_mesh(0.03);
+  EXPECT_NE(there.resolve_here().resolved, job.resolved);
+  // A mesh the drum file names but that is missing: an error at the drum file's /stl/0.
+  fs::remove(there.dir / "drums" / "baffle.stl");
+  try {
+    there.resolve_here();
+    ADD_FAILURE() << "no error for a missing STL";
+  } catch (const drumix::Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("mesh.json: /stl/0: no such file")) << e.what();
+  }
 }
 
 TEST(DrumJobResolution, LibraryFoldersEndWithTheSourceTreesJobs) {
