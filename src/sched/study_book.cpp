@@ -32,15 +32,11 @@ std::vector<std::unique_ptr<StudyLock>> lock_study(const study::Study& study,
   locks.push_back(
       std::make_unique<StudyLock>(folder + "/.drumix-run.lock",
                                   fmt::format("study {}'s results folder {}", study.name, folder)));
-  if (!database.empty()) {
-    std::error_code error;
-    const fs::path in_folder = fs::weakly_canonical(fs::path(folder) / "study.sqlite", error);
-    const fs::path given = fs::weakly_canonical(database, error);
-    if (given != in_folder) {
-      locks.push_back(
-          std::make_unique<StudyLock>(database + ".drumix-run.lock", "database " + database));
-    }
-  }
+  // The database file itself, however it is reached: a runner started elsewhere with --db, or
+  // through a link, meets the same lock.
+  const std::string file = database.empty() ? folder + "/study.sqlite" : database;
+  locks.push_back(std::make_unique<StudyLock>(file, "the results database " + file,
+                                              StudyLock::Holder::kNotWritten));
   return locks;
 }
 

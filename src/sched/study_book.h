@@ -19,9 +19,9 @@ namespace sched {
 // interruptions, decides retries, and reports progress on stderr.
 class StudyBook {
  public:
-  // Locks the study's results folder (and the database, when it lies elsewhere) for this
-  // coordinator first: a second `drumix run` on the same study fails here, before it touches
-  // anything (sched/study_lock.h).
+  // Locks the study's results folder and the database file itself for this coordinator first: a
+  // second `drumix run` on the same study, or on the same database reached by any path, fails
+  // here, before it touches anything (sched/study_lock.h).
   StudyBook(const study::Study& study, const std::string& database, int retries);
 
   // The locks' descriptors, which a forked worker closes.

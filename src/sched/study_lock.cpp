@@ -38,7 +38,7 @@ std::string holder_of(int fd) {
 
 }  // namespace
 
-StudyLock::StudyLock(const std::string& path, const std::string& what) {
+StudyLock::StudyLock(const std::string& path, const std::string& what, Holder holder_kind) {
   fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
   if (fd_ < 0) {
     throw drumix::Error(
@@ -47,7 +47,10 @@ StudyLock::StudyLock(const std::string& path, const std::string& what) {
   if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
     const int error = errno;
     if (error == EWOULDBLOCK) {
-      const std::string holder = holder_of(fd_);
+      const std::string holder = holder_kind == Holder::kWritten
+                                     ? holder_of(fd_)
+                                     : "another `drumix run` (the lock file of the results "
+                                       "folder it runs names it)";
       ::close(fd_);
       fd_ = -1;
       throw drumix::Error(path, fmt::format("{} is in use by {}: one `drumix run` at a time per "
@@ -64,6 +67,7 @@ StudyLock::StudyLock(const std::string& path, const std::string& what) {
     fd_ = -1;
     return;
   }
+  if (holder_kind == Holder::kNotWritten) return;
   char host[256] = {};
   if (::gethostname(host, sizeof host - 1) != 0 || host[0] == '\0') std::strcpy(host, "unknown");
   const std::string holder =

@@ -15,11 +15,20 @@ namespace sched {
 // Lustre and NFS mounts with `nolock`/`noflock`) refuses the call, and then the study runs
 // unlocked after a warning on stderr: on such a filesystem, never start two `drumix run` on one
 // study.
+//
+// The lock can also be taken on a file that is not a lock file, the results database itself:
+// flock(2) belongs to the file, not to the path, so every path that reaches it (another folder's
+// --db, a symbolic or a hard link) meets the same lock. Such a file is only locked, never written
+// (the holder is named by the results folder's lock file), and flock leaves SQLite's own POSIX
+// locks on it alone; but the descriptor must outlive the database connection, since closing any
+// descriptor of a file drops the process's POSIX locks on it.
 class StudyLock {
  public:
+  enum class Holder { kWritten, kNotWritten };
   // Takes the lock on `path` (created if missing) or throws drumix::Error (input kind: exit 2)
-  // naming the process that holds it. `what` names the locked thing in messages.
-  StudyLock(const std::string& path, const std::string& what);
+  // naming the process that holds it. `what` names the locked thing in messages. With
+  // Holder::kNotWritten the file's contents are left as they are.
+  StudyLock(const std::string& path, const std::string& what, Holder holder = Holder::kWritten);
   ~StudyLock();
   StudyLock(const StudyLock&) = delete;
   StudyLock& operator=(const StudyLock&) = delete;
