@@ -501,6 +501,12 @@ std::string LaceyGridSpec::name() const {
          std::to_string(cells[1]) + "x" + std::to_string(cells[2]);
 }
 
+std::vector<std::string> DrumJob::mixing_index_names() const {
+  std::vector<std::string> names{"nn", "nn_normalised"};
+  for (const auto& grid : sampling.lacey) names.push_back(grid.name());
+  return names;
+}
+
 std::uint64_t DrumJob::total_steps() const {
   // As run_drum_job pins the end: the rotation's start and its duration, each to the nearest step.
   return static_cast<std::uint64_t>(std::llround(rotation_start() / time_step)) +

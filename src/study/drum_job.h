@@ -106,6 +106,9 @@ struct SnapshotSpec {
   bool pictures = true;
 };
 
+// The regions every drum job samples its mixing indices in (job/bed_sample.h builds them).
+inline const std::vector<std::string> kSampleRegions = {"all", "near_wall", "middle"};
+
 struct DrumJob {
   std::string file;  // where it was read from (messages)
   std::string name;
@@ -129,6 +132,9 @@ struct DrumJob {
   std::uint64_t total_steps() const;
   // Index sample times of the run: rotation time 0, every, 2 every, ... up to the duration.
   std::uint64_t sample_times() const;
+  // The mixing indices the job samples in every region of kSampleRegions: "nn", "nn_normalised"
+  // and one Lacey index per grid (what a report or a published finding can be about).
+  std::vector<std::string> mixing_index_names() const;
 };
 
 // Where named drums and materials are looked up: `drums/` and `materials/` beside the file, then

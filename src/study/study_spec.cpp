@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 #include "core/error.h"
@@ -163,10 +164,43 @@ Study load_study(const std::string& path) {
                                kEstimatedParticleStepsPerSecond / 3600.0;
     study.jobs.push_back(std::move(job));
   }
+  // What the report and the findings are about must be something the jobs sample, or the report
+  // says "not run" of finished jobs.
+  std::set<std::string> indices;
+  for (const auto& job : study.jobs) {
+    for (const auto& name : job.job.mixing_index_names()) indices.insert(name);
+  }
+  const auto listed = [](const auto& names) {
+    std::string text;
+    for (const auto& n : names) text += (text.empty() ? "" : ", ") + std::string(n);
+    return text;
+  };
+  if (!indices.count(study.report_index)) {
+    fail_at(document, "/report/index",
+            "no job of the study samples '" + study.report_index + "' (they sample " +
+                listed(indices) + ")");
+  }
+  if (std::find(kSampleRegions.begin(), kSampleRegions.end(), study.report_region) ==
+      kSampleRegions.end()) {
+    fail_at(document, "/report/region",
+            "'" + study.report_region + "' is not a region jobs sample (" + listed(kSampleRegions) +
+                ")");
+  }
   if (root.contains("reference_levels")) {
     for (const auto& [factor, level] : root["reference_levels"].items()) {
       if (std::find(study.factors.begin(), study.factors.end(), factor) == study.factors.end()) {
         fail_at(document, json_pointer({"reference_levels", factor}), "not a factor of the design");
+      }
+      bool in_design = false;
+      for (const auto& block : study.blocks) {
+        for (const auto& [path, levels] : block.factors) {
+          if (path != factor) continue;
+          for (const auto& l : levels) in_design = in_design || l == level;
+        }
+      }
+      if (!in_design) {
+        fail_at(document, json_pointer({"reference_levels", factor}),
+                level.dump() + " is not a level of " + factor + " in any block of the design");
       }
       study.reference_levels[factor] = level;
     }
@@ -174,6 +208,14 @@ Study load_study(const std::string& path) {
   if (root.contains("published")) {
     study.published =
         read_published(document, study.blocks, study.reference_levels, study.report_index);
+    for (std::size_t k = 0; k < study.published->findings.size(); ++k) {
+      const std::string& index = study.published->findings[k].index;
+      if (!indices.count(index)) {
+        fail_at(
+            document, "/published/findings/" + std::to_string(k) + "/index",
+            "no job of the study samples '" + index + "' (they sample " + listed(indices) + ")");
+      }
+    }
   }
   return study;
 }

@@ -2,6 +2,7 @@
 // factor, levels, the other factors' "given" levels), each error at its JSON pointer.
 #include "study/published_findings.h"
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -110,6 +111,40 @@ TEST(PublishedFindings, ReferenceDefaultsToTheBlocksFirstLevelWithoutAStudyRefer
   const Study loaded = load_study(write(study));
   EXPECT_EQ(loaded.published->findings[0].reference, 10);
   EXPECT_FALSE(load_study(write(base_study())).published->findings.size());
+}
+
+// What a report or finding is about must be sampled by the jobs, and a reference level must be
+// in the design: otherwise the report says "not run" of finished jobs and exits 0.
+TEST(PublishedFindings, ReportSettingsAndReferencesTheStudyCannotMeetAreErrors) {
+  const auto error_of = [](const json& study) {
+    const std::string file = write(study);
+    try {
+      load_study(file);
+    } catch (const drumix::Error& e) {
+      return e.where().substr(file.size() + 2) + " | " + e.message();
+    }
+    return std::string("no error");
+  };
+  json study = base_study();
+  study["report"] = {{"index", "lacey_9x9x9"}};
+  EXPECT_EQ(error_of(study),
+            "/report/index | no job of the study samples 'lacey_9x9x9' (they sample "
+            "lacey_10x10x10, lacey_5x5x5, lacey_cyl_3x8x4, nn, nn_normalised)");
+  study["report"] = {{"region", "top"}};
+  EXPECT_EQ(error_of(study),
+            "/report/region | 'top' is not a region jobs sample (all, near_wall, middle)");
+  study = base_study();
+  study["reference_levels"] = {{"rotation.rpm", 25}};
+  EXPECT_EQ(error_of(study),
+            "/reference_levels/rotation.rpm | 25 is not a level of rotation.rpm in any block of "
+            "the design");
+  study = base_study();
+  study["published"]["findings"] = {finding(
+      R"({"block": "speeds", "factor": "rotation.rpm", "kind": "optimum", "level": 10, "index": "nm"})")};
+  EXPECT_THAT(
+      error_of(study),
+      ::testing::StartsWith("/published/findings/0/index | no job of the study samples 'nm'"));
+  EXPECT_EQ(error_of(base_study()), "no error");
 }
 
 TEST(PublishedFindings, UnknownBlockIsAnErrorAtItsPointer) {
