@@ -1,5 +1,7 @@
 #include "study/design_expansion.h"
 
+#include <fmt/format.h>
+
 #include <map>
 #include <string_view>
 
@@ -98,6 +100,20 @@ void check_factor_paths(const std::vector<std::pair<std::string, std::string>>& 
   }
 }
 
+// Labels are printed by plan and status and written into tables and figures: a control
+// character (an escape sequence, a carriage return) would rewrite the user's terminal or break
+// the file around it.
+void check_label_text(const std::string& label, const std::string& pointer, const Location& at) {
+  for (const char c : label) {
+    const auto byte = static_cast<unsigned char>(c);
+    if (byte < 0x20 || byte == 0x7f) {
+      at.fail(pointer, fmt::format("contains the control character U+{:04X}: labels are printed "
+                                   "text",
+                                   static_cast<unsigned>(byte)));
+    }
+  }
+}
+
 std::string optional_label(const nlohmann::ordered_json& object, const std::string& pointer,
                            const Location& at) {
   const auto it = object.find("label");
@@ -105,6 +121,7 @@ std::string optional_label(const nlohmann::ordered_json& object, const std::stri
   if (!it->is_string() || it->get<std::string>().empty()) {
     at.fail(pointer + "/label", "must be a non-empty string");
   }
+  check_label_text(it->get<std::string>(), pointer + "/label", at);
   return it->get<std::string>();
 }
 
@@ -156,6 +173,7 @@ std::vector<Case> factorial_cases(const nlohmann::ordered_json& block, std::size
       if (!(*it)[i].is_string() || (*it)[i].get<std::string>().empty()) {
         at.fail(labels_pointer + "/" + std::to_string(i), "must be a non-empty string");
       }
+      check_label_text((*it)[i].get<std::string>(), labels_pointer + "/" + std::to_string(i), at);
       case_labels.push_back((*it)[i].get<std::string>());
     }
   }

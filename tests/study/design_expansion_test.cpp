@@ -360,4 +360,20 @@ TEST(DesignExpansion, TwoCasesOfOneLabelInABlockAreRefused) {
             2u);
 }
 
+TEST(DesignExpansion, LabelsWithControlCharactersAreRefused) {
+  // ESC ] 0 ; sets a terminal's title, ESC [ 2 J clears its screen.
+  const std::string listed =
+      error_of("[{\"cases\": [{\"label\": \"x\\u001b[2J\", \"set\": {\"rotation.rpm\": 16}}]}]");
+  EXPECT_NE(listed.find("/design/0/cases/0/label: contains the control character U+001B"),
+            std::string::npos)
+      << listed;
+  const std::string block =
+      error_of("[{\"label\": \"a\\rb\", \"factors\": {\"rotation.rpm\": [16]}}]");
+  EXPECT_NE(block.find("/design/0/label: contains the control character U+000D"), std::string::npos)
+      << block;
+  const std::string factorial =
+      error_of("[{\"factors\": {\"rotation.rpm\": [16]}, \"case_labels\": [\"\\u0007\"]}]");
+  EXPECT_NE(factorial.find("/design/0/case_labels/0: contains"), std::string::npos) << factorial;
+}
+
 }  // namespace study
