@@ -1,8 +1,12 @@
 #include "cli/option_parsing.h"
 
+#include <fmt/format.h>
+
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <sstream>
+#include <thread>
 
 #include "core/error.h"
 
@@ -86,6 +90,27 @@ mixing::Region parse_region(const std::string& text, const mixing::Axis& axis) {
   }
   mixing::validate_region(region);
   return region;
+}
+
+CLI::Validator thread_count() {
+  const unsigned hardware = std::max(1u, std::thread::hardware_concurrency());
+  const unsigned limit = kMaxThreadsPerHardwareThread * hardware;
+  return CLI::Validator(
+      [limit, hardware](const std::string& text) -> std::string {
+        long long value = -1;
+        const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+        if (error != std::errc() || end != text.data() + text.size() || value < 0) {
+          return "must be a whole number of threads, 0 or more";
+        }
+        if (value > static_cast<long long>(limit)) {
+          return fmt::format(
+              "{} threads is more than {} ({} times this machine's {} hardware "
+              "threads)",
+              value, limit, kMaxThreadsPerHardwareThread, hardware);
+        }
+        return {};
+      },
+      fmt::format("0-{}", limit), "thread count");
 }
 
 }  // namespace cli

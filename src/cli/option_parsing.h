@@ -1,5 +1,6 @@
 #pragma once
 
+#include <CLI/CLI.hpp>
 #include <string>
 #include <vector>
 
@@ -27,5 +28,12 @@ mixing::Axis parse_axis(const std::string& text);
 //   box:X0,Y0,Z0,X1,Y1,Z1
 // The name defaults to the spec itself.
 mixing::Region parse_region(const std::string& text, const mixing::Axis& axis);
+
+// Thread counts beyond this many times the machine's hardware threads are refused: they only
+// slow a job down, and far beyond it the threads' stacks exhaust the memory (docs/limits.md).
+inline constexpr unsigned kMaxThreadsPerHardwareThread = 4;
+
+// A CLI11 check of a thread count: 0 (the default's marker) up to the limit above.
+CLI::Validator thread_count();
 
 }  // namespace cli

@@ -7,6 +7,7 @@
 #include <memory>
 #include <numbers>
 
+#include "cli/option_parsing.h"
 #include "core/parallel.h"
 #include "job/csv_scene_output.h"
 #include "job/drum_job_output.h"
@@ -147,7 +148,7 @@ void add_simulate_command(CLI::App& app) {
          "--threads", options->threads,
          "Engine threads (default: every core for a drum job, 1 for a scene; results do not "
          "depend on it)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(thread_count());
   cmd->add_flag("--dry-run", options->dry_run,
                 "Check the job and print bead counts, time step and steps; run nothing");
   cmd->callback([options] { run_simulate(*options); });

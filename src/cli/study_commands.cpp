@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
+#include "cli/option_parsing.h"
 #include "core/error.h"
 #include "report/study_report.h"
 #include "sched/local_executor.h"
@@ -280,7 +281,7 @@ void add_study_commands(CLI::App& app) {
                   "Engine threads of each job, fixed (default: the cores are shared out, one "
                   "each while jobs wait, then among the running jobs as others end; under "
                   "mpirun per node). Results do not depend on it")
-      ->check(CLI::NonNegativeNumber);
+      ->check(thread_count());
   run->callback([o] { run_run(*o); });
 
   CLI::App* status = app.add_subcommand(

@@ -61,6 +61,19 @@ TEST(SimulateCommand, DryRunChecksAndRunsNothing) {
   EXPECT_FALSE(std::filesystem::exists(out));
 }
 
+// --threads 100000 crashed the job with SIGSEGV (the threads' stacks); --threads-per-job too.
+TEST(SimulateCommand, ThreadCountsFarBeyondTheMachineAreRefused) {
+  const auto r = run_drumix("simulate --threads 100000 " + kScenes + "bead-on-plane.json --out " +
+                            (scratch_dir() / "threads").string());
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("--threads: 100000 threads is more than"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(scratch_dir() / "threads"));
+  const auto study = run_drumix("run --threads-per-job 100000 no-such-study.json");
+  EXPECT_EQ(study.exit_code, 2) << study.err;
+  EXPECT_NE(study.err.find("--threads-per-job: 100000 threads is more than"), std::string::npos)
+      << study.err;
+}
+
 TEST(SimulateCommand, BadSceneIsExitTwoWithPathAndNoOutput) {
   const auto path = write_temp_file("bad-scene.json",
                                     R"({"kind": "scene", "name": "x", "materials": {},
