@@ -74,10 +74,28 @@ int replay(const char* kind) {
   return inputs;
 }
 
-TEST(FuzzReplay, EveryFoundInputIsReadOrRefusedCleanly) {
-  replay("regressions");  // empty until a fuzzer finds something
+// Every file of the folder, counted apart from the replay, so that a reader or a folder the
+// replay skips cannot pass unseen.
+int files_in(const char* kind) {
+  int files = 0;
+  for (const auto& entry :
+       fs::recursive_directory_iterator(fs::path(DRUMIX_SOURCE_DIR) / "fuzz" / kind)) {
+    files += entry.is_regular_file() ? 1 : 0;
+  }
+  return files;
 }
 
-TEST(FuzzReplay, TheSeedCorpusIsReadOrRefusedCleanly) { EXPECT_GE(replay("seeds"), 5); }
+TEST(FuzzReplay, EveryFoundInputIsReadOrRefusedCleanly) {
+  // At least the one input found so far (fuzz/regressions/checkpoint_reader/).
+  const int files = files_in("regressions");
+  EXPECT_GE(files, 1);
+  EXPECT_EQ(replay("regressions"), files) << "every regression input is replayed";
+}
+
+TEST(FuzzReplay, TheSeedCorpusIsReadOrRefusedCleanly) {
+  const int files = files_in("seeds");
+  EXPECT_GE(files, 6);
+  EXPECT_EQ(replay("seeds"), files) << "every seed is replayed";
+}
 
 }  // namespace

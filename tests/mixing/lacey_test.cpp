@@ -99,8 +99,12 @@ TEST(LaceyIndex, SparseCellsAreExcludedAndReported) {
   EXPECT_GE(r.cells_used, 1u);
   EXPECT_GT(r.cells_excluded, 100u);
   EXPECT_EQ(r.cells_used + r.cells_excluded + r.cells_empty, r.cells_total);
-  std::size_t used_particles = 0;
-  EXPECT_NO_THROW(used_particles = 4000 - r.particles_excluded);
+  // The beads used are the dense block's 3000, less the few at its edge that fall into sparse
+  // cells (the grid spans the whole bed, not the block).
+  ASSERT_LE(r.particles_excluded, 4000u);
+  const std::size_t used_particles = 4000 - r.particles_excluded;
+  EXPECT_GE(used_particles, 2900u);
+  EXPECT_LE(used_particles, 3100u);
   EXPECT_NEAR(r.mean_particles_per_cell * static_cast<double>(r.cells_used),
               static_cast<double>(used_particles), 1e-9);
   EXPECT_TRUE(std::isfinite(r.index));
