@@ -65,7 +65,11 @@ class DrumJobReader {
     validate(JsonDocument{doc_.path, root_}, job_schema_text(), at_);
     DrumJob job;
     job.file = doc_.path;
-    job.name = root_.value("name", fs::path(doc_.path).stem().string());
+    // A job of a study is named by its case label; only a job file of its own falls back on its
+    // file's name, for the folder `simulate` writes into. A study's file name is no job's name.
+    const bool in_study = !at_.empty();
+    job.name = root_.value(
+        "name", in_study ? std::string("base_job") : fs::path(doc_.path).stem().string());
     if (const std::string problem = name_problem(job.name); !problem.empty()) {
       fail_at(doc_, at_ + "/name",
               root_.contains("name") ? problem

@@ -147,6 +147,17 @@ TEST(PublishedFindings, ReportSettingsAndReferencesTheStudyCannotMeetAreErrors) 
   EXPECT_EQ(error_of(base_study()), "no error");
 }
 
+// A study file's name is no study's or job's name: a space or a non-ASCII letter in it is fine
+// (it was refused at /base_job/name, the base job's stand-in name).
+TEST(PublishedFindings, AStudyFileMayHaveAnyFileName) {
+  for (const std::string name : {"my study.json", "\u00e9tude.json"}) {
+    const std::string file = ::testing::TempDir() + std::to_string(::getpid()) + " " + name;
+    std::ofstream(file) << base_study().dump(2);
+    EXPECT_EQ(load_study(file).name, "published") << name;
+    std::remove(file.c_str());
+  }
+}
+
 TEST(PublishedFindings, UnknownBlockIsAnErrorAtItsPointer) {
   EXPECT_EQ(error_at({finding(R"({"block": "Speeds", "factor": "rotation.rpm",
                                   "kind": "optimum", "level": 10})")}),
