@@ -261,6 +261,13 @@ std::vector<RawFrame> read_dump(LineReader& reader) {
         if (fields.size() < 2) reader.fail("a box-bounds line needs a lower and an upper bound");
         box[d][0] = parse_number(reader, fields[0], "box bounds");
         box[d][1] = parse_number(reader, fields[1], "box bounds");
+        // Scaled coordinates are mapped into the box: an inverted or unbounded one would mirror
+        // or scatter the bed without a word.
+        if (!std::isfinite(box[d][0]) || !std::isfinite(box[d][1]) || !(box[d][0] < box[d][1])) {
+          reader.fail(std::string("box bounds of ") + "xyz"[d] +
+                      ": the lower bound must be below the upper one, both finite (got " +
+                      std::string(fields[0]) + " " + std::string(fields[1]) + ")");
+        }
       }
       have_line = reader.next(line);
     } else if (starts_with(name, "ATOMS")) {

@@ -13,8 +13,10 @@ namespace study {
 namespace {
 
 // A factorial of this many cases is a typo (a level list pasted twice, a wrong factor), not a
-// study: refuse it before allocating the cases.
-constexpr std::size_t kMaxCasesPerBlock = 100000;
+// study: refuse it before allocating the cases. Every case is resolved (about 1 ms each), so this
+// also bounds how long `validate` takes: about 10 s (docs/limits.md).
+constexpr std::size_t kMaxCasesPerBlock = 10000;
+constexpr std::size_t kMaxCasesPerStudy = 10000;
 
 // "~" and "/" escaped as RFC 6901 says: json_pointer() of one piece, without its leading "/".
 std::string escape_pointer_piece(std::string_view piece) {
@@ -156,7 +158,8 @@ std::vector<Case> factorial_cases(const nlohmann::ordered_json& block, std::size
     levels.emplace_back(values.begin(), values.end());
     count *= values.size();
     if (count > kMaxCasesPerBlock) {
-      at.fail(factors_pointer, "more than " + std::to_string(kMaxCasesPerBlock) + " cases");
+      at.fail(factors_pointer,
+              "more than " + std::to_string(kMaxCasesPerBlock) + " cases (docs/limits.md)");
     }
   }
   check_factor_paths(paths, at);
@@ -348,6 +351,10 @@ std::vector<ExpandedJob> expand_design(const nlohmann::json& base_job,
     }
     cases.insert(cases.end(), std::make_move_iterator(block_cases.begin()),
                  std::make_move_iterator(block_cases.end()));
+    if (cases.size() > kMaxCasesPerStudy) {
+      at.fail(pointer, "the design's blocks up to this one have more than " +
+                           std::to_string(kMaxCasesPerStudy) + " cases (docs/limits.md)");
+    }
   }
 
   std::vector<ExpandedJob> jobs;

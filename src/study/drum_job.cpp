@@ -420,6 +420,14 @@ class DrumJobReader {
       fail("/sampling/every", beyond("a series", job.rotation.duration / job.sampling.every,
                                      L::kMaxSampleTimes, " sample times"));
     }
+    if (job.snapshots.every > 0.0 &&
+        job.rotation.duration / job.snapshots.every > static_cast<double>(L::kMaxSnapshots)) {
+      fail("/snapshots/every", beyond("a series", job.rotation.duration / job.snapshots.every,
+                                      L::kMaxSnapshots, " snapshots"));
+    }
+    if (job.rotation.rpm > L::kMaxRpm) {
+      fail("/rotation/rpm", beyond("a speed", job.rotation.rpm, L::kMaxRpm, " rpm"));
+    }
   }
 
   static json material_json(const contact::Material& m) {

@@ -15,6 +15,10 @@ struct JobLimits {
   static constexpr std::uint64_t kMaxBeads = 10'000'000;  // both species together
   static constexpr std::uint64_t kMaxSteps = 2'000'000'000;
   static constexpr std::uint64_t kMaxSampleTimes = 1'000'000;
+  // Each snapshot is written and flushed to disk: 1e-9 s between them would write one a step.
+  static constexpr std::uint64_t kMaxSnapshots = 10'000;
+  // 1000 rpm turns the study's drum at a Froude number of ~150, far into centrifuging.
+  static constexpr double kMaxRpm = 1000.0;
   // The time step against the smallest bead's Rayleigh time: above 1 no step is stable; below
   // 1/1000 a contact lasts tens of thousands of steps, which buys no accuracy.
   static constexpr double kMinRayleighFraction = 1e-3;

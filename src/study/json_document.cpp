@@ -79,6 +79,16 @@ JsonDocument read_json_file(const std::string& path) {
   std::ostringstream buffer;
   buffer << in.rdbuf();
   const std::string text = buffer.str();
+  // The parser stops at a NUL byte as at the end of the text: whatever follows (a binary tail, a
+  // second document) would pass unread.
+  if (const std::size_t nul = text.find('\0'); nul != std::string::npos) {
+    const std::size_t line = 1 + std::count(text.begin(), text.begin() + nul, '\n');
+    const std::size_t line_start = text.rfind('\n', nul == 0 ? 0 : nul - 1);
+    const std::size_t column = nul - (line_start == std::string::npos ? 0 : line_start + 1) + 1;
+    throw drumix::Error(path + ":" + std::to_string(line) + ":" + std::to_string(column),
+                        "invalid JSON: a NUL byte (the file is not text, or has binary data "
+                        "after its JSON)");
+  }
   JsonDocument document{path, {}};
   try {
     document.root = nlohmann::json::parse(text);

@@ -1,5 +1,7 @@
 #include "study/scene_spec.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -281,6 +283,17 @@ class SceneReader {
     }
   }
 
+  // The neighbour grid spans the scene: a bead a kilometre (or 1e308 m) away is a typo that
+  // would make it vast (docs/limits.md).
+  void check_coordinates(const Vec3& x, const std::string& pointer) const {
+    constexpr double kMaxCoordinate = 1000.0;  // [m]
+    if (!(x.array().abs() <= kMaxCoordinate).all()) {
+      fail(pointer, fmt::format("({:g}, {:g}, {:g}) m lies beyond drumix's limit of {:g} m from "
+                                "the origin on some axis (see docs/limits.md)",
+                                x.x(), x.y(), x.z(), kMaxCoordinate));
+    }
+  }
+
   void read_particles(const json& blocks, dem::Scene& scene) {
     drumix::Random random(scene.seed);
     for (std::size_t b = 0; b < blocks.size(); ++b) {
@@ -294,6 +307,7 @@ class SceneReader {
           init.species = species_of(p["species"].get<std::string>(), pk + "/species");
           init.radius = p["radius"].get<double>();
           init.position = vec3(p["position"]);
+          check_coordinates(init.position, pk + "/position");
           if (p.contains("velocity")) init.velocity = vec3(p["velocity"]);
           if (p.contains("angular_velocity")) init.angular_velocity = vec3(p["angular_velocity"]);
           scene.particles.push_back(init);
@@ -305,6 +319,8 @@ class SceneReader {
       const double radius = l["radius"].get<double>();
       const Vec3 lower = vec3(l["box"]["lower"]);
       const Vec3 upper = vec3(l["box"]["upper"]);
+      check_coordinates(lower, pl + "/box/lower");
+      check_coordinates(upper, pl + "/box/upper");
       if (!(lower.array() < upper.array()).all()) fail(pl + "/box", "needs lower < upper");
       const auto inside = [&](const Vec3& x) {
         return (x.array() >= (lower.array() + radius)).all() &&

@@ -488,6 +488,14 @@ TEST(DrumJobErrors, SamplingLongerThanTheRotation) {
   EXPECT_NO_THROW(resolve(j));
 }
 
+TEST(DrumJobErrors, SnapshotsEveryStepAndAbsurdSpeedsAreBeyondTheLimits) {
+  // 75 s / 1e-9 s: a snapshot written and flushed every step.
+  expect_error_at(with("/snapshots", {{"every", 1e-9}}), "/snapshots/every", "10000 snapshots");
+  EXPECT_NO_THROW(resolve(with("/snapshots", {{"every", 0.0075}})));  // exactly 10 000
+  expect_error_at(with("/rotation/rpm", 1e9), "/rotation/rpm", "limit of 1000 rpm");
+  EXPECT_NO_THROW(resolve(with("/rotation/rpm", 1000.0)));
+}
+
 TEST(DrumJobErrors, ErrorsInsideAStudyCarryThePointerPrefix) {
   const json j = with("/rotation/rpm", -1.0);
   try {

@@ -127,6 +127,11 @@ TEST(ParticleFile, BadDumpInputNamesLineAndProblem) {
             ":2 column 'TIMESTEP': 'five' is not an integer");
   EXPECT_EQ(error_location("empty.dump", "", ParticleFileFormat::kLiggghts),
             ":1 the file is empty");
+  EXPECT_EQ(error_location("inverted.dump",
+                           "ITEM: TIMESTEP\n5\nITEM: NUMBER OF ATOMS\n2\n"
+                           "ITEM: BOX BOUNDS ff ff ff\n0 1\n1 0\n0 1\n"),
+            ":7 box bounds of y: the lower bound must be below the upper one, both finite (got 1 "
+            "0)");
   // 4294967298 would wrap to type 2 as a 32-bit int and join that species.
   EXPECT_EQ(error_location("wide.dump", head + "ITEM: ATOMS id type x y z radius\n1 1 0 0 0 1\n"
                                                "2 4294967298 0 0 0 1\n"),

@@ -376,4 +376,34 @@ TEST(DesignExpansion, LabelsWithControlCharactersAreRefused) {
   EXPECT_NE(factorial.find("/design/0/case_labels/0: contains"), std::string::npos) << factorial;
 }
 
+TEST(DesignExpansion, DesignsBeyondTenThousandCasesAreRefusedBeforeTheyAreResolved) {
+  // The levels 1, 2, ..., n as a JSON list's inside.
+  const auto levels_to = [](int n) {
+    std::string text = "1";
+    for (int rpm = 2; rpm <= n; ++rpm) {
+      text += ',';
+      text += std::to_string(rpm);
+    }
+    return text;
+  };
+  const std::string levels = levels_to(10001);
+  ExpansionContext counting = context();
+  int resolved = 0;
+  counting.resolve = [&](const json& job) {
+    ++resolved;
+    return fill_defaults(job);
+  };
+  const std::string one_block =
+      error_of("[{\"factors\": {\"rotation.rpm\": [" + levels + "]}}]", counting);
+  EXPECT_NE(one_block.find("/design/0/factors: more than 10000 cases"), std::string::npos)
+      << one_block;
+  const std::string half = levels_to(6000);
+  const std::string block = "{\"factors\": {\"rotation.rpm\": [" + half + "]}}";
+  const std::string two_blocks = error_of("[" + block + "," + block + "]", counting);
+  EXPECT_NE(two_blocks.find("/design/1: the design's blocks up to this one have more than 10000"),
+            std::string::npos)
+      << two_blocks;
+  EXPECT_EQ(resolved, 0) << "refused before any case is resolved";
+}
+
 }  // namespace study

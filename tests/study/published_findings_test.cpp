@@ -158,6 +158,18 @@ TEST(PublishedFindings, AStudyFileMayHaveAnyFileName) {
   }
 }
 
+// The JSON parser stops at a NUL byte: a study followed by one and garbage passed unread.
+TEST(PublishedFindings, AStudyFileWithANulByteIsRefused) {
+  const std::string file = write(base_study());
+  std::ofstream(file, std::ios::app | std::ios::binary) << std::string(1, '\0') << "garbage";
+  try {
+    load_study(file);
+    ADD_FAILURE() << "a NUL byte passed";
+  } catch (const drumix::Error& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("invalid JSON: a NUL byte")) << e.what();
+  }
+}
+
 TEST(PublishedFindings, UnknownBlockIsAnErrorAtItsPointer) {
   EXPECT_EQ(error_at({finding(R"({"block": "Speeds", "factor": "rotation.rpm",
                                   "kind": "optimum", "level": 10})")}),

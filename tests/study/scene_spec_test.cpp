@@ -142,6 +142,16 @@ TEST(SceneSpec, MalformedScenesNameTheJsonPathAndTheProblem) {
          j["particles"][1]["lattice"]["box"]["upper"] = {0, 0.05, 0.05};
        },
        "/particles/1/lattice/box", "lower < upper"},
+      {"bead-at-1e308",
+       [](json& j) {
+         j["particles"][0]["explicit"][0]["position"] = {1e308, 0, 0.01};
+       },
+       "/particles/0/explicit/0/position", "beyond drumix's limit of 1000 m"},
+      {"box-at-1e308",
+       [](json& j) {
+         j["particles"][1]["lattice"]["box"]["upper"] = {1e308, 0.05, 0.05};
+       },
+       "/particles/1/lattice/box/upper", "beyond drumix's limit of 1000 m"},
       {"lattice-too-small", [](json& j) { j["particles"][1]["lattice"]["count"] = 100000; },
        "/particles/1/lattice", "lattice sites for 100000 beads"},
       {"trajectory-id", [](json& j) { j["record"]["trajectories"]["ids"] = {99}; },
