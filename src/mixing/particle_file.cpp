@@ -6,6 +6,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <map>
@@ -62,13 +63,20 @@ class LineReader {
 };
 
 std::string read_whole_file(const std::string& path) {
+  std::error_code error;
+  if (std::filesystem::is_directory(path, error)) {
+    throw drumix::Error(path, "is a folder, not a particle file: name a file inside it");
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     throw drumix::Error(path, std::string("cannot open the file (") + std::strerror(errno) + ")");
   }
   std::ostringstream buffer;
   buffer << in.rdbuf();
-  return buffer.str();
+  std::string text = buffer.str();
+  // A UTF-8 byte-order mark (spreadsheets write one) is not part of the first column's name.
+  if (text.rfind("\xEF\xBB\xBF", 0) == 0) text.erase(0, 3);
+  return text;
 }
 
 std::string_view trim(std::string_view s) {

@@ -138,6 +138,22 @@ TEST(ParticleFile, BadDumpInputNamesLineAndProblem) {
             ":11 column 'type': 4294967298 is out of range (at most 2147483647)");
 }
 
+TEST(ParticleFile, AByteOrderMarkAndAFolderAreNotWhatTheyWereTakenFor) {
+  // A spreadsheet's CSV starts with a UTF-8 BOM: the header is still x, y, z, type, radius.
+  const auto bom = write_file("bom.csv", "\xEF\xBB\xBFx,y,z,type,radius\n0,0,0,1,1\n3,0,0,2,1\n");
+  const auto frames = read_particle_file(bom, ParticleFileFormat::kAuto);
+  ASSERT_EQ(frames.size(), 1u);
+  EXPECT_EQ(frames[0].bed.size(), 2u);
+  const auto folder = std::filesystem::path(write_file("x", "")).parent_path() / "a-folder";
+  std::filesystem::create_directories(folder);
+  try {
+    read_particle_file(folder.string(), ParticleFileFormat::kAuto);
+    ADD_FAILURE() << "a folder was read";
+  } catch (const drumix::Error& e) {
+    EXPECT_EQ(e.message(), "is a folder, not a particle file: name a file inside it");
+  }
+}
+
 TEST(ParticleFile, MissingFileIsAnError) {
   try {
     read_particle_file("/nonexistent/bed.csv", ParticleFileFormat::kAuto);
