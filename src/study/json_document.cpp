@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <string_view>
 #include <valijson/adapters/nlohmann_json_adapter.hpp>
@@ -112,6 +114,27 @@ JsonDocument read_json_file(const std::string& path) {
   return document;
 }
 
+namespace {
+
+// valijson reads every integer as a signed 64-bit one, so an unsigned value above INT64_MAX (a
+// seed of 2^64 - 1) would be checked as a negative number. Such values are checked as INT64_MAX:
+// every bound of the schemas lies below it.
+nlohmann::json as_schema_sees_it(const nlohmann::json& value) {
+  if (value.is_number_unsigned() &&
+      value.get<std::uint64_t>() >
+          static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max())) {
+    return std::numeric_limits<std::int64_t>::max();
+  }
+  if (value.is_structured()) {
+    nlohmann::json copy = value;
+    for (auto& item : copy) item = as_schema_sees_it(item);
+    return copy;
+  }
+  return value;
+}
+
+}  // namespace
+
 void validate(const JsonDocument& document, const char* schema_text,
               const std::string& pointer_prefix) {
   const nlohmann::json schema_json = nlohmann::json::parse(schema_text);
@@ -121,7 +144,8 @@ void validate(const JsonDocument& document, const char* schema_text,
   parser.populateSchema(schema_adapter, schema);
   valijson::Validator validator;
   valijson::ValidationResults results;
-  valijson::adapters::NlohmannJsonAdapter adapter(document.root);
+  const nlohmann::json checked = as_schema_sees_it(document.root);
+  valijson::adapters::NlohmannJsonAdapter adapter(checked);
   if (validator.validate(schema, adapter, &results)) return;
   // The deepest error is the one that names the offending value; the others only say that an
   // enclosing object failed because of it.

@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <regex>
 #include <string>
@@ -494,6 +495,13 @@ TEST(DrumJobErrors, SnapshotsEveryStepAndAbsurdSpeedsAreBeyondTheLimits) {
   EXPECT_NO_THROW(resolve(with("/snapshots", {{"every", 0.0075}})));  // exactly 10 000
   expect_error_at(with("/rotation/rpm", 1e9), "/rotation/rpm", "limit of 1000 rpm");
   EXPECT_NO_THROW(resolve(with("/rotation/rpm", 1000.0)));
+}
+
+// valijson reads integers as signed: 2^64 - 1 was refused as "Expected number >= 0".
+TEST(DrumJobResolution, TheLargestSeedIsASeed) {
+  const auto job = resolve(with("/seed", std::numeric_limits<std::uint64_t>::max()));
+  EXPECT_EQ(job.seed, std::numeric_limits<std::uint64_t>::max());
+  expect_error_at(with("/seed", -1), "/seed");
 }
 
 TEST(DrumJobErrors, ErrorsInsideAStudyCarryThePointerPrefix) {
