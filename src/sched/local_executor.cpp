@@ -24,6 +24,7 @@
 #include "sched/thread_grant.h"
 #include "sched/usable_cores.h"
 #include "sched/worker.h"
+#include "sched/worker_exit.h"
 
 namespace sched {
 
@@ -168,7 +169,8 @@ class LocalExecutor {
       for (const int fd : book_.lock_fds()) ::close(fd);  // the study's lock stays the parent's
       // The worker dies with its coordinator: a killed study leaves no orphan writing files.
       ::prctl(PR_SET_PDEATHSIG, SIGKILL);
-      if (::getppid() == 1) _exit(6);  // the coordinator died before prctl took effect
+      if (::getppid() == 1)
+        _exit(kWorkerOrphaned);  // the coordinator died before prctl took effect
       run_worker(*job, folder, fds[1], grant_fds[0], options_.checkpoint_every, options_.job_runner,
                  threads);
     }
@@ -206,10 +208,14 @@ class LocalExecutor {
     int status = 0;
     ::waitpid(w.pid, &status, 0);
     const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-    const std::string failure =
+    const std::string ending =
         WIFSIGNALED(status) ? fmt::format("the worker was killed by signal {}", WTERMSIG(status))
                             : fmt::format("the worker exited with status {}", code);
-    if (book_.finished(*w.job, code, failure)) queue_.push_back(w.job);
+    if (stopped_from_outside(status) && book_.requeue_stopped(*w.job, ending)) {
+      queue_.push_back(w.job);
+      return;
+    }
+    if (book_.finished(*w.job, code, ending)) queue_.push_back(w.job);
   }
 
   // Stops every running job at a checkpoint, for a signal or for a full disk.

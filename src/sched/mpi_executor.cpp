@@ -21,6 +21,7 @@
 #include "sched/study_book.h"
 #include "sched/study_database.h"
 #include "sched/worker.h"
+#include "sched/worker_exit.h"
 
 namespace sched {
 
@@ -106,7 +107,7 @@ int run_worker_rank(const study::Study& study, const RunOptions& options) {
                    ? options.job_runner(job, folder, options.checkpoint_every, channel)
                    : run_job_streaming(job, folder, options.checkpoint_every, channel);
     MPI_Send(&code, 1, MPI_INT, 0, kFinished, MPI_COMM_WORLD);
-    if (code == 4) {
+    if (code == kWorkerStopped) {
       // Stopped by a signal: wait for rank 0's stop, take no new job.
       while (receive_order(index) != kStop) {
       }
@@ -271,7 +272,7 @@ int run_coordinator(const study::Study& study, const RunOptions& options,
       MPI_Recv(&code, 1, MPI_INT, source, kFinished, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
       const study::StudyJob* job = busy.at(source);
       busy.erase(source);
-      if (code == 4) {
+      if (code == kWorkerStopped) {
         book.interrupted(*job, stop_signal() == SIGINT ? "SIGINT" : "SIGTERM");
         stop_rank(source);
       } else if (book.finished(*job, code)) {

@@ -313,6 +313,14 @@ bool StudyBook::finished(const study::StudyJob& job, int status, const std::stri
   return false;
 }
 
+bool StudyBook::requeue_stopped(const study::StudyJob& job, const std::string& how) {
+  if (++outside_stops_[job.id()] > kMaxOutsideStops) return false;
+  interrupted(job, how + " (stopped from outside)");
+  log(fmt::format("stopped {} ({}): {}; no attempt spent, resuming it from its checkpoint",
+                  job.expanded.label, job.id(), how));
+  return true;
+}
+
 void StudyBook::interrupted(const study::StudyJob& job, const std::string& reason) {
   store::ResultsDatabase::Transaction transaction(database_);
   database_.mark_interrupted(job.id(), reason);

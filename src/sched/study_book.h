@@ -48,6 +48,12 @@ class StudyBook {
   // disk is full"): from now on disk_full() says so, naming the database, and the executors
   // stop as for a job's full disk. Rolled back whole, like every failed write: nothing is lost.
   void storage_full(const std::string& message);
+  // The job's worker was stopped from outside while the study ran on (sched/worker_exit.h: a
+  // SIGTERM sent to the worker alone, a preemption): marked interrupted, it spends no attempt,
+  // and true says to queue it again, to resume from its checkpoint. False once a job has been
+  // stopped so kMaxOutsideStops times in one run; it then counts as failed (finished()).
+  bool requeue_stopped(const study::StudyJob& job, const std::string& how);
+  static constexpr int kMaxOutsideStops = 10;
   // The job was stopped by a signal; it resumes from its checkpoint next time.
   void interrupted(const study::StudyJob& job, const std::string& reason);
 
@@ -93,6 +99,7 @@ class StudyBook {
   int retries_;
   std::map<std::string, Live> live_;
   std::map<std::string, int> attempts_;
+  std::map<std::string, int> outside_stops_;  // requeue_stopped() calls per job
   std::size_t total_ = 0;
   std::size_t done_ = 0;
   std::size_t failed_ = 0;

@@ -16,6 +16,7 @@
 #include "sched/job_checkpoint.h"
 #include "sched/protocol.h"
 #include "sched/thread_grant.h"
+#include "sched/worker_exit.h"
 
 namespace sched {
 
@@ -33,7 +34,7 @@ void write_line(int fd, const std::string& line) {
     const ssize_t n = ::write(fd, data, left);
     if (n < 0) {
       if (errno == EINTR) continue;
-      _exit(5);
+      _exit(kWorkerLostCoordinator);
     }
     data += n;
     left -= static_cast<std::size_t>(n);
@@ -99,12 +100,12 @@ int run_job_streaming(const study::StudyJob& job, const std::string& folder,
     output.commit();
     write(protocol::format(protocol::Done{summary.counts[0] + summary.counts[1], summary.steps,
                                           summary.time_step, summary.step_seconds}));
-    return 0;
+    return kWorkerDone;
   } catch (const job::JobStopped&) {
-    return 4;
+    return kWorkerStopped;
   } catch (const std::exception& e) {
     write(protocol::format(protocol::Failed{e.what()}));
-    return 3;
+    return kWorkerFailed;
   }
 }
 
@@ -126,7 +127,7 @@ void run_worker(const study::StudyJob& job, const std::string& folder, int fd, i
                     : run_job_streaming(job, folder, checkpoint_every, channel);
   } catch (const std::exception& e) {
     channel.write(protocol::format(protocol::Failed{e.what()}));
-    status = 3;
+    status = kWorkerFailed;
   }
   ::close(fd);
   std::fflush(nullptr);

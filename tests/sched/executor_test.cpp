@@ -169,6 +169,56 @@ TEST_F(Executor, AWorkerThatDiesIsRetriedAndTheRetryCompletes) {
   }
 }
 
+// A signal sent to a worker alone (a user's kill, a preemption) is not a failure of its job: with
+// no retries left to spend, the job still resumes and completes, its attempt not counted. A
+// worker killed by SIGTERM before it could stop, and one that stopped at its checkpoint, alike.
+TEST_F(Executor, AWorkerStoppedFromOutsideResumesWithoutSpendingAnAttempt) {
+  options_.retries = 0;
+  options_.job_runner = [](const study::StudyJob& job, const std::string& folder, double,
+                           const JobChannel& channel) -> int {
+    const fs::path mark = fs::path(folder) / "stopped-once";
+    if (!fs::exists(mark)) {
+      write_series(job, channel.write, 0.5);
+      std::ofstream(mark) << "x";
+      if (job.job.rotation.rpm == 10) {
+        ::kill(::getpid(), SIGTERM);  // the worker's handler asks the job to stop
+        return channel.stop() ? 4 : 9;
+      }
+      ::signal(SIGTERM, SIG_DFL);
+      ::kill(::getpid(), SIGTERM);  // killed outright
+      return 9;
+    }
+    write_series(job, channel.write, 1.0);
+    channel.write(p::format(p::Done{1000, 5000, 1e-5, 0.25}));
+    return 0;
+  };
+  EXPECT_EQ(run_study(study_, options_), 0);
+  const auto db = database();
+  for (const auto& job : study_.jobs) {
+    const auto record = db.job(job.id());
+    EXPECT_EQ(record->state, store::JobState::kDone) << record->error;
+    EXPECT_EQ(db.samples(job.id()).size(), 3u);
+  }
+}
+
+// A worker the kernel kills with SIGKILL (the out-of-memory killer) or that crashes is a failure:
+// were it requeued, a job that always dies would never end.
+TEST_F(Executor, AWorkerKilledWithSigkillSpendsItsAttempt) {
+  options_.retries = 0;
+  options_.job_runner = [](const study::StudyJob&, const std::string&, double,
+                           const JobChannel&) -> int {
+    ::kill(::getpid(), SIGKILL);
+    return 9;
+  };
+  EXPECT_EQ(run_study(study_, options_), 1);
+  const auto db = database();
+  for (const auto& job : study_.jobs) {
+    const auto record = db.job(job.id());
+    EXPECT_EQ(record->state, store::JobState::kFailed);
+    EXPECT_THAT(record->error, HasSubstr("killed by signal 9"));
+  }
+}
+
 TEST_F(Executor, AFailureIsRecordedWithItsMessage) {
   options_.job_runner = [](const study::StudyJob&, const std::string&, double,
                            const JobChannel& channel) {
