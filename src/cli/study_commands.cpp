@@ -41,6 +41,7 @@ struct StudyOptions {
   std::string sql;
   std::string out;
   std::string format;
+  bool list_job_folders = false;  // status --jobs
 };
 
 // The database of a study file, or the one given.
@@ -136,8 +137,28 @@ void run_run(const StudyOptions& o) {
                                                              : sched::run_study(s, options);
 }
 
+// status --jobs: each job's label, state and folder (beside the database, as `drumix run` lays
+// them out: results/<study>/jobs/<id>/, each with a job.json that describes it).
+void print_job_folders(const store::ResultsDatabase& database, const std::string& path) {
+  const std::filesystem::path jobs = std::filesystem::path(path).parent_path() / "jobs";
+  for (const auto& st : database.studies()) {
+    std::cout << fmt::format("study {}: label -> folder\n", st.name);
+    for (const auto& j : database.jobs(st.name)) {
+      const auto folder = jobs / j.id;
+      std::cout << fmt::format("  {:<40} {:<11} {}{}\n", j.label, store::to_string(j.state),
+                               folder.string(),
+                               std::filesystem::exists(folder) ? "" : "  (no folder yet)");
+    }
+  }
+}
+
 void run_status(const StudyOptions& o) {
-  store::ResultsDatabase database(existing_database(o), store::ResultsDatabase::Mode::kReadOnly);
+  const std::string path = existing_database(o);
+  store::ResultsDatabase database(path, store::ResultsDatabase::Mode::kReadOnly);
+  if (o.list_job_folders) {
+    print_job_folders(database, path);
+    return;
+  }
   for (const auto& st : database.studies()) {
     std::map<std::string, int> counts;
     const auto jobs = database.jobs(st.name);
@@ -288,6 +309,9 @@ void add_study_commands(CLI::App& app) {
       "status", "Jobs of the study by state, with attempts, errors and progress");
   status->add_option("STUDY", o->target, "Study file (JSON), to find its database");
   status->add_option("--db", o->db, "Results database");
+  status->add_flag("--jobs", o->list_job_folders,
+                   "List each job's label, state and folder (results/<study>/jobs/<id>/, with "
+                   "its job.json)");
   status->callback([o] { run_status(*o); });
 
   CLI::App* query = app.add_subcommand("query", "Run read-only SQL against the results database");

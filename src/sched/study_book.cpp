@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <iostream>
 #include <limits>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string_view>
 
@@ -128,8 +129,39 @@ void StudyBook::check_checkpoint(const study::StudyJob& job) {
   log(fmt::format("{} ({}): {}", job.expanded.label, job.id(), detail));
 }
 
+namespace {
+
+// job.json in the job's folder: what the hash-named folder holds, for a reader who opens it in a
+// file browser or ParaView. Blocks and replicates are numbered from 1, as the report's
+// block_N_* files and the case labels number them.
+std::string job_description(const study::Study& study, const study::StudyJob& job) {
+  nlohmann::ordered_json cases = nlohmann::ordered_json::array();
+  const auto& e = job.expanded;
+  for (std::size_t k = 0; k < e.labels.size(); ++k) {
+    const std::size_t block = e.blocks[k];
+    cases.push_back({{"label", e.labels[k]},
+                     {"case", e.case_labels[k]},
+                     {"block", block < study.blocks.size() ? study.blocks[block].label : ""},
+                     {"block_number", block + 1},
+                     {"replicate", e.replicates[k] + 1}});
+  }
+  nlohmann::ordered_json factors = nlohmann::ordered_json::object();
+  for (const auto& [path, value] : e.factors) factors[path] = value;
+  const nlohmann::ordered_json description = {
+      {"study", study.name}, {"study_file", study.file}, {"id", job.id()}, {"label", e.label},
+      {"cases", cases},      {"factors", factors},       {"spec", e.spec}};
+  return description.dump(2) + "\n";
+}
+
+}  // namespace
+
 void StudyBook::started(const study::StudyJob& job, const std::string& worker) {
   check_checkpoint(job);
+  {
+    const std::filesystem::path folder = job_folder(study_, job);
+    std::filesystem::create_directories(folder);
+    drumix::replace_file(folder / "job.json", job_description(study_, job));
+  }
   store::ResultsDatabase::Transaction transaction(database_);
   database_.mark_running(job.id(), worker);
   transaction.commit();

@@ -234,5 +234,32 @@ TEST(StudyCommands, QueryCannotModifyTheDatabase) {
   EXPECT_EQ(r.out, "name\ns\n");
 }
 
+// status --jobs lists each job's label, state and hash-named folder beside the database.
+TEST(StudyCommands, StatusJobsListsEachLabelWithItsFolder) {
+  const auto folder = scratch_dir() / "status-jobs";
+  std::filesystem::remove_all(folder);
+  std::filesystem::create_directories(folder / "jobs" / "abc123");
+  const auto db = (folder / "study.sqlite").string();
+  {
+    store::ResultsDatabase database(db);
+    database.register_study("s", "s.json", "{}", {"rotation.rpm"});
+    store::JobRecord job;
+    job.id = "abc123";
+    job.label = "C 16 rpm";
+    job.spec_json = "{}";
+    database.upsert_job("s", job);
+    job.id = "def456";
+    job.label = "C 32 rpm";
+    database.upsert_job("s", job);
+  }
+  const auto r = run_drumix("status --jobs --db " + db);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("C 16 rpm"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find((folder / "jobs" / "abc123").string()), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find((folder / "jobs" / "def456").string() + "  (no folder yet)"),
+            std::string::npos)
+      << r.out;
+}
+
 }  // namespace
 }  // namespace cli::testing

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <thread>
 
@@ -118,6 +119,26 @@ TEST_F(Executor, FakeJobsThatSpeakTheProtocolAreRecordedWhole) {
   ASSERT_EQ(blocks[0].jobs.size(), 2u);
   EXPECT_EQ(blocks[0].jobs[0].job, study_.jobs[0].id());
   EXPECT_EQ(blocks[0].factors.at(0).levels.at(1).number, 20.0);
+}
+
+// Each job's hash-named folder says what it holds: job.json with its study, label, case, block
+// and replicate (numbered from 1, as the report's files), factors and resolved spec.
+TEST_F(Executor, EveryJobFolderDescribesItsJob) {
+  options_.job_runner = series_then_done(1.0);
+  ASSERT_EQ(run_study(study_, options_), 0);
+  for (const auto& job : study_.jobs) {
+    const fs::path file = fs::path("results/fake/jobs") / job.id() / "job.json";
+    ASSERT_TRUE(fs::exists(file)) << file;
+    const auto description = nlohmann::json::parse(std::ifstream(file));
+    EXPECT_EQ(description["study"], "fake");
+    EXPECT_EQ(description["id"], job.id());
+    EXPECT_EQ(description["label"], job.expanded.label);
+    ASSERT_EQ(description["cases"].size(), 1u);
+    EXPECT_EQ(description["cases"][0]["block_number"], 1);
+    EXPECT_EQ(description["cases"][0]["replicate"], 1);
+    EXPECT_EQ(description["factors"]["rotation.rpm"], job.job.rotation.rpm);
+    EXPECT_EQ(description["spec"], job.expanded.spec);
+  }
 }
 
 // Each malformed line fails its job (no retry here) with a message quoting it; the sample times
