@@ -8,6 +8,7 @@
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <set>
 
 #include "cli/option_parsing.h"
@@ -152,9 +153,46 @@ void print_job_folders(const store::ResultsDatabase& database, const std::string
   }
 }
 
+// With a study file: whether it still says what the database recorded when it last ran. The
+// database holds that run's design, and status and report show it; a file edited since (a level
+// removed, a case added) is said, with how its jobs differ, so that nobody reads the old design
+// as the new one.
+void warn_if_edited(const StudyOptions& o, const store::ResultsDatabase& database) {
+  if (o.target.empty()) return;
+  const study::Study study = study::load_study(o.target);
+  std::optional<store::StudyRecord> recorded;
+  for (const auto& st : database.studies()) {
+    if (st.name == study.name) recorded = st;
+  }
+  if (!recorded || recorded->spec_json == study.text) return;
+  std::set<std::string> in_file;
+  for (const auto& job : study.jobs) in_file.insert(job.id());
+  std::set<std::string> in_database;
+  for (const auto& job : database.jobs(study.name)) in_database.insert(job.id);
+  std::size_t only_file = 0;
+  for (const auto& id : in_file) only_file += in_database.count(id) == 0;
+  std::size_t only_database = 0;
+  for (const auto& id : in_database) only_database += in_file.count(id) == 0;
+  const std::string how =
+      only_file == 0 && only_database == 0
+          ? fmt::format(
+                "its {} jobs are the same, but its labels, blocks, report settings or "
+                "findings may differ",
+                in_file.size())
+          : fmt::format(
+                "{} of its {} jobs are not in the database, and {} of the database's {} "
+                "are no longer in the file",
+                only_file, in_file.size(), only_database, in_database.size());
+  std::cerr << fmt::format(
+      "drumix: warning: {} has changed since the database recorded it (last run {}): {}; this "
+      "shows the design the database recorded, until `drumix run {}` records the file's\n",
+      o.target, recorded->updated_at, how, o.target);
+}
+
 void run_status(const StudyOptions& o) {
   const std::string path = existing_database(o);
   store::ResultsDatabase database(path, store::ResultsDatabase::Mode::kReadOnly);
+  warn_if_edited(o, database);
   if (o.list_job_folders) {
     print_job_folders(database, path);
     return;
@@ -255,6 +293,7 @@ void run_query(const StudyOptions& o) {
 void run_report(const StudyOptions& o) {
   const std::string db = existing_database(o);
   store::ResultsDatabase database(db, store::ResultsDatabase::Mode::kReadOnly);
+  warn_if_edited(o, database);
   const auto files = report::write_study_report(database, o.out, o.format);
   for (const auto& f : files) std::cout << "wrote " << f << "\n";
 }

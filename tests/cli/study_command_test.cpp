@@ -10,6 +10,8 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
+#include <vector>
 
 #include "run_drumix.h"
 #include "store/results_database.h"
@@ -259,6 +261,49 @@ TEST(StudyCommands, StatusJobsListsEachLabelWithItsFolder) {
   EXPECT_NE(r.out.find((folder / "jobs" / "def456").string() + "  (no folder yet)"),
             std::string::npos)
       << r.out;
+}
+
+// A study file edited after its run (a level removed, one added): status and report show the
+// design the database recorded, and say that the file differs and how.
+TEST(StudyCommands, AnEditedStudyFileIsSaidToDifferFromItsDatabase) {
+  const auto folder = scratch_dir() / "edited";
+  std::filesystem::remove_all(folder);
+  std::filesystem::create_directories(folder);
+  const auto file = (folder / "edited.json").string();
+  std::ofstream(file) << R"({"kind": "study", "name": "edited",
+    "base_job": {"kind": "drum", "drum": {"diameter": 0.1, "width": 0.03},
+                 "bed": {"diameters": [0.006, 0.006]}, "rotation": {"rpm": 10, "duration": 1}},
+    "design": [{"factors": {"rotation.rpm": [10, 20]}}]})";
+  const auto db = (folder / "study.sqlite").string();
+  {
+    store::ResultsDatabase database(db);
+    database.register_study("edited", file, "the file as it was", {"rotation.rpm"});
+    store::JobRecord job;
+    job.id = "0123456789abcdef";
+    job.label = "rotation.rpm=30";
+    job.spec_json = "{}";
+    database.upsert_job("edited", job);
+  }
+  for (const std::string& command : std::vector<std::string>{
+           "status", "report --format csv --out " + (folder / "report").string()}) {
+    const auto r = run_drumix(command + " --db " + db + " " + file);
+    EXPECT_EQ(r.exit_code, 0) << command << ": " << r.err;
+    EXPECT_NE(r.err.find("has changed since the database recorded it"), std::string::npos)
+        << command << ": " << r.err;
+    EXPECT_NE(r.err.find("2 of its 2 jobs are not in the database, and 1 of the database's 1 are "
+                         "no longer in the file"),
+              std::string::npos)
+        << command << ": " << r.err;
+  }
+  // As it was recorded: no word.
+  {
+    store::ResultsDatabase database(db);
+    std::stringstream text;
+    text << std::ifstream(file).rdbuf();
+    database.register_study("edited", file, text.str(), {"rotation.rpm"});
+  }
+  EXPECT_EQ(run_drumix("status --db " + db + " " + file).err.find("has changed"),
+            std::string::npos);
 }
 
 }  // namespace
