@@ -42,14 +42,15 @@ struct StudyOptions {
   std::string sql;
   std::string out;
   std::string format;
-  bool list_job_folders = false;  // status --jobs
+  bool list_job_folders = false;        // status --jobs
+  std::vector<std::string> query_args;  // query [STUDY.json] SQL
 };
 
 // The database of a study file, or the one given.
 std::string existing_database(const StudyOptions& o) {
   std::string path = o.db;
   if (path.empty()) {
-    if (o.target.empty()) throw drumix::Error("drumix", "give a study file or --db FILE");
+    if (o.target.empty()) throw drumix::Error("usage", "give a study file or --db FILE");
     path = "results/" + study::load_study(o.target).name + "/study.sqlite";
   }
   if (!std::filesystem::exists(path)) {
@@ -354,12 +355,21 @@ void add_study_commands(CLI::App& app) {
   status->callback([o] { run_status(*o); });
 
   CLI::App* query = app.add_subcommand("query", "Run read-only SQL against the results database");
-  query->add_option("SQL", o->sql, "One SQL statement (tables and views: SELECT * FROM about)")
-      ->required();
-  query->add_option("--db", o->db, "Results database")->required();
+  // [STUDY.json] SQL: the study file finds its database, as for status and report.
+  query
+      ->add_option("ARGS", o->query_args,
+                   "[STUDY.json] SQL: one SQL statement (tables and views: SELECT * FROM about), "
+                   "after the study file whose database it reads unless --db names one")
+      ->required()
+      ->expected(1, 2);
+  query->add_option("--db", o->db, "Results database");
   query->add_flag("--csv", o->csv_output, "Print CSV");
   query->add_flag("--json", o->json_output, "Print JSON");
-  query->callback([o] { run_query(*o); });
+  query->callback([o] {
+    o->sql = o->query_args.back();
+    if (o->query_args.size() == 2) o->target = o->query_args.front();
+    run_query(*o);
+  });
 
   CLI::App* report = app.add_subcommand("report", "Write the study's sensitivity tables and plots");
   report->add_option("STUDY", o->target, "Study file (JSON), to find its database");

@@ -27,18 +27,20 @@ inline std::string slurp(const std::filesystem::path& path) {
 // Runs the drumix binary under test with `args` (already shell-quoted where needed).
 // A folder of this test process: CTest runs the tests of one binary in parallel processes.
 inline std::filesystem::path scratch_dir() {
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("drumix-cli-test-" + std::to_string(::getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("drumix-cli-test-" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   return dir;
 }
 
-inline RunResult run_drumix(const std::string& args) {
+// Runs the drumix binary with `args` (in folder `cwd` when one is given).
+inline RunResult run_drumix(const std::string& args, const std::filesystem::path& cwd = {}) {
   static int counter = 0;
   const auto dir = scratch_dir();
   const auto out = dir / ("out" + std::to_string(counter) + ".txt");
   const auto err = dir / ("err" + std::to_string(counter++) + ".txt");
-  const std::string command = std::string(DRUMIX_BINARY) + " " + args + " >" + out.string() +
+  const std::string into = cwd.empty() ? "" : "cd '" + cwd.string() + "' && ";
+  const std::string command = into + std::string(DRUMIX_BINARY) + " " + args + " >" + out.string() +
                               " 2>" + err.string() + " </dev/null";
   const int status = std::system(command.c_str());
   RunResult result;

@@ -236,6 +236,30 @@ TEST(StudyCommands, QueryCannotModifyTheDatabase) {
   EXPECT_EQ(r.out, "name\ns\n");
 }
 
+// query takes the study file as status and report do; without either it says so, once.
+TEST(StudyCommands, QueryFindsTheDatabaseOfAStudyFile) {
+  const auto folder = scratch_dir() / "query-study";
+  std::filesystem::remove_all(folder);
+  std::filesystem::create_directories(folder / "results" / "q");
+  std::ofstream(folder / "q.json") << R"({"kind": "study", "name": "q",
+    "base_job": {"kind": "drum", "drum": {"diameter": 0.1, "width": 0.03},
+                 "bed": {"diameters": [0.006, 0.006]}, "rotation": {"rpm": 10, "duration": 1}},
+    "design": [{"factors": {"rotation.rpm": [10]}}]})";
+  {
+    store::ResultsDatabase database((folder / "results/q/study.sqlite").string());
+    database.register_study("q", "q.json", "{}", {"rotation.rpm"});
+  }
+  const auto r = run_drumix(
+      "query " + (folder / "q.json").string() + " --csv \"SELECT name FROM studies\"", folder);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out, "name\nq\n");
+  for (const char* command : {"status", "query \"SELECT 1\""}) {
+    const auto none = run_drumix(command, folder);
+    EXPECT_EQ(none.exit_code, 2);
+    EXPECT_EQ(none.err, "drumix: usage: give a study file or --db FILE\n") << command;
+  }
+}
+
 // status --jobs lists each job's label, state and hash-named folder beside the database.
 TEST(StudyCommands, StatusJobsListsEachLabelWithItsFolder) {
   const auto folder = scratch_dir() / "status-jobs";
