@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cmath>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -33,6 +35,7 @@ struct IndexOptions {
   std::string basis = "volume";
   std::string species;
   bool json = false;
+  bool csv = false;
 };
 
 // Everything measured on one region of one frame.
@@ -41,6 +44,7 @@ struct RegionResult {
   mixing::SpeciesCounts counts;
   std::optional<mixing::NearestNeighbourResult> nearest_neighbour;
   std::vector<mixing::LaceyResult> lacey;
+  std::string lacey_skipped;  // why the default grid gave no Lacey index, if it gave none
 };
 
 struct FrameResult {
@@ -56,7 +60,19 @@ struct Measurement {
   std::vector<mixing::Grid> grids;
   mixing::LaceyOptions lacey_options;
   std::vector<mixing::Region> regions;
+  // No --grid or --cyl-grid: the grid is chosen from each bed's bead count, and a bed it still
+  // cannot measure gets no Lacey index (with a warning) rather than an error.
+  bool default_grid = false;
 };
+
+// The default Cartesian grid for a bed of `beads`: as many cells per axis as leave about three
+// times the minimum per cell on average (a drum fills about half its bounding box), from 2 to
+// 10 per axis (10 x 10 x 10 for the study's 30 000 beads).
+mixing::Grid default_grid_for(std::size_t beads, int min_per_cell) {
+  const double per_axis = std::cbrt(static_cast<double>(beads) / (3.0 * min_per_cell));
+  const int n = std::clamp(static_cast<int>(std::floor(per_axis)), 2, 10);
+  return mixing::CartesianGrid{{n, n, n}, {}};
+}
 
 Measurement plan_measurement(const IndexOptions& o) {
   Measurement m;
@@ -90,7 +106,7 @@ Measurement plan_measurement(const IndexOptions& o) {
   for (const auto& g : o.cylindrical_grids) {
     m.grids.push_back(mixing::CylindricalGrid{parse_cells("--cyl-grid", g), axis, {}, spacing});
   }
-  if (m.grids.empty()) m.grids.push_back(mixing::CartesianGrid{});
+  m.default_grid = m.grids.empty();
   if (o.min_per_cell < 2) {
     throw drumix::Error("--min-per-cell", "a cell needs at least 2 particles to count");
   }
@@ -114,7 +130,18 @@ RegionResult measure_region(const mixing::ParticleBed& bed, const std::string& n
   if (m.nearest_neighbour) {
     result.nearest_neighbour = mixing::nearest_neighbour_index(bed, selection, m.nn);
   }
-  if (m.lacey) result.lacey = mixing::lacey_indices(bed, selection, m.grids, m.lacey_options);
+  if (!m.lacey) return result;
+  if (!m.default_grid) {
+    result.lacey = mixing::lacey_indices(bed, selection, m.grids, m.lacey_options);
+    return result;
+  }
+  const std::vector<mixing::Grid> grids{
+      default_grid_for(selection.size(), m.lacey_options.min_particles_per_cell)};
+  try {
+    result.lacey = mixing::lacey_indices(bed, selection, grids, m.lacey_options);
+  } catch (const drumix::Error& e) {
+    result.lacey_skipped = e.message();
+  }
   return result;
 }
 
@@ -216,6 +243,34 @@ void print_table(const std::string& file, const std::vector<FrameResult>& frames
   }
 }
 
+// One row per index: timestep, region, particles, index, value, detail.
+void print_csv(const std::vector<FrameResult>& frames) {
+  const auto quoted = [](const std::string& text) {
+    if (text.find_first_of(",\"\n") == std::string::npos) return text;
+    std::string out = "\"";
+    for (const char c : text) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+    return out + "\"";
+  };
+  std::cout << "timestep,region,particles,index,value,detail\n";
+  for (const auto& frame : frames) {
+    const std::string step = frame.timestep ? std::to_string(*frame.timestep) : "";
+    for (const auto& r : frame.regions) {
+      const auto row = [&](const std::string& index, double value, const std::string& detail) {
+        std::cout << fmt::format("{},{},{},{},{:.17g},{}\n", step, quoted(r.name), r.counts.total(),
+                                 quoted(index), value, quoted(detail));
+      };
+      if (r.nearest_neighbour) {
+        row("nn", r.nearest_neighbour->index, fmt::format("k={}", r.nearest_neighbour->k_used));
+        row("nn_normalised", r.nearest_neighbour->normalised, "1 = random mixture");
+      }
+      for (const auto& l : r.lacey) {
+        row("lacey " + l.grid, l.index,
+            fmt::format("{}/{} cells used", l.cells_used, l.cells_total));
+      }
+    }
+  }
+}
+
 void run_index(const IndexOptions& options) {
   const Measurement measurement = plan_measurement(options);
   const mixing::SpeciesMap species =
@@ -227,10 +282,22 @@ void run_index(const IndexOptions& options) {
   for (const auto& frame : frames) {
     results.push_back(measure_frame(options.file, frame, measurement));
   }
+  for (const auto& frame : results) {
+    for (const auto& r : frame.regions) {
+      if (r.lacey_skipped.empty()) continue;
+      std::cerr << fmt::format(
+          "drumix: warning: {}{}region '{}': no Lacey index: {} (give --grid to choose one)\n",
+          options.file,
+          frame.timestep ? fmt::format(", timestep {}, ", *frame.timestep) : std::string(", "),
+          r.name, r.lacey_skipped);
+    }
+  }
   if (options.json) {
     nlohmann::json out = nlohmann::json::array();
     for (const auto& r : results) out.push_back(to_json(options.file, r));
     std::cout << out.dump(2) << "\n";
+  } else if (options.csv) {
+    print_csv(results);
   } else {
     print_table(options.file, results);
   }
@@ -249,8 +316,9 @@ void add_index_command(CLI::App& app) {
   cmd->add_option("--k-rule", options->k_rule,
                   "fixed, or count-ratio: k times the bed's count ratio of the species");
   cmd->add_option("--grid", options->grids,
-                  "Cartesian Lacey grid NX,NY,NZ over the bounding box; repeatable "
-                  "(default: 10,10,10)");
+                  "Cartesian Lacey grid NX,NY,NZ over the bounding box; repeatable (default: "
+                  "N,N,N from the bead count, 2 to 10, about 3 x --min-per-cell beads a cell; "
+                  "a bed it cannot measure gets nn only, with a warning)");
   cmd->add_option("--cyl-grid", options->cylindrical_grids,
                   "Cylindrical Lacey grid NR,NTHETA,NZ about --axis; repeatable");
   cmd->add_option("--axis", options->axis,
@@ -267,6 +335,8 @@ void add_index_command(CLI::App& app) {
   cmd->add_option("--species", options->species,
                   "Type-to-species map, e.g. 1=0,2=1,3=1 (default: lowest type 0, next 1)");
   cmd->add_flag("--json", options->json, "JSON output: an array, one object per timestep");
+  cmd->add_flag("--csv", options->csv,
+                "CSV output: timestep,region,particles,index,value,detail, a row per index");
   cmd->callback([options] { run_index(*options); });
 }
 

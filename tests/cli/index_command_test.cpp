@@ -86,6 +86,23 @@ TEST(IndexCommand, GridWithNoUsableCellIsAClearError) {
   EXPECT_EQ(r.err.rfind("drumix: " + path + ":1: region 'all': ", 0), 0u) << r.err;
 }
 
+// Without --grid the grid fits the bed: a 3 000-bead dump, which the 10 x 10 x 10 grid left with
+// no usable cell (exit 2), gets 4 x 4 x 4; a bed too sparse for any grid gets nn and a warning.
+TEST(IndexCommand, TheDefaultGridFitsTheBedAndNnIsAlwaysPrinted) {
+  const auto path = write_temp_file("three-thousand.csv", random_csv(3000, -1, 4));
+  const auto r = run_drumix("index " + path + " --csv");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out.rfind("timestep,region,particles,index,value,detail\n", 0), 0u) << r.out;
+  EXPECT_NE(r.out.find(",all,3000,nn,"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(",all,3000,lacey cartesian 4x4x4,"), std::string::npos) << r.out;
+  const auto sparse = write_temp_file("sparse-default.csv", random_csv(40, -1, 5));
+  const auto s = run_drumix("index " + sparse);
+  ASSERT_EQ(s.exit_code, 0) << s.err;
+  EXPECT_NE(s.out.find("nn (k="), std::string::npos) << s.out;
+  EXPECT_NE(s.err.find("warning: " + sparse + ", region 'all': no Lacey index"), std::string::npos)
+      << s.err;
+}
+
 TEST(IndexCommand, JsonHasOneObjectPerTimestepWithEveryRegionAndGrid) {
   std::string dump;
   for (int step : {0, 1000}) {
