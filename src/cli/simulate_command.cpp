@@ -16,6 +16,7 @@
 #include "job/scene_run.h"
 #include "study/drum_job.h"
 #include "study/json_document.h"
+#include "study/makespan.h"
 #include "study/scene_spec.h"
 
 namespace cli {
@@ -87,8 +88,11 @@ void run_drum(const SimulateOptions& options) {
   }
   const std::string folder = options.out.empty() ? "results/" + job.name : options.out;
   ProgressPrinter output(job, folder);
-  const job::DrumJobSummary summary =
-      job::run_drum_job(job, output, run_control(options, drumix::hardware_threads()));
+  const job::DrumJobSummary summary = job::run_drum_job(
+      job, output,
+      run_control(options, study::default_thread_count(
+                               static_cast<double>(job.bed.counts[0] + job.bed.counts[1]),
+                               drumix::hardware_threads())));
   for (const auto& warning : summary.warnings) std::cerr << "drumix: warning: " << warning << "\n";
   const auto files = output.commit();
   std::cout << fmt::format(
@@ -146,8 +150,9 @@ void add_simulate_command(CLI::App& app) {
   cmd->add_option("--out", options->out, "Output folder (default: results/<job name>)");
   cmd->add_option(
          "--threads", options->threads,
-         "Engine threads (default: every core for a drum job, 1 for a scene; results do not "
-         "depend on it)")
+         "Engine threads (default for a drum job: as many cores as still speed it up by 10 % "
+         "each, from its bead count: 1 for the demo, every core of a 2-core machine for the "
+         "study's beds; 1 for a scene; results do not depend on it)")
       ->check(thread_count());
   cmd->add_flag("--dry-run", options->dry_run,
                 "Check the job and print bead counts, time step and steps; run nothing");

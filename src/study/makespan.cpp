@@ -10,6 +10,27 @@ double ThreadModel::efficiency(int threads) const {
   return 1.0 / (1.0 + overhead * (std::max(1, threads) - 1));
 }
 
+ThreadModel thread_model_for_beads(double beads) {
+  // s = 1/e2 - 1 with e2 = speed-up / 2: 1 400 beads at 0.94 gives 1.1277, 29 000 at 1.75 gives
+  // 0.1429; then b = (1.1277 - 0.1429) / (1/1400 - 1/29000) and a = 0.1429 - b / 29000.
+  constexpr double kSmall = 1400.0;
+  constexpr double kLarge = 29000.0;
+  constexpr double kSmallOverhead = 2.0 / 0.94 - 1.0;
+  constexpr double kLargeOverhead = 2.0 / 1.75 - 1.0;
+  constexpr double b = (kSmallOverhead - kLargeOverhead) / (1.0 / kSmall - 1.0 / kLarge);
+  constexpr double a = kLargeOverhead - b / kLarge;
+  const double overhead = a + b / std::max(1.0, beads);
+  return ThreadModel{1.0 / (1.0 + overhead)};
+}
+
+int default_thread_count(double beads, int hardware_threads) {
+  const ThreadModel model = thread_model_for_beads(beads);
+  const auto speed = [&](int threads) { return threads * model.efficiency(threads); };
+  int threads = 1;
+  while (threads < hardware_threads && speed(threads + 1) >= 1.1 * speed(threads)) ++threads;
+  return threads;
+}
+
 Makespan projected_makespan(std::vector<double> job_core_hours, int cores, int nodes,
                             const ThreadModel& model) {
   cores = std::max(1, cores);

@@ -75,4 +75,24 @@ TEST(Makespan, ThePaperStudyOnOne64CoreNodeTakesAtMostAnHour) {
 }
 
 }  // namespace
+TEST(ThreadsForBeads, TheModelPassesThroughItsTwoMeasuredSpeedUps) {
+  EXPECT_NEAR(2.0 * thread_model_for_beads(1400).efficiency(2), 0.94, 1e-12);
+  EXPECT_NEAR(2.0 * thread_model_for_beads(29000).efficiency(2), 1.75, 1e-12);
+  // Larger beds gain more, never past the large-bed limit 2 / (1 + a) = 1.83.
+  EXPECT_GT(thread_model_for_beads(100000).efficiency(2),
+            thread_model_for_beads(29000).efficiency(2));
+  EXPECT_LT(2.0 * thread_model_for_beads(1e9).efficiency(2), 1.84);
+}
+
+TEST(ThreadsForBeads, SmallJobsRunOnOneThreadAndTheStudysBedsOnEveryCore) {
+  EXPECT_EQ(default_thread_count(1400, 2), 1) << "the demo job: 2 threads are slower";
+  EXPECT_EQ(default_thread_count(6652, 2), 2) << "the full-size mono bed: 1.53x";
+  EXPECT_EQ(default_thread_count(29000, 2), 2);
+  EXPECT_EQ(default_thread_count(29000, 1), 1);
+  // On 16 cores a 29 000-bead bed stops where a thread adds less than 10 %.
+  const int threads = default_thread_count(29000, 16);
+  EXPECT_GT(threads, 2);
+  EXPECT_LT(threads, 16);
+}
+
 }  // namespace study
