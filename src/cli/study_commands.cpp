@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
+#include <functional>
 #include <iostream>
 #include <map>
 #include <memory>
@@ -18,8 +20,10 @@
 #include "sched/mpi_executor.h"
 #include "sched/stop_signal.h"
 #include "sched/study_database.h"
+#include "sched/usable_cores.h"
 #include "store/results_database.h"
 #include "study/makespan.h"
+#include "study/rate_estimate.h"
 #include "study/study_spec.h"
 
 namespace cli {
@@ -65,6 +69,102 @@ void run_validate(const StudyOptions& o) {
                            s.jobs.size());
 }
 
+// The measured rates of the finished jobs in the study's database and in every results database
+// beside it (results/*/study.sqlite): what this machine has shown it runs at. A database that
+// cannot be read is passed over.
+std::vector<study::RecordedRate> recorded_rates(const std::string& study_database) {
+  std::set<std::string> paths;
+  if (std::filesystem::exists(study_database)) paths.insert(study_database);
+  std::error_code error;
+  for (const auto& entry : std::filesystem::directory_iterator("results", error)) {
+    const auto file = entry.path() / "study.sqlite";
+    if (std::filesystem::is_regular_file(file, error)) paths.insert(file.string());
+  }
+  std::vector<study::RecordedRate> rates;
+  for (const auto& path : paths) {
+    try {
+      store::ResultsDatabase database(path, store::ResultsDatabase::Mode::kReadOnly);
+      for (const auto& st : database.studies()) {
+        for (const auto& j : database.jobs(st.name)) {
+          if (j.state != store::JobState::kDone || !j.particles || !j.steps || !j.wall_seconds ||
+              *j.wall_seconds <= 0.0) {
+            continue;
+          }
+          const json spec = json::parse(j.spec_json, nullptr, false);
+          if (!spec.is_object() || !spec.contains("drum")) continue;
+          const json& drum = spec["drum"];
+          rates.push_back({study::drum_kind(drum.value("diameter", 0.0),
+                                            drum.value("paddles", json::array()).size(),
+                                            spec["bed"].value("dispersity", "mono") == "bi"),
+                           static_cast<double>(*j.particles),
+                           static_cast<double>(*j.particles) * static_cast<double>(*j.steps) /
+                               *j.wall_seconds});
+        }
+      }
+    } catch (const drumix::Error&) {
+      // Another drumix's database, or a damaged one: its rates are not used.
+    }
+  }
+  return rates;
+}
+
+// A study's cost from recorded rates where there are any, else the benchmark figure: in
+// core-hours with a range, and in wall time on this machine under its present load.
+struct CostEstimate {
+  std::vector<double> core_hours;  // per job, from the median rate or the benchmark figure
+  std::vector<std::string> source;
+  double total = 0.0;
+  double low = 0.0;
+  double high = 0.0;
+  std::size_t from_records = 0;
+};
+
+CostEstimate estimate_cost(const study::Study& s, const std::vector<study::RecordedRate>& rates,
+                           const std::function<bool(const std::string&)>& skip) {
+  CostEstimate c;
+  for (const auto& j : s.jobs) {
+    const double beads = static_cast<double>(j.job.bed.counts[0] + j.job.bed.counts[1]);
+    const double work = beads * static_cast<double>(j.job.total_steps()) / 3600.0;
+    const auto like =
+        study::similar_rate(rates,
+                            study::drum_kind(j.job.drum.diameter, j.job.drum.paddles.size(),
+                                             j.job.bed.dispersity == study::Dispersity::kBi),
+                            beads);
+    const double hours = like ? work / like->median : j.estimated_core_hours;
+    c.core_hours.push_back(hours);
+    c.source.push_back(like ? fmt::format("{} job{}", like->jobs, like->jobs == 1 ? "" : "s")
+                            : "bench");
+    if (skip(j.id())) continue;
+    c.total += hours;
+    c.low += like ? work / like->high : hours;
+    c.high += like ? work / like->low : hours;
+    c.from_records += like ? 1 : 0;
+  }
+  return c;
+}
+
+// "21.3 core-hours (18.0-25.1), 4 of 18 jobs from the recorded rates of similar jobs, 14 from
+// the benchmark figure; wall time here now: 12.1 h (10.2-14.3) on 2 cores at load 0.3".
+std::string describe_cost(const CostEstimate& c, std::size_t jobs) {
+  const int cores = sched::usable_cores();
+  double load = 0.0;
+  std::ifstream("/proc/loadavg") >> load;
+  const double free_cores = std::max(1.0, cores - load);
+  const auto range = [](double low, double high) {
+    const std::string from = fmt::format("{:.2f}", low);
+    const std::string to = fmt::format("{:.2f}", high);
+    return from == to ? std::string() : fmt::format(" ({}-{})", from, to);
+  };
+  return fmt::format(
+      "{:.2f} core-hours{}: {} of {} jobs estimated from the recorded rates of similar jobs "
+      "(the same drum and beds, beads within a factor 1.5), {} from the benchmark figure "
+      "{:.3g} particle-steps/s a core; wall time on this machine now, {} cores at load {:.2f}: "
+      "about {:.2f} h{}",
+      c.total, range(c.low, c.high), c.from_records, jobs, jobs - c.from_records,
+      study::kEstimatedParticleStepsPerSecond, cores, load, c.total / free_cores,
+      range(c.low / free_cores, c.high / free_cores));
+}
+
 void run_plan(const StudyOptions& o) {
   const study::Study s = study::load_study(o.target);
   std::map<std::string, store::JobRecord> known;
@@ -73,9 +173,12 @@ void run_plan(const StudyOptions& o) {
     store::ResultsDatabase database(db, store::ResultsDatabase::Mode::kReadOnly);
     for (auto& r : database.jobs(s.name)) known[r.id] = r;
   }
+  const CostEstimate cost =
+      estimate_cost(s, recorded_rates(db), [](const std::string&) { return false; });
   double total_hours = 0.0;
   json jobs = json::array();
-  for (const auto& j : s.jobs) {
+  for (std::size_t k = 0; k < s.jobs.size(); ++k) {
+    const auto& j = s.jobs[k];
     const std::string state =
         known.count(j.id()) ? std::string(store::to_string(known[j.id()].state)) : "new";
     json factors = json::object();
@@ -86,17 +189,25 @@ void run_plan(const StudyOptions& o) {
                     {"particles", j.job.bed.counts[0] + j.job.bed.counts[1]},
                     {"time_step", j.job.time_step},
                     {"steps", j.job.total_steps()},
-                    {"estimated_core_hours", j.estimated_core_hours},
+                    {"estimated_core_hours", cost.core_hours[k]},
+                    {"estimated_from", cost.source[k]},
                     {"state", state}});
-    total_hours += j.estimated_core_hours;
+    total_hours += cost.core_hours[k];
   }
   if (o.json_output) {
-    std::cout << json{{"study", s.name}, {"jobs", jobs}, {"total_core_hours", total_hours}}.dump(2)
+    std::cout << json{{"study", s.name},
+                      {"jobs", jobs},
+                      {"total_core_hours", total_hours},
+                      {"total_core_hours_low", cost.low},
+                      {"total_core_hours_high", cost.high},
+                      {"jobs_from_recorded_rates", cost.from_records}}
+                     .dump(2)
               << "\n";
     return;
   }
-  std::cout << fmt::format("{:<16} {:<24} {:>8} {:>10} {:>9} {:>10} {:<12} {}\n", "id", "case",
-                           "beads", "dt [s]", "steps", "core-h", "state", "factors");
+  std::cout << fmt::format("{:<16} {:<24} {:>8} {:>10} {:>9} {:>10} {:<8} {:<12} {}\n", "id",
+                           "case", "beads", "dt [s]", "steps", "core-h", "from", "state",
+                           "factors");
   for (const auto& j : jobs) {
     std::string factors;
     for (const auto& [k, v] : j["factors"].items()) {
@@ -104,16 +215,15 @@ void run_plan(const StudyOptions& o) {
                  (v.is_string() ? v.get<std::string>() : v.dump());
     }
     std::cout << fmt::format(
-        "{:<16} {:<24} {:>8} {:>10.4g} {:>9} {:>10.3f} {:<12} {}\n", j["id"].get<std::string>(),
-        j["label"].get<std::string>(), j["particles"].get<std::size_t>(),
-        j["time_step"].get<double>(), j["steps"].get<std::uint64_t>(),
-        j["estimated_core_hours"].get<double>(), j["state"].get<std::string>(), factors);
+        "{:<16} {:<24} {:>8} {:>10.4g} {:>9} {:>10.3f} {:<8} {:<12} {}\n",
+        j["id"].get<std::string>(), j["label"].get<std::string>(),
+        j["particles"].get<std::size_t>(), j["time_step"].get<double>(),
+        j["steps"].get<std::uint64_t>(), j["estimated_core_hours"].get<double>(),
+        j["estimated_from"].get<std::string>(), j["state"].get<std::string>(), factors);
   }
-  std::cout << fmt::format("{} jobs, {:.2f} core-hours estimated at {:.3g} particle-steps/s\n",
-                           jobs.size(), total_hours, study::kEstimatedParticleStepsPerSecond);
+  std::cout << fmt::format("{} jobs, {}\n", jobs.size(), describe_cost(cost, jobs.size()));
   if (o.cores > 0) {
-    std::vector<double> costs;
-    for (const auto& j : s.jobs) costs.push_back(j.estimated_core_hours);
+    const std::vector<double>& costs = cost.core_hours;
     const study::ThreadModel model{study::kMeasuredTwoThreadEfficiency};
     const study::Makespan m = study::projected_makespan(costs, o.cores, o.nodes, model);
     std::cout << fmt::format(
@@ -190,6 +300,25 @@ void warn_if_edited(const StudyOptions& o, const store::ResultsDatabase& databas
       o.target, recorded->updated_at, how, o.target);
 }
 
+// With the study file: what the jobs not yet done will take, as plan estimates it.
+void print_remaining_cost(const StudyOptions& o, const store::ResultsDatabase& database,
+                          const std::string& path) {
+  if (o.target.empty()) return;
+  const study::Study s = study::load_study(o.target);
+  std::set<std::string> done;
+  for (const auto& j : database.jobs(s.name)) {
+    if (j.state == store::JobState::kDone) done.insert(j.id);
+  }
+  const CostEstimate cost = estimate_cost(
+      s, recorded_rates(path), [&](const std::string& id) { return done.count(id) != 0; });
+  const std::size_t left = s.jobs.size() - std::min(s.jobs.size(), done.size());
+  if (left == 0) {
+    std::cout << "left: no job, the study is done\n";
+    return;
+  }
+  std::cout << fmt::format("left: {} jobs, {}\n", left, describe_cost(cost, left));
+}
+
 void run_status(const StudyOptions& o) {
   const std::string path = existing_database(o);
   store::ResultsDatabase database(path, store::ResultsDatabase::Mode::kReadOnly);
@@ -238,6 +367,7 @@ void run_status(const StudyOptions& o) {
                                j.error.empty() ? "" : "  error: " + j.error);
     }
   }
+  print_remaining_cost(o, database, path);
 }
 
 void run_query(const StudyOptions& o) {

@@ -330,5 +330,49 @@ TEST(StudyCommands, AnEditedStudyFileIsSaidToDifferFromItsDatabase) {
             std::string::npos);
 }
 
+// plan and status estimate from the rates this machine recorded for jobs like the planned ones,
+// and say so; with none, from the benchmark figure.
+TEST(StudyCommands, PlanEstimatesFromRecordedRatesOfSimilarJobs) {
+  const auto folder = scratch_dir() / "rates";
+  std::filesystem::remove_all(folder);
+  std::filesystem::create_directories(folder / "results" / "earlier");
+  const std::string study = R"({"kind": "study", "name": "rates",
+    "base_job": {"kind": "drum", "drum": {"diameter": 0.1, "width": 0.03},
+                 "bed": {"diameters": [0.006, 0.006], "counts": [300, 300]},
+                 "rotation": {"rpm": 10, "duration": 1}},
+    "design": [{"factors": {"rotation.rpm": [10, 20]}}]})";
+  std::ofstream(folder / "rates.json") << study;
+  const auto bench = run_drumix("plan rates.json", folder);
+  ASSERT_EQ(bench.exit_code, 0) << bench.err;
+  EXPECT_NE(bench.out.find("0 of 2 jobs estimated from the recorded rates"), std::string::npos)
+      << bench.out;
+  // An earlier study on this machine ran a job like these (600 beads, the same drum and beds)
+  // at 2e6 particle-steps/s: 5 times slower than the benchmark figure.
+  {
+    store::ResultsDatabase database((folder / "results/earlier/study.sqlite").string());
+    database.register_study("earlier", "earlier.json", "{}", {});
+    store::JobRecord job;
+    job.id = "e1";
+    job.label = "earlier";
+    job.spec_json = R"({"drum": {"diameter": 0.1, "paddles": []}, "bed": {"dispersity": "mono"}})";
+    database.upsert_job("earlier", job);
+    database.mark_running("e1", "w");
+    database.mark_done("e1", {600, 1000000, 1e-5, 300.0});
+  }
+  const auto recorded = run_drumix("plan --json rates.json", folder);
+  ASSERT_EQ(recorded.exit_code, 0) << recorded.err;
+  const auto plan = nlohmann::json::parse(recorded.out);
+  EXPECT_EQ(plan["jobs_from_recorded_rates"], 2);
+  for (const auto& job : plan["jobs"]) {
+    EXPECT_EQ(job["estimated_from"], "1 job");
+    const double work = job["particles"].get<double>() * job["steps"].get<double>();
+    EXPECT_NEAR(job["estimated_core_hours"].get<double>(), work / 2e6 / 3600.0, 1e-12);
+  }
+  const auto text = run_drumix("plan rates.json", folder);
+  EXPECT_NE(text.out.find("2 of 2 jobs estimated from the recorded rates"), std::string::npos)
+      << text.out;
+  EXPECT_NE(text.out.find("wall time on this machine now"), std::string::npos) << text.out;
+}
+
 }  // namespace
 }  // namespace cli::testing
