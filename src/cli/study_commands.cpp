@@ -22,6 +22,7 @@
 #include "sched/study_database.h"
 #include "sched/usable_cores.h"
 #include "store/results_database.h"
+#include "study/json_document.h"
 #include "study/makespan.h"
 #include "study/rate_estimate.h"
 #include "study/study_spec.h"
@@ -64,6 +65,19 @@ std::string existing_database(const StudyOptions& o) {
 }
 
 void run_validate(const StudyOptions& o) {
+  // A job or scene file is checked by simulate, not by the study loader, whose schema would
+  // only say that "kind" is not "study".
+  const study::JsonDocument document = study::read_json_file(o.target);
+  if (document.root.is_object() && document.root.contains("kind") &&
+      document.root["kind"] != "study") {
+    throw drumix::Error(
+        o.target + ": /kind",
+        fmt::format("this is a {} job file, not a study: `drumix validate` checks studies; "
+                    "check a job with `drumix simulate --dry-run {}`",
+                    document.root["kind"].is_string() ? document.root["kind"].get<std::string>()
+                                                      : document.root["kind"].dump(),
+                    o.target));
+  }
   const study::Study s = study::load_study(o.target);
   std::cout << fmt::format("{}: valid study '{}', {} distinct jobs\n", o.target, s.name,
                            s.jobs.size());

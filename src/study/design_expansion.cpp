@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <map>
 #include <string_view>
 
@@ -39,6 +40,7 @@ struct Case {
   std::string label;
   FactorValues factors;
   std::vector<std::string> factor_pointers;  // one per factor
+  std::vector<std::string> level_pointers;   // one per factor: where its value is written
   std::size_t block = 0;
   std::string pointer;
 };
@@ -192,6 +194,7 @@ std::vector<Case> factorial_cases(const nlohmann::ordered_json& block, std::size
     for (std::size_t f = 0; f < levels.size(); ++f) {
       c.factors.emplace_back(paths[f].first, levels[f][digit[f]]);
       c.factor_pointers.push_back(paths[f].second);
+      c.level_pointers.push_back(paths[f].second + "/" + std::to_string(digit[f]));
     }
     c.label = case_labels.empty() ? default_label(block_label, c.factors) : case_labels[n];
     cases.push_back(std::move(c));
@@ -250,6 +253,7 @@ std::vector<Case> explicit_cases(const nlohmann::ordered_json& block, std::size_
       paths.emplace_back(path, case_pointer + "/set/" + escape_pointer_piece(path));
       c.factors.emplace_back(path, nlohmann::json(value));
       c.factor_pointers.push_back(paths.back().second);
+      c.level_pointers.push_back(paths.back().second);
     }
     check_factor_paths(paths, at);
     const std::string label = optional_label(entry, case_pointer, at);
@@ -369,6 +373,21 @@ std::vector<ExpandedJob> expand_design(const nlohmann::json& base_job,
       try {
         return context.resolve(spec);
       } catch (const drumix::Error& e) {
+        // An error at a setting a factor of this case sets is the level's: point at the level
+        // in the design (a "32" for rotation.rpm), not at the base job it was written into.
+        for (std::size_t f = 0; f < c.factors.size(); ++f) {
+          std::string setting = "/base_job/" + c.factors[f].first;
+          std::replace(setting.begin() + 10, setting.end(), '.', '/');
+          const std::string& where = e.where();
+          const std::size_t at_setting = where.find(": " + setting);
+          if (at_setting == std::string::npos) continue;
+          const std::size_t end = at_setting + 2 + setting.size();
+          if (end != where.size() && where[end] != '/') continue;
+          throw drumix::Error(at.where(c.level_pointers[f]),
+                              "case \"" + label + "\": " + e.message() + " (the level of " +
+                                  c.factors[f].first + ")",
+                              e.kind());
+        }
         throw drumix::Error(at.where(c.pointer), "case \"" + label + "\": " + e.what(), e.kind());
       }
     };

@@ -374,5 +374,12 @@ TEST(StudyCommands, PlanEstimatesFromRecordedRatesOfSimilarJobs) {
   EXPECT_NE(text.out.find("wall time on this machine now"), std::string::npos) << text.out;
 }
 
+TEST(StudyCommands, ValidateOnAJobFileSaysToUseSimulateDryRun) {
+  const auto r = run_drumix(std::string("validate ") + DRUMIX_SOURCE_DIR + "/jobs/demo-job.json");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("/kind: this is a drum job file, not a study"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("drumix simulate --dry-run"), std::string::npos) << r.err;
+}
+
 }  // namespace
 }  // namespace cli::testing

@@ -170,6 +170,20 @@ TEST(PublishedFindings, AStudyFileWithANulByteIsRefused) {
   }
 }
 
+// A bad level is reported where it is written, not at the base job it was set into.
+TEST(PublishedFindings, ABadLevelIsReportedAtTheLevel) {
+  json study = base_study();
+  study["design"][1]["factors"]["rotation.rpm"] = {10, "32", 30};
+  const std::string file = write(study);
+  try {
+    load_study(file);
+    ADD_FAILURE() << "a string rpm passed";
+  } catch (const drumix::Error& e) {
+    EXPECT_EQ(e.where(), file + ": /design/1/factors/rotation.rpm/1") << e.what();
+    EXPECT_THAT(e.message(), ::testing::HasSubstr("(the level of rotation.rpm)"));
+  }
+}
+
 TEST(PublishedFindings, UnknownBlockIsAnErrorAtItsPointer) {
   EXPECT_EQ(error_at({finding(R"({"block": "Speeds", "factor": "rotation.rpm",
                                   "kind": "optimum", "level": 10})")}),
