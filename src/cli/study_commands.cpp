@@ -79,6 +79,7 @@ void run_validate(const StudyOptions& o) {
                     o.target));
   }
   const study::Study s = study::load_study(o.target);
+  for (const auto& warning : s.warnings) std::cerr << "drumix: warning: " << warning << "\n";
   std::cout << fmt::format("{}: valid study '{}', {} distinct jobs\n", o.target, s.name,
                            s.jobs.size());
 }
@@ -181,6 +182,7 @@ std::string describe_cost(const CostEstimate& c, std::size_t jobs) {
 
 void run_plan(const StudyOptions& o) {
   const study::Study s = study::load_study(o.target);
+  for (const auto& warning : s.warnings) std::cerr << "drumix: warning: " << warning << "\n";
   std::map<std::string, store::JobRecord> known;
   const std::string db = o.db.empty() ? s.results_folder() + "/study.sqlite" : o.db;
   if (std::filesystem::exists(db)) {

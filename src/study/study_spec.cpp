@@ -1,5 +1,7 @@
 #include "study/study_spec.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <fstream>
 #include <set>
@@ -126,7 +128,7 @@ Study load_study(const std::string& path) {
   json base = root["base_job"];
   if (!base.contains("kind")) base["kind"] = "drum";
   // The base job alone must be a valid job: its errors are reported at /base_job.
-  resolve_drum_job(document, base, "/base_job");
+  const DrumJob base_resolved = resolve_drum_job(document, base, "/base_job");
 
   std::map<std::string, DrumJob> resolved_jobs;
   ExpansionContext context;
@@ -185,6 +187,30 @@ Study load_study(const std::string& path) {
     fail_at(document, "/report/region",
             "'" + study.report_region + "' is not a region jobs sample (" + listed(kSampleRegions) +
                 ")");
+  }
+  // A drum named as a level replaces a scaled base drum whole: the level "ordinary" of a study
+  // whose base drum is {"like": "C", "scale": 0.5} is the full-size drum, with some eight times
+  // the beads. Said, since a scaled study that meant to keep its scale gets no error.
+  if (base.contains("drum") && base["drum"].is_object() && base["drum"].contains("scale") &&
+      base["drum"]["scale"] != 1) {
+    std::set<std::string> warned;
+    const double base_beads =
+        static_cast<double>(base_resolved.bed.counts[0] + base_resolved.bed.counts[1]);
+    for (const auto& job : study.jobs) {
+      for (const auto& [factor, value] : job.expanded.factors) {
+        if (factor != "drum" || !value.is_string() ||
+            !warned.insert(value.get<std::string>()).second) {
+          continue;
+        }
+        const double beads = static_cast<double>(job.job.bed.counts[0] + job.job.bed.counts[1]);
+        study.warnings.push_back(fmt::format(
+            "{}: the drum level \"{}\" is the full-size drum of jobs/drums/, not the base job's "
+            "drum scaled by {}: {:.0f} beads against the base job's {:.0f}; give {{\"like\": "
+            "\"{}\", \"scale\": {}}} to keep the scale",
+            path, value.get<std::string>(), base["drum"]["scale"].dump(), beads, base_beads,
+            value.get<std::string>(), base["drum"]["scale"].dump()));
+      }
+    }
   }
   if (root.contains("reference_levels")) {
     for (const auto& [factor, level] : root["reference_levels"].items()) {

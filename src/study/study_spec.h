@@ -44,6 +44,8 @@ struct Study {
   std::vector<DesignBlock> blocks;     // in design order; StudyJob::expanded.blocks index them
   std::vector<StudyJob> jobs;          // distinct jobs, in design order
   std::optional<Published> published;  // what a source reports about the design
+  // What validate and plan say, though the study is valid: a choice that is likely a mistake.
+  std::vector<std::string> warnings;
   std::string results_folder() const { return "results/" + name; }
 };
 

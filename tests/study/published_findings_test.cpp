@@ -184,6 +184,22 @@ TEST(PublishedFindings, ABadLevelIsReportedAtTheLevel) {
   }
 }
 
+// A named drum as a level replaces a half-scale base drum with the full-size one: valid, but said.
+TEST(PublishedFindings, ANamedDrumReplacingAScaledBaseDrumIsWarnedOf) {
+  json study = base_study();
+  study["base_job"]["drum"] = {{"like", "C"}, {"scale", 0.5}};
+  study["base_job"]["bed"] = {{"dispersity", "mono"}, {"diameter_scale", 0.8}};
+  study["design"] = json::parse(R"([{"label": "drums", "factors": {"drum": ["ordinary",
+      {"like": "C", "scale": 0.5}]}}])");
+  study["reference_levels"] = json::object();
+  const Study loaded = load_study(write(study));
+  ASSERT_EQ(loaded.warnings.size(), 1u);
+  EXPECT_THAT(loaded.warnings[0], ::testing::HasSubstr("the drum level \"ordinary\" is the "
+                                                       "full-size drum"));
+  EXPECT_THAT(loaded.warnings[0], ::testing::HasSubstr("{\"like\": \"ordinary\", \"scale\": 0.5}"));
+  EXPECT_TRUE(load_study(write(base_study())).warnings.empty());
+}
+
 TEST(PublishedFindings, UnknownBlockIsAnErrorAtItsPointer) {
   EXPECT_EQ(error_at({finding(R"({"block": "Speeds", "factor": "rotation.rpm",
                                   "kind": "optimum", "level": 10})")}),
