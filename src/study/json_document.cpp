@@ -1,6 +1,7 @@
 #include "study/json_document.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cstdint>
 #include <cstring>
@@ -133,6 +134,92 @@ nlohmann::json as_schema_sees_it(const nlohmann::json& value) {
   return value;
 }
 
+// The schema node that describes the value at `pieces` of a document (its path below the root),
+// following $ref into the definitions, oneOf branches and array items; null when none does.
+const nlohmann::json* schema_at(const nlohmann::json& schema,
+                                const std::vector<std::string>& pieces) {
+  const auto follow = [&](const nlohmann::json* n) {
+    while (n && n->contains("$ref")) {
+      const std::string ref = (*n)["$ref"].get<std::string>();  // "#/definitions/drum"
+      const auto& definitions = schema["definitions"];
+      const std::string name = ref.substr(ref.rfind('/') + 1);
+      n = definitions.contains(name) ? &definitions[name] : nullptr;
+    }
+    return n;
+  };
+  const nlohmann::json* node = follow(&schema);
+  for (const auto& piece : pieces) {
+    if (!node) return nullptr;
+    const nlohmann::json* next = nullptr;
+    const auto look = [&](const nlohmann::json* n) {
+      n = follow(n);
+      if (!n || next) return;
+      if (n->contains("properties") && (*n)["properties"].contains(piece)) {
+        next = follow(&(*n)["properties"][piece]);
+      } else if (n->contains("items") && !piece.empty() &&
+                 std::all_of(piece.begin(), piece.end(), ::isdigit)) {
+        next = follow(&(*n)["items"]);
+      }
+    };
+    look(node);
+    if (node->contains("oneOf")) {
+      for (const auto& branch : (*node)["oneOf"]) look(&branch);
+    }
+    node = next;
+  }
+  return node;
+}
+
+// The edit distance of two keys, for "did you mean".
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = up;
+    }
+  }
+  return row[b.size()];
+}
+
+// valijson's words, with what the schema allows there: the pattern a value must match, the keys
+// an object may have (and the nearest to a misspelt one).
+std::string explained(const std::string& description, const nlohmann::json* node) {
+  if (!node) return description;
+  if (description.find("'pattern'") != std::string::npos && node->contains("pattern")) {
+    return "does not match the pattern " + (*node)["pattern"].get<std::string>() +
+           (node->contains("description") ? " (" + (*node)["description"].get<std::string>() + ")"
+                                          : std::string());
+  }
+  const std::string marker = "'additionalProperties' constraints: '";
+  const std::size_t at = description.find(marker);
+  if (at != std::string::npos && node->contains("properties")) {
+    const std::size_t start = at + marker.size();
+    const std::string key = description.substr(start, description.find('\'', start) - start);
+    std::string keys;
+    std::string nearest;
+    std::size_t best = 3;  // at most two edits away, or a prefix of one
+    for (const auto& [name, value] : (*node)["properties"].items()) {
+      if (name == "$schema") continue;
+      keys += (keys.empty() ? "" : ", ") + name;
+      const std::size_t d = std::min(edit_distance(key, name),
+                                     name.rfind(key, 0) == 0 ? std::size_t{2} : std::size_t{3});
+      if (d < best) {
+        best = d;
+        nearest = name;
+      }
+    }
+    return "unknown key '" + key + "'" +
+           (nearest.empty() ? "" : "; did you mean '" + nearest + "'?") +
+           " (the keys here: " + keys + ")";
+  }
+  return description;
+}
+
 }  // namespace
 
 void validate(const JsonDocument& document, const char* schema_text,
@@ -155,9 +242,15 @@ void validate(const JsonDocument& document, const char* schema_text,
     if (error.context.size() > deepest.context.size()) deepest = error;
   }
   const std::string pointer = pointer_of(deepest.context);
+  std::vector<std::string> pieces;
+  for (std::size_t start = 1; pointer.size() > 1 && start <= pointer.size();) {
+    const std::size_t end = std::min(pointer.find('/', start), pointer.size());
+    pieces.push_back(pointer.substr(start, end - start));
+    start = end + 1;
+  }
   fail_at(document,
           pointer_prefix.empty() ? pointer : pointer_prefix + (pointer == "/" ? "" : pointer),
-          deepest.description);
+          explained(deepest.description, schema_at(schema_json, pieces)));
 }
 
 }  // namespace study

@@ -200,6 +200,26 @@ TEST(PublishedFindings, ANamedDrumReplacingAScaledBaseDrumIsWarnedOf) {
   EXPECT_TRUE(load_study(write(base_study())).warnings.empty());
 }
 
+// Schema errors say what is allowed: the pattern a name must match, the near key of a misspelt one.
+TEST(PublishedFindings, SchemaErrorsShowThePatternAndTheNearKey) {
+  const auto message_of = [](const json& study) {
+    try {
+      load_study(write(study));
+    } catch (const drumix::Error& e) {
+      return e.message();
+    }
+    return std::string("no error");
+  };
+  json study = base_study();
+  study["name"] = "bad name!";
+  EXPECT_EQ(message_of(study), "does not match the pattern ^[A-Za-z0-9_.-]+$");
+  study = base_study();
+  study["base_job"]["bed"]["diameter"] = {0.006, 0.006};
+  EXPECT_THAT(message_of(study),
+              ::testing::StartsWith("unknown key 'diameter'; did you mean 'diameters'? (the keys "
+                                    "here: counts, diameter_scale, diameters,"));
+}
+
 TEST(PublishedFindings, UnknownBlockIsAnErrorAtItsPointer) {
   EXPECT_EQ(error_at({finding(R"({"block": "Speeds", "factor": "rotation.rpm",
                                   "kind": "optimum", "level": 10})")}),
