@@ -40,14 +40,6 @@ struct CaseRow {
   std::string incomplete;
 };
 
-struct LevelRow {
-  std::string factor;
-  std::string level;
-  std::size_t jobs = 0;
-  double mean = 0.0;
-  std::optional<double> change_percent;  // against the reference level
-};
-
 std::string quote_sql(const std::string& text) {
   std::string out = "'";
   for (char c : text) out += c == '\'' ? std::string("''") : std::string(1, c);
@@ -161,20 +153,10 @@ class StudyReport {
     write_table(case_table(), out / "cases",
                 fmt::format("{}: {} ({}) per case", study_.name, index_, region_), format, files);
     write_all_indices(out, files);
-    // A study of one block gets the factor table and figures over all its jobs too. Over
-    // several blocks they would pool levels across blocks (a study's 60 rpm from its speed block
-    // with the shorter runs of its rolling-friction block): those answers are the blocks' own
-    // (block_<N>_*), and pooled files an earlier report left are removed, not left to mislead.
-    if (db_.blocks(study_.name).size() <= 1) {
-      const auto levels = level_rows();
-      write_table(factor_table(levels), out / "factors",
-                  fmt::format("{}: effect of each factor on the mean {} ({})", study_.name, index_,
-                              region_),
-                  format, files);
-      write_plots(out, levels, files);
-    } else {
-      remove_pooled_files(out);
-    }
+    // Every analysis is a design block's own (block_<N>_*): tables and figures over all of a
+    // study's jobs would pool levels across blocks, and for a study of one block they only
+    // repeated block_1_* less carefully. Those an earlier drumix wrote are removed.
+    remove_pooled_files(out);
     write_blocks(out, format, files);
     write_comparison(out, format, files);
     return files;
@@ -293,71 +275,6 @@ class StudyReport {
     write_file(out / "cases_all_indices.csv", t.csv(), files);
   }
 
-  // Per factor and level: the plain mean over the jobs at that level, and the effect against the
-  // reference level averaged over groups of jobs equal in every other factor.
-  std::vector<LevelRow> level_rows() const {
-    std::vector<LevelRow> rows;
-    for (const auto& factor : factors_) {
-      std::vector<std::string> levels;  // in case order
-      std::map<std::string, std::vector<double>> values;
-      std::map<std::string, std::map<std::string, double>> groups;  // others -> level -> mean
-      for (const auto& c : cases_) {
-        if (!c.measured || !c.incomplete.empty() || !c.factors.count(factor)) continue;
-        const std::string level = c.factors.at(factor);
-        if (std::find(levels.begin(), levels.end(), level) == levels.end()) levels.push_back(level);
-        values[level].push_back(c.mean);
-        std::string others;
-        for (const auto& [f, v] : c.factors) {
-          if (f != factor) others += f + "=" + v + ";";
-        }
-        groups[others][level] = c.mean;
-      }
-      if (levels.empty()) continue;
-      const std::string reference = references_.count(factor) ? references_.at(factor) : levels[0];
-      for (const auto& level : levels) {
-        LevelRow row{factor, level, values[level].size(), 0.0, std::nullopt};
-        for (double v : values[level]) row.mean += v / static_cast<double>(values[level].size());
-        double change = 0.0;
-        int pairs = 0;
-        for (const auto& [others, by_level] : groups) {
-          if (!by_level.count(level) || !by_level.count(reference)) continue;
-          const double ref = by_level.at(reference);
-          if (ref == 0.0) continue;
-          change += 100.0 * (by_level.at(level) - ref) / ref;
-          ++pairs;
-        }
-        if (pairs > 0) row.change_percent = change / pairs;
-        rows.push_back(row);
-      }
-    }
-    return rows;
-  }
-
-  Table factor_table(const std::vector<LevelRow>& levels) const {
-    Table t;
-    t.columns = {"factor",   "level", "jobs", "mean " + index_, "change vs reference [%]",
-                 "reference"};
-    std::map<std::string, std::vector<double>> means;
-    for (const auto& r : levels) {
-      const std::string reference = references_.count(r.factor) ? references_.at(r.factor) : "";
-      t.rows.push_back({r.factor, r.level, std::to_string(r.jobs), fixed(r.mean),
-                        r.change_percent ? fmt::format("{:+.1f}", *r.change_percent) : "",
-                        reference.empty() ? "first level" : reference});
-      means[r.factor].push_back(r.mean);
-    }
-    // The study's sensitivity to rolling friction: spread of the mean index over its levels.
-    for (const auto& [factor, m] : means) {
-      if (factor != "contact.rolling_friction" || m.size() < 2) continue;
-      double sum = 0.0;
-      for (double v : m) sum += v;
-      const double mean = sum / static_cast<double>(m.size());
-      const auto [lo, hi] = std::minmax_element(m.begin(), m.end());
-      t.rows.push_back({factor, "spread (max - min) / mean", std::to_string(m.size()),
-                        fmt::format("{:.4f}", mean != 0.0 ? (*hi - *lo) / mean : 0.0), "", ""});
-    }
-    return t;
-  }
-
   // A job's report index (its region) over rotation time.
   TimeSeries samples_of(const std::string& job) const {
     const auto rows = db_.query(fmt::format(
@@ -369,7 +286,6 @@ class StudyReport {
     return samples;
   }
 
-  // `figure` as <stem>.png and <stem>.svg.
   static void write_figure(const plot::Figure& figure, const fs::path& stem,
                            std::vector<std::string>& files) {
     for (const auto format : {plot::Format::kPng, plot::Format::kSvg}) {
@@ -398,57 +314,6 @@ class StudyReport {
     std::string safe = factor;
     std::replace(safe.begin(), safe.end(), '.', '_');
     return safe;
-  }
-
-  void write_plots(const fs::path& out, const std::vector<LevelRow>& levels,
-                   std::vector<std::string>& files) const {
-    for (const auto& factor : factors_) {
-      const std::string safe = file_name_of(factor);
-      // The index against time of every job, one line per level of the factor.
-      plot::Figure series;
-      series.title = fmt::format("{}: {} ({}) by {}", study_.name, index_, region_, factor);
-      series.xlabel = "rotation time [s]";
-      series.ylabel = index_label();
-      for (const auto& c : cases_) {
-        if (!c.measured || !c.factors.count(factor)) continue;
-        plot::Series s;
-        // The case's label, with the level when it is short (a drum given as a JSON object is
-        // not: the label names it).
-        const std::string& level = c.factors.at(factor);
-        const bool add_level = level.size() <= 12 && level.find('{') == std::string::npos &&
-                               c.label.find(level) == std::string::npos;
-        s.label = add_level ? c.label + " (" + level + ")" : c.label;
-        for (const auto& [t, value] : samples_of(c.job)) {
-          s.xs.push_back(t);
-          s.ys.push_back(value);
-        }
-        series.series.push_back(s);
-      }
-      if (series.series.empty()) continue;
-      plot::Figure means;
-      means.title = fmt::format("{}: mean {} against {}", study_.name, index_, factor);
-      means.xlabel = factor_axis(factor);
-      means.ylabel = "mean " + index_label() + " over the rotation";
-      plot::Series m;
-      m.label = "mean over its jobs";
-      m.style = plot::Style::kLinesPoints;
-      bool numeric = true;
-      for (const auto& r : levels) {
-        if (r.factor != factor) continue;
-        char* end = nullptr;
-        const double x = std::strtod(r.level.c_str(), &end);
-        if (end == r.level.c_str() || *end != '\0') numeric = false;
-        m.xs.push_back(numeric ? x : static_cast<double>(m.xs.size()));
-        m.ys.push_back(r.mean);
-      }
-      if (!numeric) {
-        means.xlabel = factor + " (level number, in the order of the cases table)";
-        for (std::size_t k = 0; k < m.xs.size(); ++k) m.xs[k] = static_cast<double>(k + 1);
-      }
-      means.series.push_back(m);
-      write_figure(series, out / ("index_vs_time_" + safe), files);
-      write_figure(means, out / ("mean_vs_" + safe), files);
-    }
   }
 
   // "0.2310 ± 0.0123" (95 % interval), or the mean alone with one run.

@@ -77,9 +77,13 @@ TEST(DemoStudy, SurvivesAKilledCoordinatorAndFinishesEveryJobOnce) {
 
   const pid_t report = spawn(dir, std::string(DRUMIX_BINARY) + " report --db " + db.string());
   ASSERT_EQ(wait_exit(report), 0) << "see " << log;
-  for (const char* file : {"cases.md", "cases.csv", "cases.json", "factors.md",
-                           "index_vs_time_rotation_rpm.png", "mean_vs_rotation_rpm.svg"}) {
+  for (const char* file : {"cases.md", "cases.csv", "cases.json", "block_1_factors.md",
+                           "block_1_index_vs_time.png", "block_1_mean_vs_rotation_rpm.svg"}) {
     EXPECT_TRUE(fs::exists(dir / "results/demo/report" / file)) << file;
+  }
+  // Nothing pooled over the whole study: the block's tables are the analysis.
+  for (const char* file : {"factors.md", "index_vs_time_rotation_rpm.png", "mean_vs_drum.svg"}) {
+    EXPECT_FALSE(fs::exists(dir / "results/demo/report" / file)) << file;
   }
   fs::remove_all(dir);
 }
