@@ -8,9 +8,11 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <iterator>
+#include <limits>
 #include <mutex>
 #include <optional>
 #include <sstream>
@@ -231,16 +233,6 @@ std::string commands_of(const Figure& figure, const std::string& where) {
   // Bands first, so that no band hides another series' curve.
   std::string bands;
   std::string curves;
-  // A legend beside the plot only when it fits there: a few short labels. Otherwise it goes
-  // below the plot in columns, so that the curves keep the plot's whole width.
-  std::size_t titled = 0;
-  std::size_t longest = 0;
-  for (const auto& series : figure.series) {
-    if (series.label.empty() || series.xs.empty()) continue;
-    ++titled;
-    longest = std::max(longest, std::min(series.label.size(), kMaxLegendLabel));
-  }
-  const bool beside = titled <= 10 && longest <= 28;
   bool error_bars = false;
   // The linetype (colour) of each drawn series, given rather than left to gnuplot, which counts
   // plot elements: a band is one more, and would shift every colour after it.
@@ -274,7 +266,17 @@ std::string commands_of(const Figure& figure, const std::string& where) {
   fmt::format_to(out, "set title {}\nset xlabel {}\nset ylabel {}\n", quoted(figure.title),
                  quoted(figure.xlabel), quoted(figure.ylabel));
   commands += "set grid\n";
-  commands += beside ? "set key outside right top\n" : "set key below maxrows 4\n";
+  // The legend below the plot, in columns: beside it, even four short labels took a third of
+  // the width from the curves.
+  commands += "set key below maxrows 4\n";
+  // Colours that all read on white (gnuplot's fifth is a pale yellow): the Okabe-Ito set, which
+  // colour-blind readers tell apart too, less its yellow, then black and grey.
+  commands +=
+      "set linetype 1 lc rgb '#0072B2'\nset linetype 2 lc rgb '#D55E00'\n"
+      "set linetype 3 lc rgb '#009E73'\nset linetype 4 lc rgb '#CC79A7'\n"
+      "set linetype 5 lc rgb '#E69F00'\nset linetype 6 lc rgb '#56B4E9'\n"
+      "set linetype 7 lc rgb '#000000'\nset linetype 8 lc rgb '#999999'\n"
+      "set linetype cycle 8\n";
   if (!figure.xtics.empty()) {
     std::string tics;
     double low = figure.xtics.front().x;
@@ -288,9 +290,25 @@ std::string commands_of(const Figure& figure, const std::string& where) {
   }
   if (error_bars) {
     // Error bars at the first and last level, or at the highest and lowest value, would sit on
-    // the frame (labelled ticks have their room already).
-    fmt::format_to(out, "set offsets {0}, {0}, graph 0.05, graph 0.05\n",
-                   figure.xtics.empty() ? "graph 0.05" : "0");
+    // the frame (labelled ticks have their room already). On a numeric axis the x range is set
+    // to the points with 5 % to spare on either side: left to gnuplot, the spare extends to the
+    // next tick, which put a rolling friction of -0.005 on the axis of levels from 0.
+    fmt::format_to(out, "set offsets 0, 0, graph 0.05, graph 0.05\n");
+    if (figure.xtics.empty()) {
+      double low = std::numeric_limits<double>::infinity();
+      double high = -low;
+      for (const auto& series : figure.series) {
+        for (const double x : series.xs) {
+          if (!std::isfinite(x)) continue;
+          low = std::min(low, x);
+          high = std::max(high, x);
+        }
+      }
+      if (low < high) {
+        const double spare = 0.05 * (high - low);
+        fmt::format_to(out, "set xrange [{}:{}]\n", low - spare, high + spare);
+      }
+    }
   }
   if (curves.empty()) {
     // gnuplot refuses to autoscale nothing; fixed ranges still draw the titled, empty axes.

@@ -105,21 +105,10 @@ plot::Figure level_means_figure(const store::BlockFactor& factor,
       figure.xtics.push_back({static_cast<double>(k + 1), k < names.size() ? names[k] : ""});
     }
   }
-  // How far apart the groups' points at one level spread: 0.3 of a category, a tenth of the
-  // closest levels' distance on a numeric axis (so that a point stays nearer its own level than
-  // any other's, and reads as it).
-  double spread = 0.3;
-  if (numeric) {
-    std::vector<double> numbers;
-    for (const auto& level : factor.levels) numbers.push_back(*level.number);
-    std::sort(numbers.begin(), numbers.end());
-    double closest = 0.0;
-    for (std::size_t k = 1; k < numbers.size(); ++k) {
-      const double gap = numbers[k] - numbers[k - 1];
-      if (gap > 0.0 && (closest == 0.0 || gap < closest)) closest = gap;
-    }
-    spread = 0.1 * closest;
-  }
+  // How far apart the groups' points at one level spread: 0.3 of a category, so that their bars
+  // do not hide each other. On a numeric axis every point stands at its own number (16 rpm at
+  // 16, not beside it); the groups' lines tell them apart.
+  const double spread = numeric ? 0.0 : 0.3;
   for (std::size_t g = 0; g < groups.size(); ++g) {
     const double shift =
         groups.size() < 2

@@ -457,7 +457,7 @@ class StudyReport {
     for (const auto& label : cases.order) {
       std::vector<TimeSeries> runs;
       for (const auto* run : cases.runs.at(label)) runs.push_back(samples_of(run->job));
-      curves.series.push_back(replicate_curve(with_level_names(label, names), runs));
+      curves.series.push_back(replicate_curve(legend_of(block, label, names, by_job), runs));
       banded = banded || curves.series.back().bounds == plot::Bounds::kBand;
       measured = measured || !curves.series.back().xs.empty();
     }
@@ -484,14 +484,38 @@ class StudyReport {
       }
       plot::Figure means =
           level_means_figure(factor, level_names(block, factor, cases.order, by_job), groups);
-      // Lines of 60 characters at most: a legend beside the plot leaves the title little more.
-      means.title = fmt::format(
-          "{}\nmean {} over the rotation{}\nbars: 95 % interval of the mean (Student t)", name,
-          index_, averaging());
+      bool one_run = false;
+      for (const auto& group : groups) {
+        for (const auto& point : group.points) one_run = one_run || point.mean.n == 1;
+      }
+      // Lines of 60 characters at most.
+      means.title = fmt::format("{}\nmean {} over the rotation{}\n{}", name, index_, averaging(),
+                                one_run ? "bars: 95 % interval of the mean (Student t); none for "
+                                          "a case of one run"
+                                        : "bars: 95 % interval of the mean (Student t)");
       means.xlabel = factor_axis(factor.factor);
       means.ylabel = "mean " + index_label() + " over the rotation";
       write_figure(means, stem.string() + "_mean_vs_" + file_name_of(factor.factor), files);
     }
+  }
+
+  // A case's legend entry: its label, and the levels of the block's varying factors that the
+  // label does not already name ("case 4 (C)"), so that nobody has to look the case up.
+  static std::string legend_of(const store::BlockRecord& block, const std::string& label,
+                               const std::vector<std::pair<std::string, std::string>>& names,
+                               const std::map<std::string, const CaseRow*>& by_job) {
+    const std::string named = with_level_names(label, names);
+    std::string levels;
+    for (const auto& factor : block.factors) {
+      if (factor.levels.size() < 2) continue;
+      const std::string level =
+          with_level_names(level_of(block, label, factor.factor, by_job), names);
+      // "like C" is named by a label that says C.
+      const std::string bare = level.rfind("like ", 0) == 0 ? level.substr(5) : level;
+      if (level.empty() || named.find(bare) != std::string::npos) continue;
+      levels += (levels.empty() ? "" : ", ") + level;
+    }
+    return levels.empty() ? named : named + " (" + levels + ")";
   }
 
   // "nn index (all) [-]": the index, its region and its unit (indices are dimensionless, the

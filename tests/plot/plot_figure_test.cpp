@@ -72,7 +72,10 @@ TEST(PlotFigure, ErrorBarsJoinedOrAloneWithRoomAtTheEnds) {
   EXPECT_THAT(commands, HasSubstr("$s0 using 1:2:3:4 with yerrorlines lw 2 pt 7 ps 1.2 lt 1 "
                                   "title 'joined'"));
   EXPECT_THAT(commands, HasSubstr("$s1 using 1:2:3:4 with yerrorbars pt 7 ps 1.2 lt 2"));
-  EXPECT_THAT(commands, HasSubstr("set offsets graph 0.05, graph 0.05, graph 0.05, graph 0.05\n"));
+  // Room at the ends: 5 % of the points' span on x, set as a range so that gnuplot does not
+  // stretch it to the next tick (a rolling friction of -0.005 on an axis of levels from 0).
+  EXPECT_THAT(commands,
+              HasSubstr("set offsets 0, 0, graph 0.05, graph 0.05\nset xrange [14.4:49.6]\n"));
   EXPECT_THAT(commands, Not(HasSubstr("filledcurves")));
 }
 
@@ -126,11 +129,11 @@ TEST(PlotFigure, SvgHasTheBandsAndTheTickLabels) {
   write_plot(figure, dir / "bands.svg", Format::kSvg);
   std::ifstream in(dir / "bands.svg");
   const std::string svg{std::istreambuf_iterator<char>(in), {}};
-  // Each band in its curve's colour (gnuplot's linetypes 1 and 2); gnuplot may cut a band where
-  // it is zero wide (case 1 at t = 2) into more than one polygon.
-  EXPECT_THAT(svg, HasSubstr("fill = 'rgb(148,   0, 211)' fill-opacity = '0.250000'"));
-  EXPECT_THAT(svg, HasSubstr("fill = 'rgb(  0, 158, 115)' fill-opacity = '0.250000'"));
-  EXPECT_THAT(svg, HasSubstr("<path stroke='rgb(148,   0, 211)'"));
+  // Each band in its curve's colour (drumix's linetypes 1 and 2, #0072B2 and #D55E00); gnuplot
+  // may cut a band where it is zero wide (case 1 at t = 2) into more than one polygon.
+  EXPECT_THAT(svg, HasSubstr("fill = 'rgb(  0, 114, 178)' fill-opacity = '0.250000'"));
+  EXPECT_THAT(svg, HasSubstr("fill = 'rgb(213,  94,   0)' fill-opacity = '0.250000'"));
+  EXPECT_THAT(svg, HasSubstr("<path stroke='rgb(  0, 114, 178)'"));
   EXPECT_EQ(count(svg, "fill-opacity"), count(svg, "<polygon")) << "every polygon a band";
   EXPECT_GE(count(svg, "<polygon"), 2u);
   for (const char* text :

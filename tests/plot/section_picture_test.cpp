@@ -193,9 +193,10 @@ TEST_F(PlotTest, SvgPlotCarriesItsLabels) {
   EXPECT_EQ(size->height, 600u);
 }
 
-// A legend that does not fit beside the plot (many or long labels) goes below it, in columns,
-// with labels cut to 40 characters; the plot keeps its whole width for the curves.
-TEST_F(PlotTest, ALongLegendGoesBelowThePlotWithShortenedLabels) {
+// The legend goes below the plot, in columns, with labels cut to 40 characters, for few labels
+// as for many: the plot keeps its whole width for the curves (beside it, even two short labels
+// took a third of the width).
+TEST_F(PlotTest, TheLegendGoesBelowThePlotWithShortenedLabels) {
   // The right edge of the plot area: the frame is the closed path M x0,y0 L x0,y1 L x1,y1 L x1,y0
   // L x0,y0 Z that gnuplot draws around it.
   const auto right_edge = [&](const Figure& figure, const std::string& name) {
@@ -217,13 +218,19 @@ TEST_F(PlotTest, ALongLegendGoesBelowThePlotWithShortenedLabels) {
                            {0, 1.0 * k},
                            Style::kLines});
   }
-  const auto [beside_edge, beside] = right_edge(few, "few.svg");
-  const auto [below_edge, below] = right_edge(many, "many.svg");
-  EXPECT_NE(beside.find("<text>case 2</text>"), std::string::npos);
-  EXPECT_NE(below.find("<text>case 3 with a label far too long to s...</text>"), std::string::npos);
-  EXPECT_EQ(below.find("sit beside"), std::string::npos);
-  // Without the legend beside it, the plot area reaches further right.
-  EXPECT_GT(below_edge, beside_edge + 50.0);
+  Figure none;
+  none.series = {{"", {0, 1}, {0, 1}, Style::kLines}};
+  const auto [few_edge, few_svg] = right_edge(few, "few.svg");
+  const auto [many_edge, many_svg] = right_edge(many, "many.svg");
+  const auto [bare_edge, bare_svg] = right_edge(none, "none.svg");
+  EXPECT_NE(few_svg.find("<text>case 2</text>"), std::string::npos);
+  EXPECT_NE(many_svg.find("<text>case 3 with a label far too long to s...</text>"),
+            std::string::npos);
+  EXPECT_EQ(many_svg.find("sit beside"), std::string::npos);
+  // The plot area reaches as far right as with no legend at all: 775 of the 800 pixels.
+  EXPECT_NEAR(few_edge, bare_edge, 1.0);
+  EXPECT_NEAR(many_edge, bare_edge, 1.0);
+  EXPECT_GT(few_edge, 750.0);
 }
 
 TEST_F(PlotTest, FigureWithoutPointsDrawsEmptyAxes) {

@@ -91,12 +91,12 @@ TEST(BlockFigures, NumericLevelsStandOnTheirNumbersWithErrorBars) {
   EXPECT_THAT(s.lows, ElementsAre(0.5, three.mean - *three.half_width));
   EXPECT_THAT(s.highs, ElementsAre(0.5, three.mean + *three.half_width));
 
-  // Two groups: a tenth of the closest levels' distance (12 rpm) apart.
+  // Two groups: each point at its own level's number, not shifted beside it (16 rpm at 16).
   const plot::Figure two = level_means_figure(
       rpm, {"16", "48", "60"}, {{"mono", {{"16", three}, {"60", three}}}, {"bi", {{"16", three}}}});
   ASSERT_EQ(two.series.size(), 2u);
-  EXPECT_THAT(two.series[0].xs, ElementsAre(DoubleNear(15.4, 1e-12), DoubleNear(59.4, 1e-12)));
-  EXPECT_THAT(two.series[1].xs, ElementsAre(DoubleNear(16.6, 1e-12)));
+  EXPECT_THAT(two.series[0].xs, ElementsAre(16, 60));
+  EXPECT_THAT(two.series[1].xs, ElementsAre(16));
 }
 
 // Other levels: categories 1, 2, ... with the names as tick labels, the groups set apart.
@@ -273,10 +273,11 @@ TEST_F(BlockFiguresReport, IndexOverTimeHasEachCaseWithItsBand) {
   EXPECT_FALSE(has(figure, "mono 16 r1")) << "cases, not their runs";
 
   const std::string drums = svg("block_2_index_vs_time.svg");
-  // The nameless JSON drum's default label with the level's name in place of its JSON.
-  EXPECT_THAT(
-      missing(drums, {"one run per case", "ordinary drum", "named drum", "drums (drum=level 3)"}),
-      IsEmpty());
+  // The nameless JSON drum's default label with the level's name in place of its JSON; a case
+  // label that does not name its level gets it in brackets ("named drum (C2)").
+  EXPECT_THAT(missing(drums, {"one run per case", "ordinary drum", "named drum (C2)",
+                              "drums (drum=level 3)"}),
+              IsEmpty());
   EXPECT_FALSE(has(drums, "<polygon"));
   EXPECT_FALSE(has(drums, "diameter"));
 }
@@ -287,7 +288,9 @@ TEST_F(BlockFiguresReport, MeansAgainstNumericLevelsHaveErrorBarsPerGroup) {
   const std::string figure = svg("block_1_mean_vs_rotation_rpm.svg");
   EXPECT_THAT(missing(figure, {"rotation.rpm [rpm]", "mean nn index (all) [-] over the rotation",
                                "mean nn over the rotation, the index averaged every 2 s",
-                               "bars: 95 % interval of the mean (Student t)", " 20", " 40"}),
+                               "bars: 95 % interval of the mean (Student t); none for a case "
+                               "of one run",
+                               " 20", " 40"}),
               IsEmpty());
   EXPECT_FALSE(has(figure, "<text>mono</text>"));
   const std::string mono = plot_element(figure, 1);
