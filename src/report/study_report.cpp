@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <charconv>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -87,10 +89,27 @@ struct Table {
     return out;
   }
   json to_json() const {
+    // A cell that is a number in full ("4", "0.4207") is a JSON number; anything else
+    // ("0.4207 ± 0.0243") stays a string, as do the columns of names and keys, whatever they
+    // hold (a job id of hex digits that happen to be decimal ones, a level's exact text).
+    static const std::set<std::string> kText = {"job",  "id",     "case",  "level", "reference",
+                                                "with", "factor", "label", "block"};
+    const auto value = [&](const std::string& column, const std::string& text) -> json {
+      if (text.empty() || kText.count(column)) return text;
+      long long whole = 0;
+      const auto [last, fault] = std::from_chars(text.data(), text.data() + text.size(), whole);
+      if (fault == std::errc() && last == text.data() + text.size()) return whole;
+      double number = 0.0;
+      const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), number);
+      if (error == std::errc() && end == text.data() + text.size() && std::isfinite(number)) {
+        return number;
+      }
+      return text;
+    };
     json out = json::array();
     for (const auto& row : rows) {
       json r = json::object();
-      for (std::size_t k = 0; k < row.size(); ++k) r[columns[k]] = row[k];
+      for (std::size_t k = 0; k < row.size(); ++k) r[columns[k]] = value(columns[k], row[k]);
       out.push_back(r);
     }
     return out;

@@ -7,6 +7,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 
@@ -69,6 +70,13 @@ TEST(BlockReport, CasesAndEffectsWithIntervalsPerBlock) {
   EXPECT_THAT(factors, HasSubstr("rotation.rpm,16,,3,1.2000 ± 0.2484,8,+20.0 ± 25.4,within "
                                  "run-to-run noise,+20.0 ± 25.4,+20.0 ± 25.4\n"));
   EXPECT_THAT(factors, HasSubstr("change of the final value [%],change of the maximum [%]"));
+  // The JSON tables keep numbers as numbers ("runs": 3, not "3"), names and levels as text.
+  write_study_report(db, (dir / "report").string(), "json");
+  const auto rows = nlohmann::json::parse(read(dir / "report/block_1_factors.json"));
+  ASSERT_FALSE(rows.empty());
+  EXPECT_TRUE(rows[0]["runs"].is_number_integer()) << rows[0].dump();
+  EXPECT_EQ(rows[0]["runs"], 3);
+  EXPECT_TRUE(rows[0]["level"].is_string()) << rows[0].dump();
   EXPECT_THAT(factors, HasSubstr("rotation.rpm,8,,3,1.0000 ± 0.2484,(reference),,"));
   EXPECT_THAT(read(dir / "report/block_2_cases.csv"), HasSubstr("alone,16,1,1.1000 (one run),"));
   // Two blocks: no table or figure pooled over both (the 16 rpm level would mix them).
