@@ -134,7 +134,13 @@ const char* with_clause(Style style) {
 
 }  // namespace
 
-std::string quoted(const std::string& text) {
+std::string quoted(const std::string& raw) {
+  // gnuplot's SVG terminal writes titles into <title> elements without escaping "]]>", which
+  // XML does not allow there: a space keeps the look and the file valid.
+  std::string text = raw;
+  for (auto at = text.find("]]>"); at != std::string::npos; at = text.find("]]>", at + 4)) {
+    text.replace(at, 3, "]] >");
+  }
   std::string out = "'";
   for (const char c : text) {
     if (c == '\'') out += '\'';

@@ -79,7 +79,7 @@ void write_plot(const Figure& figure, const std::filesystem::path& output, Forma
 
 // `text` as a gnuplot string (single-quoted: no escape sequences but the doubled quote), where a
 // newline breaks the line: 'a'."\n".'b', a string expression, which every title, label and tick
-// label takes.
+// label takes. "]]>" becomes "]] >", which the SVG terminal would write unescaped.
 std::string quoted(const std::string& text);
 
 }  // namespace plot

@@ -145,4 +145,21 @@ TEST(PlotFigure, SvgHasTheBandsAndTheTickLabels) {
 }
 
 }  // namespace
+// Labels are the user's text: markup characters and "]]>" still give well-formed SVG.
+TEST(PlotFigure, MarkupInALabelKeepsTheSvgWellFormed) {
+  Figure figure;
+  figure.title = "a <b> & c ]]> d";
+  figure.series.push_back({"x<y & ]]>", {0, 1}, {0, 1}, Style::kLines});
+  const fs::path dir =
+      fs::temp_directory_path() / ("drumix-plot-markup-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  write_plot(figure, dir / "markup.svg", Format::kSvg);
+  std::ifstream in(dir / "markup.svg");
+  const std::string svg{std::istreambuf_iterator<char>(in), {}};
+  EXPECT_EQ(svg.find("]]>"), std::string::npos);
+  EXPECT_EQ(svg.find("<b>"), std::string::npos);
+  EXPECT_NE(svg.find("x&lt;y"), std::string::npos);
+  fs::remove_all(dir);
+}
+
 }  // namespace plot
