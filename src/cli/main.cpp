@@ -1,5 +1,7 @@
 #include <CLI/CLI.hpp>
+#include <csignal>
 #include <iostream>
+#include <string_view>
 
 #include "cli/calibrate_command.h"
 #include "cli/index_command.h"
@@ -11,6 +13,17 @@
 // Exit codes (docs/commands.md): 0 success, 1 a run with failed jobs or an internal error,
 // 2 bad input or usage.
 int main(int argc, char** argv) {
+  // `run` stops a study cleanly on SIGTERM and SIGINT (exit 0 and 130, jobs checkpointed), once
+  // its handler is in place: until then the signals are held back, not left to kill drumix
+  // while it parses and loads the study. Every other command lets them act at once.
+  sigset_t stop_signals;
+  sigemptyset(&stop_signals);
+  sigaddset(&stop_signals, SIGINT);
+  sigaddset(&stop_signals, SIGTERM);
+  sigprocmask(SIG_BLOCK, &stop_signals, nullptr);
+  if (argc < 2 || std::string_view(argv[1]) != "run") {
+    sigprocmask(SIG_UNBLOCK, &stop_signals, nullptr);
+  }
   CLI::App app{"drumix: DEM simulation and mixing analysis of rotating drum mixers", "drumix"};
   app.set_version_flag("--version", drumix::kVersion);
   app.require_subcommand(1);

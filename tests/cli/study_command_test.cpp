@@ -167,22 +167,24 @@ TEST(StudyCommands, AFolderOrAHugeLineGetsAShortClearMessage) {
 }
 
 // Whether process `pid` catches SIGTERM yet (its handler installed): /proc/PID/status, SigCgt.
+// Whether the process holds SIGTERM back (blocked, as main() does first) or catches it.
 bool catches_sigterm(pid_t pid) {
   std::ifstream status("/proc/" + std::to_string(pid) + "/status");
   std::string line;
+  bool held = false;
   while (std::getline(status, line)) {
-    if (line.rfind("SigCgt:", 0) == 0) {
+    if (line.rfind("SigCgt:", 0) == 0 || line.rfind("SigBlk:", 0) == 0) {
       const unsigned long long mask = std::stoull(line.substr(7), nullptr, 16);
-      return (mask >> (SIGTERM - 1)) & 1u;
+      held = held || ((mask >> (SIGTERM - 1)) & 1u);
     }
   }
-  return false;
+  return held;
 }
 
-// SIGTERM in the first moments of `drumix run` (while the study loads and the database opens):
-// the documented clean stop, exit 0. The first signal goes the instant the process catches it,
-// the others a little later; before that instant the process is still being loaded by the
-// dynamic linker and none of drumix's code has run.
+// SIGTERM in the first moments of `drumix run` (from main()'s first line, while the options are
+// parsed, the study loads and the database opens): the documented clean stop, exit 0. The first
+// signal goes the instant main() holds it back, the others a little later; before that instant
+// the process is still being loaded by the dynamic linker and none of drumix's code has run.
 TEST(StudyCommands, SigtermInTheFirstMomentsExitsZero) {
   const auto dir = scratch_dir() / "early-term";
   std::filesystem::create_directories(dir);
