@@ -10,7 +10,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-600}
 shift || true
-all=(study_loader job_loader scene_loader particle_csv particle_dump checkpoint_reader)
+all=(study_loader job_loader drum_loader scene_loader particle_csv particle_dump checkpoint_reader)
 targets=("${@:-${all[@]}}")
 if ! command -v clang++-14 >/dev/null; then
   echo "fuzz: clang++-14 is missing: apt-get install clang-14 libclang-rt-14-dev" >&2
@@ -27,6 +27,7 @@ corpus_of() {
   case $target in
     study_loader) cp jobs/*.json "$dir/" ;;
     job_loader) cp jobs/demo-job.json jobs/calibration/*-bi.json jobs/calibration/*-mono.json "$dir/" ;;
+    drum_loader) cp jobs/drums/*.json "$dir/" ;;
     scene_loader) cp jobs/scenes/*.json "$dir/" ;;
   esac
   for extra in fuzz/seeds/"$target" fuzz/regressions/"$target"; do

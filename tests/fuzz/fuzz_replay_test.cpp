@@ -26,11 +26,25 @@ struct Reader {
   std::function<void(const std::string&)> read;
 };
 
+// The drum file at `path` (scratch/drums/fuzzed.json), named by a job beside its folder and
+// with an STL mesh there for its lists to name, as fuzz/fuzz_drum_loader.cpp reads it.
+void load_drum_file(const std::string& path) {
+  const fs::path drums = fs::path(path).parent_path();
+  std::ofstream(drums / "drum.stl")
+      << "solid b\nfacet normal 0 0 1\nouter loop\nvertex 0.02 0.01 -0.05\n"
+         "vertex 0.05 0.01 -0.05\nvertex 0.05 0.09 -0.05\nendloop\nendfacet\nendsolid b\n";
+  const fs::path job = drums.parent_path() / "job.json";
+  std::ofstream(job)
+      << R"({"kind": "drum", "name": "fuzzed", "drum": "fuzzed", "bed": {"counts": [10, 10]}})";
+  study::load_drum_job(job.string());
+}
+
 const std::map<std::string, Reader>& readers() {
   static const std::map<std::string, Reader> all = {
       {"study_loader", {"study.json", [](const std::string& p) { study::load_study(p); }}},
       {"job_loader", {"job.json", [](const std::string& p) { study::load_drum_job(p); }}},
       {"scene_loader", {"scene.json", [](const std::string& p) { study::load_scene_job(p); }}},
+      {"drum_loader", {"drums/fuzzed.json", [](const std::string& p) { load_drum_file(p); }}},
       {"particle_csv",
        {"bed.csv",
         [](const std::string& p) {
@@ -59,6 +73,7 @@ int replay(const char* kind) {
     if (!fs::is_directory(root / target)) continue;
     for (const auto& entry : fs::directory_iterator(root / target)) {
       const fs::path copy = scratch / reader.file_name;
+      fs::create_directories(copy.parent_path());
       fs::copy_file(entry.path(), copy, fs::copy_options::overwrite_existing);
       ++inputs;
       try {
