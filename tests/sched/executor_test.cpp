@@ -74,6 +74,13 @@ class Executor : public ::testing::Test {
     }
   }
 
+  // The whole series, then done: what a runner's attempt that completes writes.
+  static int complete(const study::StudyJob& job, const JobChannel& channel) {
+    write_series(job, channel.write, 1.0);
+    channel.write(p::format(p::Done{1000, 5000, 1e-5, 0.25}));
+    return 0;
+  }
+
   // A runner that writes the series up to `last` and says it is done.
   static JobRunner series_then_done(double last) {
     return
@@ -176,9 +183,7 @@ TEST_F(Executor, AWorkerThatDiesIsRetriedAndTheRetryCompletes) {
       std::ofstream(mark) << "x";
       _exit(9);  // a crash mid-series
     }
-    write_series(job, channel.write, 1.0);
-    channel.write(p::format(p::Done{1000, 5000, 1e-5, 0.25}));
-    return 0;
+    return complete(job, channel);
   };
   EXPECT_EQ(run_study(study_, options_), 0);
   const auto db = database();
@@ -209,9 +214,7 @@ TEST_F(Executor, AWorkerStoppedFromOutsideResumesWithoutSpendingAnAttempt) {
       ::kill(::getpid(), SIGTERM);  // killed outright
       return 9;
     }
-    write_series(job, channel.write, 1.0);
-    channel.write(p::format(p::Done{1000, 5000, 1e-5, 0.25}));
-    return 0;
+    return complete(job, channel);
   };
   EXPECT_EQ(run_study(study_, options_), 0);
   const auto db = database();
