@@ -41,8 +41,6 @@ class ContactTables {
 
   std::size_t class_count() const { return class_count_; }
   std::size_t wall_material_count() const { return wall_material_count_; }
-  double class_radius(std::uint16_t c) const { return class_radius_[c]; }
-  std::uint8_t class_species(std::uint16_t c) const { return class_species_[c]; }
   // The shortest contact time of any pair or wall contact [s].
   double shortest_contact_time() const { return shortest_contact_time_; }
 

@@ -88,7 +88,9 @@ struct Scene {
   NeighbourSettings neighbours;
   std::vector<ParticleInit> particles;
   std::vector<Wall> walls;
-  std::uint64_t seed = 0;  // the engine's random generator (insertion); fixed seed, same run
+  // The engine's random generator's seed, kept in its state and checkpoints; the engine draws
+  // nothing from it today (insertion draws from the fillers' own generators, job/).
+  std::uint64_t seed = 0;
   // Pair forces four contacts at a time, and the integration four beads at a time, on CPUs with
   // AVX2, with the same bits as one at a time; false runs both one at a time (tests and
   // benchmarks compare the two).

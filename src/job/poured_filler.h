@@ -32,9 +32,6 @@ class PouredFiller final : public BedFiller {
   const std::vector<double>& wave_fractions() const override { return fractions_; }
   std::vector<dem::ParticleInit> next_wave(const dem::Particles* existing) override;
 
-  // The lowest bead centre height of the inlets [m].
-  double inlet_floor() const { return inlet_floor_; }
-
   static constexpr int kPourBatches = 35;
   static constexpr double kPourShare = 0.7;
 
