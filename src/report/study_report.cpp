@@ -215,8 +215,15 @@ class StudyReport {
     std::map<std::string, std::string> incomplete;
     for (const auto& record : db_.jobs(study_.name)) {
       if (record.incomplete_series()) {
-        incomplete[record.id] = fmt::format("INCOMPLETE: {} of {} sample times",
+        incomplete[record.id] = fmt::format("INCOMPLETE: {} of {} sample times (rerun: drumix run)",
                                             record.recorded_times, *record.sample_times);
+      } else if (record.state != store::JobState::kDone) {
+        // A job still running, interrupted or failed has a series that stops short: shown as
+        // far as it goes, never averaged with the finished runs of its case.
+        incomplete[record.id] = fmt::format(
+            "NOT DONE ({}): {} sample times so far{}", store::to_string(record.state),
+            record.recorded_times,
+            record.sample_times ? fmt::format(" of {}", *record.sample_times) : std::string());
       }
     }
     for (auto& c : cases_) {
@@ -270,7 +277,7 @@ class StudyReport {
         row.push_back(fixed(c.final_value));
         row.push_back(fixed(c.max));
         row.push_back(c.t90 ? fmt::format("{:.2f}", *c.t90) : "");
-        row.push_back(c.incomplete.empty() ? "whole" : c.incomplete + " (rerun: drumix run)");
+        row.push_back(c.incomplete.empty() ? "whole" : c.incomplete);
       } else {
         row.insert(row.end(), {"not run", "", "", "", ""});
       }

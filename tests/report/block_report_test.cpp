@@ -100,6 +100,48 @@ TEST(BlockReport, CasesAndEffectsWithIntervalsPerBlock) {
 // report.average_every (in the study's spec_json, where the report reads report.index too): the
 // mean index over the rotation is the mean at the multiples, in every table but the all-indices
 // one.
+// A report of a study still running: a job's series so far is shown as such and never averaged
+// with the finished runs of its case (a running replicate at 0.2 would pull 1.2 down to 0.7).
+TEST(BlockReport, AJobNotDoneIsShownButLeftOutOfItsCase) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("drumix-block-running-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  {
+    store::ResultsDatabase db((dir / "study.sqlite").string());
+    db.register_study("s", "s.json", "{}", {"rotation.rpm"});
+    std::vector<store::BlockMember> members;
+    for (int r = 0; r < 2; ++r) {
+      store::JobRecord job;
+      job.id = "job" + std::to_string(r);
+      job.label = "rpm 16, replicate " + std::to_string(r + 1);
+      job.spec_json = "{}";
+      job.sample_times = 3;
+      job.factors = {{"rotation.rpm", "16", 16.0}};
+      db.upsert_job("s", job);
+      db.mark_running(job.id, "w");
+      const double v = r == 0 ? 1.2 : 0.2;
+      if (r == 0) {
+        db.record_samples(job.id,
+                          {{0.0, "nn", "all", v}, {1.0, "nn", "all", v}, {2.0, "nn", "all", v}});
+        db.mark_done(job.id, {});
+      } else {
+        db.record_samples(job.id, {{0.0, "nn", "all", v}});  // still running
+      }
+      members.push_back({0, job.id, job.label, static_cast<std::size_t>(r), "rpm 16",
+                         static_cast<std::size_t>(r)});
+    }
+    db.register_blocks("s", {{"one", "cases", {{"rotation.rpm", {{"16", 16.0}}}}, {}}}, members);
+  }
+  store::ResultsDatabase db((dir / "study.sqlite").string(),
+                            store::ResultsDatabase::Mode::kReadOnly);
+  write_study_report(db, (dir / "report").string(), "csv");
+  EXPECT_THAT(read(dir / "report/cases.csv"),
+              HasSubstr("NOT DONE (running): 1 sample times so far of 3"));
+  EXPECT_THAT(read(dir / "report/block_1_cases.csv"), HasSubstr("rpm 16,16,1,1.2000 (one run),"));
+  fs::remove_all(dir);
+}
+
 TEST(BlockReport, MeansAreTakenEveryGivenSecondsWhenTheStudyAsks) {
   const fs::path dir =
       fs::temp_directory_path() / ("drumix-average-every-" + std::to_string(::getpid()));
