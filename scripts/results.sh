@@ -53,21 +53,27 @@ for study in "${studies[@]}"; do
   fi
 done
 
-# results/README.md: what each study folder holds and how it was produced.
+# results/README.md: the findings (results/findings.md, written by hand from the reports), then
+# what each study folder holds and how it was produced.
 {
+  [[ -f results/findings.md ]] && { cat results/findings.md; echo; }
   cat <<'EOF'
-# Committed results
+# How the committed results were produced
 
-Reports of the shipped studies, produced by `scripts/results.sh` (which runs `drumix run` and
-`drumix report` on each study and records every invocation in the study's `report/runs.tsv`).
-The results databases, job folders, checkpoints and snapshots stay out of git: rerun the script
-on a clone to rebuild them (it resumes an interrupted study).
+Reports and results databases of the shipped studies, produced by `scripts/results.sh` (which
+runs `drumix run` and `drumix report` on each study and records every invocation in the study's
+`report/runs.tsv`). Each `results/<study>/study.sqlite` is committed, so that `drumix query --db
+results/<study>/study.sqlite "..."` and `drumix report --db results/<study>/study.sqlite --out DIR`
+work right after cloning, with no rerun; the test `committed_results` checks that each one
+reproduces its committed report byte for byte. Job folders, checkpoints and snapshots stay out of
+git: rerun the script on a clone to rebuild them (it resumes an interrupted study).
 
 Each `results/<study>/report/` holds the report that `drumix report` writes (docs/formats.md):
 `cases.*` (every job), `block_N_cases.*` and `block_N_factors.*` (per design block: means over
 the replicates with 95 % intervals, each factor's % change against its reference level and
-whether it stands out of the run-to-run noise), `comparison.*` (the published findings beside
-ours), and the figures `block_N_index_vs_time.{png,svg}` and `block_N_mean_vs_<factor>.{png,svg}`.
+whether it stands out of the run-to-run noise, and the change of the final and largest index),
+`comparison.*` (the published findings beside ours, with a verdict), and the figures
+`block_N_index_vs_time.{png,svg}` and `block_N_mean_vs_<factor>.{png,svg}`.
 The commit and machine of each run are below; a run of the engine after a change that moves the
 numbers (docs/fill.md, docs/contact-models.md) must be followed by a rerun of these studies. An
 invocation killed before its end records no row: "jobs done before" counts what earlier ones
@@ -81,7 +87,8 @@ EOF
       "SELECT COUNT(*) || ' jobs, ' || SUM(j.state = 'done') || ' done, ' || printf('%.2f', COALESCE(SUM(j.wall_seconds), 0) / 3600.0) || ' job-hours of wall time' FROM study_jobs sj JOIN jobs j ON j.id = sj.job WHERE sj.study = '$study'" 2>/dev/null | tail -1 | tr -d '"' || echo "database missing")
     echo "## $study"
     echo
-    echo "\`jobs/$study.json\`: $total. Command: \`scripts/results.sh $study\`."
+    size=$(du -k "results/$study/study.sqlite" 2>/dev/null | cut -f1)
+    echo "\`jobs/$study.json\`: $total. Command: \`scripts/results.sh $study\`. Database: ${size:-no} KiB."
     echo
     echo "| start (UTC) | end (UTC) | wall [s] | commit | machine | jobs done before | after | exit |"
     echo "|---|---|---|---|---|---|---|---|"
