@@ -6,6 +6,7 @@
 # jobs done before and after), from which results/README.md is rewritten.
 #
 # Usage: scripts/results.sh [STUDY...]   (default: paper-scaled paper-full-mono; names of jobs/*.json)
+#        scripts/results.sh --readme        (only rewrite results/README.md)
 # Builds nothing: run scripts/setup.sh first. Extra arguments for `drumix run` go in
 # DRUMIX_RUN_ARGS (e.g. DRUMIX_RUN_ARGS="--jobs 1").
 set -euo pipefail
@@ -13,8 +14,14 @@ cd "$(dirname "$0")/.."
 
 drumix=build/drumix
 [[ -x $drumix ]] || { echo "results: $drumix is missing: run scripts/setup.sh" >&2; exit 2; }
+readme_only=false
+if [[ "${1:-}" == "--readme" ]]; then
+  readme_only=true
+  shift
+fi
 studies=("$@")
 ((${#studies[@]})) || studies=(paper-scaled paper-full-mono)
+$readme_only && studies=()
 
 commit=$(git rev-parse --short HEAD 2>/dev/null || echo unknown)
 # Uncommitted changes outside results/ mean the numbers do not come from the commit alone.
@@ -84,11 +91,11 @@ EOF
     [[ -f $folder/runs.tsv ]] || continue
     study=$(basename "$(dirname "$folder")")
     total=$($drumix query --csv --db "results/$study/study.sqlite" \
-      "SELECT COUNT(*) || ' jobs, ' || SUM(j.state = 'done') || ' done, ' || printf('%.2f', COALESCE(SUM(j.wall_seconds), 0) / 3600.0) || ' job-hours of wall time' FROM study_jobs sj JOIN jobs j ON j.id = sj.job WHERE sj.study = '$study'" 2>/dev/null | tail -1 | tr -d '"' || echo "database missing")
+      "SELECT COUNT(*) || ' jobs, ' || SUM(j.state = 'done') || ' done, ' || printf('%.2f', COALESCE(SUM(j.wall_seconds), 0) / 3600.0) || ' job-hours of wall time' FROM study_jobs sj JOIN jobs j ON j.id = sj.job WHERE sj.study = '$study'" 2>/dev/null | tail -1 | tr -d '"' || echo "its database is not committed (run before databases were; rerun the study to rebuild it)")
     echo "## $study"
     echo
-    size=$(du -k "results/$study/study.sqlite" 2>/dev/null | cut -f1)
-    echo "\`jobs/$study.json\`: $total. Command: \`scripts/results.sh $study\`. Database: ${size:-no} KiB."
+    size=$(du -k "results/$study/study.sqlite" 2>/dev/null | cut -f1 || true)
+    echo "\`jobs/$study.json\`: $total. Command: \`scripts/results.sh $study\`.${size:+ Database: $size KiB.}"
     echo
     echo "| start (UTC) | end (UTC) | wall [s] | commit | machine | jobs done before | after | exit |"
     echo "|---|---|---|---|---|---|---|---|"
