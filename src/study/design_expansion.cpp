@@ -43,6 +43,7 @@ struct Case {
   std::vector<std::string> level_pointers;   // one per factor: where its value is written
   std::size_t block = 0;
   std::string pointer;
+  std::size_t replicates = 0;  // the case's own count; 0: the block's, else the study's
 };
 
 std::string describe_value(const nlohmann::json& value) {
@@ -138,9 +139,28 @@ void refuse_unknown_keys(const nlohmann::ordered_json& object, const std::string
   }
 }
 
+// A count of replicates written at `pointer`: a whole number from 1 to kMaxReplicates.
+std::size_t replicate_count(const nlohmann::ordered_json& value, const std::string& pointer,
+                            const Location& at) {
+  if (!value.is_number_integer() || value.get<std::int64_t>() < 1 ||
+      value.get<std::int64_t>() > static_cast<std::int64_t>(kMaxReplicates)) {
+    at.fail(pointer, "must be a whole number from 1 to " + std::to_string(kMaxReplicates));
+  }
+  return value.get<std::size_t>();
+}
+
+// The replicates a block asks for ("replicates": N), else the study's.
+std::size_t replicates_of(const nlohmann::ordered_json& block, const std::string& pointer,
+                          std::size_t study_replicates, const Location& at) {
+  const auto it = block.find("replicates");
+  if (it == block.end()) return study_replicates;
+  return replicate_count(*it, pointer + "/replicates", at);
+}
+
 std::vector<Case> factorial_cases(const nlohmann::ordered_json& block, std::size_t index,
                                   const std::string& pointer, const Location& at) {
-  refuse_unknown_keys(block, pointer, {"label", "factors", "case_labels", "replicates"}, at);
+  refuse_unknown_keys(block, pointer,
+                      {"label", "factors", "case_labels", "replicates", "case_replicates"}, at);
   const std::string block_label = optional_label(block, pointer, at);
   const auto& factors = block.at("factors");
   const std::string factors_pointer = pointer + "/factors";
@@ -203,6 +223,25 @@ std::vector<Case> factorial_cases(const nlohmann::ordered_json& block, std::size
       digit[f] = 0;
     }
   }
+
+  // "case_replicates": {label: N}: more runs of some cases than of the rest of the block (the
+  // cases a finding rests on), each named by its label.
+  if (const auto it = block.find("case_replicates"); it != block.end()) {
+    const std::string counts_pointer = pointer + "/case_replicates";
+    if (!it->is_object()) at.fail(counts_pointer, "must be an object of case label → replicates");
+    for (const auto& [label, count] : it->items()) {
+      const std::string count_pointer = counts_pointer + "/" + escape_pointer_piece(label);
+      const auto match =
+          std::find_if(cases.begin(), cases.end(), [&](const Case& c) { return c.label == label; });
+      if (match == cases.end()) {
+        std::string known;
+        for (const auto& c : cases) known += (known.empty() ? "'" : ", '") + c.label + "'";
+        at.fail(count_pointer,
+                "'" + label + "' is not a case of this block (its cases: " + known + ")");
+      }
+      match->replicates = replicate_count(count, count_pointer, at);
+    }
+  }
   return cases;
 }
 
@@ -213,19 +252,6 @@ void merge_factors(ExpandedJob& same, const FactorValues& factors) {
     for (const auto& existing : same.factors) known = known || existing.first == path;
     if (!known) same.factors.emplace_back(path, value);
   }
-}
-
-// The replicates a block asks for ("replicates": N), else the study's.
-std::size_t replicates_of(const nlohmann::ordered_json& block, const std::string& pointer,
-                          std::size_t study_replicates, const Location& at) {
-  const auto it = block.find("replicates");
-  if (it == block.end()) return study_replicates;
-  if (!it->is_number_integer() || it->get<std::int64_t>() < 1 ||
-      it->get<std::int64_t>() > static_cast<std::int64_t>(kMaxReplicates)) {
-    at.fail(pointer + "/replicates",
-            "must be a whole number from 1 to " + std::to_string(kMaxReplicates));
-  }
-  return it->get<std::size_t>();
 }
 
 std::vector<Case> explicit_cases(const nlohmann::ordered_json& block, std::size_t index,
@@ -240,7 +266,7 @@ std::vector<Case> explicit_cases(const nlohmann::ordered_json& block, std::size_
     const std::string case_pointer = pointer + "/cases/" + std::to_string(i);
     const auto& entry = list[i];
     if (!entry.is_object()) at.fail(case_pointer, "must be an object {label, set}");
-    refuse_unknown_keys(entry, case_pointer, {"label", "set"}, at);
+    refuse_unknown_keys(entry, case_pointer, {"label", "set", "replicates"}, at);
     const auto set = entry.find("set");
     if (set == entry.end()) at.fail(case_pointer, "has no \"set\" object of factor values");
     if (!set->is_object()) at.fail(case_pointer + "/set", "must be an object of path → value");
@@ -258,6 +284,9 @@ std::vector<Case> explicit_cases(const nlohmann::ordered_json& block, std::size_
     check_factor_paths(paths, at);
     const std::string label = optional_label(entry, case_pointer, at);
     c.label = label.empty() ? default_label(block_label, c.factors) : label;
+    if (const auto count = entry.find("replicates"); count != entry.end()) {
+      c.replicates = replicate_count(*count, case_pointer + "/replicates", at);
+    }
     cases.push_back(std::move(c));
   }
   return cases;
@@ -393,8 +422,10 @@ std::vector<ExpandedJob> expand_design(const nlohmann::json& base_job,
     };
     const nlohmann::json first = resolve(job, c.label);
     const std::size_t replicates =
-        replicates_of(design[c.block], context.design_pointer + "/" + std::to_string(c.block),
-                      context.replicates, at);
+        c.replicates != 0
+            ? c.replicates
+            : replicates_of(design[c.block], context.design_pointer + "/" + std::to_string(c.block),
+                            context.replicates, at);
     for (std::size_t r = 0; r < replicates; ++r) {
       // Replicate r >= 1: the same case with a seed of its own (replicate_seed), so its own job.
       const std::string label =

@@ -73,7 +73,9 @@ std::uint64_t replicate_seed(std::uint64_t seed, std::size_t replicate);
 //     an explicit list of cases.
 // Either may hold "replicates": N (1 to kMaxReplicates; default context.replicates): each case
 // then becomes N jobs, replicate r with the seed replicate_seed(seed, r) and the label
-// "<case>, replicate <r + 1>" (the case's own label when N is 1).
+// "<case>, replicate <r + 1>" (the case's own label when N is 1). One case's own count overrides
+// its block's: "case_replicates": {label: N} in a factorial block, "replicates": N in an entry of
+// a case list.
 // A case without a label is named from its factor values ("drum=C, rotation.rpm=16"), after the
 // block's label when it has one. Each case copies `base_job`, sets its factor paths, is resolved
 // and hashed; cases with the same id are one job (see ExpandedJob). Throws drumix::Error located

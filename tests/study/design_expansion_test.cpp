@@ -318,6 +318,53 @@ TEST(DesignExpansion, ReplicatesAreJobsOfTheirOwnAndReuseTheFirst) {
   EXPECT_EQ(expand(three, base_job(), c).size(), 6u);
 }
 
+// One case's own count: the cases a finding rests on get more runs than the rest of the block.
+// Their first replicates are the jobs of the block without the override (same ids).
+TEST(DesignExpansion, ACaseMayHaveReplicatesOfItsOwn) {
+  const std::string factorial =
+      R"([{"factors": {"rotation.rpm": [8, 16, 24]}, "case_labels": ["slow", "mid", "fast"],
+           "case_replicates": {"fast": 3}}])";
+  const auto jobs = expand(factorial);
+  ASSERT_EQ(jobs.size(), 5u);
+  EXPECT_EQ(jobs[0].label, "slow");
+  EXPECT_EQ(jobs[1].label, "mid");
+  EXPECT_EQ(jobs[2].label, "fast, replicate 1");
+  EXPECT_EQ(jobs[4].label, "fast, replicate 3");
+  EXPECT_EQ(jobs[4].case_labels, std::vector<std::string>{"fast"});
+  const auto plain = expand(R"([{"factors": {"rotation.rpm": [8, 16, 24]}}])");
+  EXPECT_EQ(jobs[2].id.full, plain[2].id.full);
+  // Over the block's own count, in either direction.
+  const auto fewer = expand(
+      R"([{"factors": {"rotation.rpm": [8, 16]}, "case_labels": ["a", "b"], "replicates": 2,
+           "case_replicates": {"b": 1}}])");
+  ASSERT_EQ(fewer.size(), 3u);
+  EXPECT_EQ(fewer[2].label, "b");
+  const auto listed = expand(
+      R"([{"cases": [{"label": "x", "set": {"rotation.rpm": 8}, "replicates": 2},
+                     {"label": "y", "set": {"rotation.rpm": 16}}]}])");
+  ASSERT_EQ(listed.size(), 3u);
+  EXPECT_EQ(listed[1].label, "x, replicate 2");
+  EXPECT_EQ(listed[2].label, "y");
+}
+
+TEST(DesignExpansion, BadCaseReplicatesAreReportedAtTheirPointer) {
+  EXPECT_NE(error_of(R"([{"factors": {"rotation.rpm": [8]}, "case_labels": ["slow"],
+                          "case_replicates": {"fast": 3}}])")
+                .find("study.json: /design/0/case_replicates/fast: 'fast' is not a case of this "
+                      "block (its cases: 'slow')"),
+            std::string::npos);
+  EXPECT_NE(error_of(R"([{"factors": {"rotation.rpm": [8]}, "case_labels": ["slow"],
+                          "case_replicates": {"slow": 0}}])")
+                .find("study.json: /design/0/case_replicates/slow: must be a whole number"),
+            std::string::npos);
+  EXPECT_NE(error_of(R"([{"factors": {"rotation.rpm": [8]}, "case_replicates": [3]}])")
+                .find("study.json: /design/0/case_replicates: must be an object"),
+            std::string::npos);
+  EXPECT_NE(error_of(R"([{"cases": [{"set": {"rotation.rpm": 8}, "replicates": 101}]}])")
+                .find("study.json: /design/0/cases/0/replicates: must be a whole number"),
+            std::string::npos);
+}
+
 TEST(DesignExpansion, ReplicateSeedsAreFixedAndFitADouble) {
   EXPECT_EQ(replicate_seed(7, 0), 7u);
   // Fixed numbers: a change here changes every replicate's job id.

@@ -2,6 +2,7 @@
 #include <unistd.h>
 
 #include <fstream>
+#include <map>
 #include <set>
 
 #include "study/study_spec.h"
@@ -42,7 +43,8 @@ TEST(PaperStudy, KeepsItsThreeBlocksWithTheirFactorsAndLevels) {
     ASSERT_EQ(job.expanded.blocks.size(), job.expanded.labels.size());
     for (const auto b : job.expanded.blocks) ++per_block.at(b);
   }
-  EXPECT_EQ(per_block, (std::vector<std::size_t>{8, 7, 5}));
+  // Runs per block: 8 cases, 6 of them three times; 7 cases, 2 of them three times; 5 cases.
+  EXPECT_EQ(per_block, (std::vector<std::size_t>{20, 11, 5}));
 }
 
 TEST(PaperStudy, UnlabelledBlocksAndCaseListsGetTheirLevels) {
@@ -70,17 +72,31 @@ TEST(PaperStudy, UnlabelledBlocksAndCaseListsGetTheirLevels) {
 }
 
 // jobs/paper.json is the reference study: cases 1-15 of its Table 2 and five rolling-friction
-// cases, 20 distinct jobs.
+// cases, one run each, and three runs of each case a published finding rests on (1-4, 5 and 8,
+// 13 and 14): 36 distinct jobs, the first replicate of each case in design order.
 TEST(PaperStudy, ExpandsIntoTable2AndTheRollingFrictionBlock) {
   const Study study = load_study(kPaper);
-  ASSERT_EQ(study.jobs.size(), 20u);
+  ASSERT_EQ(study.jobs.size(), 36u);
   std::set<std::string> ids;
   for (const auto& j : study.jobs) ids.insert(j.id());
-  EXPECT_EQ(ids.size(), 20u);
+  EXPECT_EQ(ids.size(), 36u);
+  std::vector<const StudyJob*> first;  // replicate 1 of each case, in design order
+  std::map<std::string, int> runs;
+  for (const auto& j : study.jobs) {
+    ++runs[j.expanded.case_labels.at(0)];
+    if (j.expanded.replicates.at(0) == 0) first.push_back(&j);
+  }
+  ASSERT_EQ(first.size(), 20u);
+  for (const char* c :
+       {"case 1", "case 2", "case 3", "case 4", "case 5", "case 8", "case 13", "case 14"}) {
+    EXPECT_EQ(runs[c], 3) << c;
+  }
+  EXPECT_EQ(runs["case 6"], 1);
+  EXPECT_EQ(runs["case 15"], 1);
   const char* drums[] = {"ordinary", "A", "B", "C"};
   for (int k = 0; k < 8; ++k) {
-    const auto& j = study.jobs[k];
-    EXPECT_EQ(j.expanded.label, "case " + std::to_string(k + 1));
+    const auto& j = *first[k];
+    EXPECT_EQ(j.expanded.case_labels.at(0), "case " + std::to_string(k + 1));
     EXPECT_EQ(factor(j, "drum"), drums[k % 4]);
     EXPECT_EQ(factor(j, "bed.dispersity"), k < 4 ? "mono" : "bi");
     EXPECT_EQ(j.job.rotation.rpm, 8.0);
@@ -89,23 +105,23 @@ TEST(PaperStudy, ExpandsIntoTable2AndTheRollingFrictionBlock) {
   }
   const double speeds[] = {16, 24, 32, 40, 48, 60, 80};
   for (int k = 0; k < 7; ++k) {
-    const auto& j = study.jobs[8 + k];
-    EXPECT_EQ(j.expanded.label, "case " + std::to_string(9 + k));
+    const auto& j = *first[8 + k];
+    EXPECT_EQ(j.expanded.case_labels.at(0), "case " + std::to_string(9 + k));
     EXPECT_EQ(j.job.rotation.rpm, speeds[k]);
     EXPECT_EQ(j.job.drum.paddles.size(), 8u);
     EXPECT_EQ(j.job.bed.dispersity, Dispersity::kBi);
   }
   const double mu[] = {0, 0.001, 0.005, 0.01, 0.025};
   for (int k = 0; k < 5; ++k) {
-    const auto& j = study.jobs[15 + k];
+    const auto& j = *first[15 + k];
     EXPECT_EQ(j.job.contact.rolling_friction, mu[k]);
     EXPECT_EQ(j.job.contact.rolling, k == 0 ? "none" : "cdt");
     EXPECT_EQ(j.job.rotation.rpm, 60.0);
     EXPECT_EQ(j.job.rotation.duration, 25.0);
   }
   // The full-size beds: 70 % fill, both species the same solid volume.
-  EXPECT_EQ(study.jobs[0].job.bed.counts[0], study.jobs[0].job.bed.counts[1]);
-  EXPECT_EQ(study.jobs[4].job.bed.counts[1], 8 * study.jobs[4].job.bed.counts[0] + 1);
+  EXPECT_EQ(first[0]->job.bed.counts[0], first[0]->job.bed.counts[1]);
+  EXPECT_EQ(first[4]->job.bed.counts[1], 8 * first[4]->job.bed.counts[0] + 1);
   EXPECT_EQ(study.factors,
             std::vector<std::string>({"bed.dispersity", "drum", "rotation.rpm", "rotation.duration",
                                       "contact.rolling_friction"}));
@@ -122,9 +138,8 @@ TEST(PaperStudy, FactorPathsAreCheckedAgainstTheJobSchema) {
 }
 
 // jobs/paper-full-mono.json is Table 2's cases 1-4 at full scale on their own, three replicates
-// each: its first replicates are the very jobs of paper.json's cases 1-4 (same ids), so either
-// study reuses what the other ran.
-TEST(PaperStudy, TheFullSizeMonoBlockStudyReusesThePapersJobs) {
+// each: the very jobs of paper.json's cases 1-4 (same ids), so that block can be run alone.
+TEST(PaperStudy, TheFullSizeMonoBlockStudyIsThePapersMonoJobs) {
   const Study paper = load_study(kPaper);
   const Study mono = load_study(std::string(DRUMIX_SOURCE_DIR) + "/jobs/paper-full-mono.json");
   ASSERT_EQ(mono.jobs.size(), 12u);
@@ -132,12 +147,9 @@ TEST(PaperStudy, TheFullSizeMonoBlockStudyReusesThePapersJobs) {
   for (const auto& j : paper.jobs) {
     if (factor(j, "bed.dispersity") == "mono") paper_ids.insert(j.id());
   }
-  ASSERT_EQ(paper_ids.size(), 4u);
-  std::set<std::string> first_replicates;
-  for (const auto& j : mono.jobs) {
-    if (paper_ids.count(j.id())) first_replicates.insert(j.id());
-  }
-  EXPECT_EQ(first_replicates, paper_ids);
+  std::set<std::string> mono_ids;
+  for (const auto& j : mono.jobs) mono_ids.insert(j.id());
+  EXPECT_EQ(mono_ids, paper_ids);
 }
 
 }  // namespace
