@@ -14,6 +14,8 @@ packages=(
   clang-14 libclang-rt-14-dev
   # pictures; ParaView's pvpython (snapshot test) is python3-paraview, only a Recommends of paraview
   gnuplot-nox paraview python3-paraview
+  # a virtual X server: Debian's ParaView renders through X only (scripts/render_snapshot.py)
+  xvfb xauth
   # a single-node Slurm for the sbatch template's test (tests/slurm, scripts/slurm/local-cluster.sh)
   slurm-wlm munge python3 time
 )

@@ -48,6 +48,13 @@ void write_section_picture(const study::DrumJob& job, const dem::Engine& engine,
                                  to_section(c + u + w), to_section(c - u + w)});
     }
   }
+  // The species' names as the scene gives them (build_drum_scene), with their diameters.
+  const bool bi = job.bed.dispersity == study::Dispersity::kBi;
+  for (std::size_t s = 0; s < 2; ++s) {
+    const char* name = bi ? (s == 0 ? "large" : "small") : (s == 0 ? "first" : "second");
+    picture.species_names.push_back(
+        fmt::format("{}, {:g} mm", name, 1000.0 * job.bed.diameters[s]));
+  }
   const auto& p = engine.particles();
   const double large = 0.5 * std::max(job.bed.diameters[0], job.bed.diameters[1]);
   for (std::size_t i = 0; i < p.size(); ++i) {
@@ -88,6 +95,15 @@ DrumJobOutput::DrumJobOutput(const study::DrumJob& job, fs::path folder,
     } else {
       series_.emplace(folder_);
     }
+    // Fine enough that the mantle reads as round (a 140 mm radius in 4.6 mm chords), coarse
+    // enough that the walls weigh a few per cent of a frame.
+    constexpr int kSegments = 96;
+    for (const auto& wall : drum_job_walls(job_)) {
+      geometry::SurfaceMesh mesh;
+      for (const auto& element : wall.elements) geometry::append_surface(element, kSegments, mesh);
+      wall_motions_.push_back(wall.motion);
+      wall_meshes_.push_back(std::move(mesh));
+    }
   }
 }
 
@@ -111,6 +127,17 @@ void DrumJobOutput::snapshot(double rotation_time, const dem::Engine& engine) {
     frame.radii = p.radius;
     frame.species = p.species;
     frame.ids = p.id;
+    for (std::size_t w = 0; w < wall_meshes_.size(); ++w) {
+      const geometry::Pose pose = wall_motions_[w].pose(engine.time());
+      const auto first = static_cast<std::uint32_t>(frame.wall_points.size());
+      for (const auto& point : wall_meshes_[w].points) {
+        frame.wall_points.push_back(pose.to_world(point));
+      }
+      for (const auto& t : wall_meshes_[w].triangles) {
+        frame.wall_triangles.push_back({first + t[0], first + t[1], first + t[2]});
+        frame.wall_parts.push_back(static_cast<std::uint32_t>(w));
+      }
+    }
     series_->append(frame);
   }
   if (job_.snapshots.pictures) {
@@ -130,6 +157,7 @@ std::vector<fs::path> DrumJobOutput::commit() {
     series_->close();
     files.push_back(series_->h5_path());
     files.push_back(series_->xdmf_path());
+    if (fs::exists(series_->walls_xdmf_path())) files.push_back(series_->walls_xdmf_path());
   }
   if (!pictures_.empty()) files.push_back(folder_ / "sections");
   return files;

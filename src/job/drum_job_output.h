@@ -6,6 +6,7 @@
 #include <optional>
 #include <vector>
 
+#include "geometry/surface_mesh.h"
 #include "job/drum_run.h"
 #include "store/snapshot_series.h"
 
@@ -18,7 +19,9 @@ void write_section_picture(const study::DrumJob& job, const dem::Engine& engine,
 
 // Writes a drum job into a folder:
 //   samples.csv       t,index,region,value        (long form, t in seconds of rotation)
-//   snapshots.h5/.xdmf  the bed every snapshots.every seconds (store::SnapshotSeries)
+//   snapshots.h5/.xdmf  the bed every snapshots.every seconds (store::SnapshotSeries), and
+//   walls.xdmf          the drum's walls (mantle, end plates, shaft, paddles, STL parts) as they
+//                       turn, a triangle mesh in each frame
 //   sections/section_<t>.png   the mid cross-section at each snapshot, when pictures are on
 // samples.csv is written under a temporary name and renamed by commit(), so an interrupted run
 // never leaves a series that looks complete.
@@ -42,6 +45,9 @@ class DrumJobOutput : public DrumJobSink {
   std::filesystem::path folder_;
   std::ofstream csv_;
   std::optional<store::SnapshotSeries> series_;
+  // The walls to draw in the snapshots: each wall's motion and its mesh at rest.
+  std::vector<geometry::WallMotion> wall_motions_;
+  std::vector<geometry::SurfaceMesh> wall_meshes_;
   std::vector<std::filesystem::path> pictures_;
   std::vector<Sample> all_;
 };

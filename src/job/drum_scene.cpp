@@ -42,13 +42,18 @@ dem::DrumShape drum_shape(const study::DrumJob& job) {
   return drum;
 }
 
-std::vector<dem::Wall> drum_internals(const study::DrumJob& job) {
+std::vector<dem::Wall> drum_job_walls(const study::DrumJob& job) {
   const dem::DrumShape drum = drum_shape(job);
+  std::vector<dem::Wall> walls = dem::drum_walls(drum);
+  for (const auto& file : job.drum.stl_files) walls.push_back(stl_wall(file, drum));
+  return walls;
+}
+
+std::vector<dem::Wall> drum_internals(const study::DrumJob& job) {
   std::vector<dem::Wall> walls;
-  for (auto& wall : dem::drum_walls(drum)) {
+  for (auto& wall : drum_job_walls(job)) {
     if (wall.name != "drum") walls.push_back(std::move(wall));
   }
-  for (const auto& file : job.drum.stl_files) walls.push_back(stl_wall(file, drum));
   return walls;
 }
 
@@ -74,8 +79,7 @@ DrumSetup prepare_drum(const study::DrumJob& job) {
   scene.seed = job.seed;
 
   const dem::DrumShape drum = drum_shape(job);
-  scene.walls = dem::drum_walls(drum);
-  for (const auto& file : job.drum.stl_files) scene.walls.push_back(stl_wall(file, drum));
+  scene.walls = drum_job_walls(job);
   const bool vertical = job.protocol.splitter == study::Splitter::kSideBySide;
   const bool axial = job.protocol.splitter == study::Splitter::kAxial;
   if (vertical || axial) {

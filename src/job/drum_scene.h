@@ -15,6 +15,10 @@ namespace job {
 // the end of settling, with the job's ramp).
 dem::DrumShape drum_shape(const study::DrumJob& job);
 
+// The drum's walls at rest, the splitter excepted: "drum" (mantle and end disks), "paddles" (the
+// shaft and paddles) when there are any, then one wall per STL file in the drum file's order.
+std::vector<dem::Wall> drum_job_walls(const study::DrumJob& job);
+
 // The drum's internals (shaft, paddles, STL files), at rest: every wall but the mantle, the end
 // disks and the splitter.
 std::vector<dem::Wall> drum_internals(const study::DrumJob& job);

@@ -12,16 +12,19 @@
 namespace plot {
 
 std::uint32_t species_colour(std::uint8_t species) {
-  // Red and blue first, as the study's slices; the rest from a palette that stays distinguishable
-  // for common colour blindness (Okabe–Ito).
-  static constexpr std::array<std::uint32_t, 8> kColours = {0xD62728, 0x1F5FB4, 0x009E73, 0xE69F00,
+  // ParaView 5's Cool to Warm ends first (its RGB points (0.231, 0.298, 0.753) and
+  // (0.706, 0.016, 0.150)); the rest from a palette that stays distinguishable for common colour
+  // blindness (Okabe–Ito).
+  static constexpr std::array<std::uint32_t, 8> kColours = {0x3B4CC0, 0xB40426, 0x009E73, 0xE69F00,
                                                             0xCC79A7, 0x56B4E9, 0xF0E442, 0x000000};
   return kColours[species % kColours.size()];
 }
 
-void write_section_picture(const SectionPicture& picture, const std::filesystem::path& png) {
+namespace {
+
+std::string picture_commands(const SectionPicture& picture, const std::string& where) {
   const auto internal = [&](const std::string& message) {
-    return drumix::Error(png.string(), message, drumix::Error::Kind::kInternal);
+    return drumix::Error(where, message, drumix::Error::Kind::kInternal);
   };
   const double r = picture.drum_radius;
   if (!(r > 0.0) || !std::isfinite(r)) {
@@ -54,6 +57,15 @@ void write_section_picture(const SectionPicture& picture, const std::filesystem:
                    "lc rgb '#404040' lw 1\n",
                    outline[0].x, outline[0].z);
   }
+  // The legend in the top left corner, outside the drum's circle: a disc of each species' colour
+  // and its name.
+  for (std::size_t s = 0; s < picture.species_names.size(); ++s) {
+    fmt::format_to(out,
+                   "set label {} {} at graph 0.03, graph {} left front point pt 7 ps 2.5 "
+                   "lc rgb '#{:06X}' offset character 1.5, 0\n",
+                   s + 1, quoted(picture.species_names[s]), 0.97 - 0.045 * static_cast<double>(s),
+                   species_colour(static_cast<std::uint8_t>(s)));
+  }
 
   if (picture.beads.empty()) {
     commands += "plot NaN notitle\n";
@@ -72,7 +84,18 @@ void write_section_picture(const SectionPicture& picture, const std::filesystem:
         "EOD\n"
         "plot $beads using 1:2:3:4 with circles lc rgb variable fillstyle solid 1.0 noborder\n";
   }
-  render(commands, png, Format::kPng, Size{picture.size_px, picture.size_px});
+  return commands;
+}
+
+}  // namespace
+
+std::string section_picture_commands(const SectionPicture& picture) {
+  return picture_commands(picture, "section picture");
+}
+
+void write_section_picture(const SectionPicture& picture, const std::filesystem::path& png) {
+  render(picture_commands(picture, png.string()), png, Format::kPng,
+         Size{picture.size_px, picture.size_px});
 }
 
 }  // namespace plot

@@ -36,6 +36,7 @@ using hdf5::write_string_attribute;
 constexpr const char* kFormatName = "drumix-snapshots";
 constexpr const char* kH5Name = "snapshots.h5";
 constexpr const char* kXdmfName = "snapshots.xdmf";
+constexpr const char* kWallsXdmfName = "walls.xdmf";
 
 // positions.data() is written as an (N,3) array of doubles without a copy.
 static_assert(sizeof(drumix::Vec3) == 3 * sizeof(double));
@@ -111,6 +112,8 @@ std::optional<std::pair<hsize_t, hsize_t>> dataset_shape(hid_t group, const char
 struct FrameSummary {
   double time = 0.0;
   std::size_t count = 0;
+  std::size_t wall_points = 0;
+  std::size_t wall_triangles = 0;
 };
 
 // A frame is complete when every dataset has the frame's bead count and the time attribute,
@@ -128,9 +131,21 @@ std::optional<FrameSummary> summarize_frame(hid_t file, const std::string& name)
     const auto shape = dataset_shape(group.get(), vector_name);
     if (!shape || shape->first != n || shape->second != 0) return std::nullopt;
   }
+  // The walls are optional (a scene job has none drawn; version 1 has none), but all or nothing.
+  const auto wall_points = dataset_shape(group.get(), "wall_points");
+  const auto wall_triangles = dataset_shape(group.get(), "wall_triangles");
+  const auto wall_part = dataset_shape(group.get(), "wall_part");
+  const bool walls = wall_points.has_value();
+  if (wall_triangles.has_value() != walls || wall_part.has_value() != walls) return std::nullopt;
+  if (walls && (wall_points->second != 3 || wall_triangles->second != 3 ||
+                wall_part->first != wall_triangles->first || wall_part->second != 0)) {
+    return std::nullopt;
+  }
   const std::optional<double> time = read_double_attribute(group.get(), "time");
   if (!time) return std::nullopt;
-  return FrameSummary{*time, static_cast<std::size_t>(n)};
+  return FrameSummary{*time, static_cast<std::size_t>(n),
+                      walls ? static_cast<std::size_t>(wall_points->first) : 0,
+                      walls ? static_cast<std::size_t>(wall_triangles->first) : 0};
 }
 
 // Frame groups' indices are parsed back from their names rather than assumed consecutive: a crash
@@ -207,6 +222,27 @@ void append_grid(std::string& out, std::size_t frame, double time, std::size_t n
                  fmt::arg("h5", h5));
 }
 
+void append_wall_grid(std::string& out, std::size_t frame, double time, std::size_t points,
+                      std::size_t triangles) {
+  const std::string h5 = fmt::format("{}:/{}", kH5Name, step_name(frame));
+  fmt::format_to(std::back_inserter(out),
+                 R"(      <Grid Name="{step}" GridType="Uniform">
+        <Time Value="{time}"/>
+        <Topology TopologyType="Triangle" NumberOfElements="{k}" NodesPerElement="3">
+          <DataItem Dimensions="{k} 3" NumberType="Int" Precision="4" Format="HDF">{h5}/wall_triangles</DataItem>
+        </Topology>
+        <Geometry GeometryType="XYZ">
+          <DataItem Dimensions="{m} 3" NumberType="Float" Precision="8" Format="HDF">{h5}/wall_points</DataItem>
+        </Geometry>
+        <Attribute Name="wall" AttributeType="Scalar" Center="Cell">
+          <DataItem Dimensions="{k}" NumberType="Int" Precision="4" Format="HDF">{h5}/wall_part</DataItem>
+        </Attribute>
+      </Grid>
+)",
+                 fmt::arg("step", step_name(frame)), fmt::arg("time", time),
+                 fmt::arg("k", triangles), fmt::arg("m", points), fmt::arg("h5", h5));
+}
+
 template <typename T>
 std::vector<T> read_vector(hid_t group, const char* name, hid_t memory_type, std::size_t values,
                            const fs::path& path) {
@@ -235,7 +271,10 @@ std::vector<drumix::Vec3> read_vec3s(hid_t group, const char* name, std::size_t 
 }  // namespace
 
 SnapshotSeries::SnapshotSeries(fs::path folder, ResumeTag)
-    : folder_(std::move(folder)), h5_path_(folder_ / kH5Name), xdmf_path_(folder_ / kXdmfName) {
+    : folder_(std::move(folder)),
+      h5_path_(folder_ / kH5Name),
+      xdmf_path_(folder_ / kXdmfName),
+      walls_xdmf_path_(folder_ / kWallsXdmfName) {
   silence_hdf5();
   create_folder(folder_);
 }
@@ -246,6 +285,7 @@ SnapshotSeries::SnapshotSeries(fs::path folder) : SnapshotSeries(std::move(folde
   // An empty collection rather than no file: a stale snapshots.xdmf of the truncated series would
   // point at groups that are gone.
   write_xdmf();
+  write_walls_xdmf();
 }
 
 SnapshotSeries SnapshotSeries::resume(fs::path folder, double checkpoint_time) {
@@ -256,6 +296,7 @@ SnapshotSeries SnapshotSeries::resume(fs::path folder, double checkpoint_time) {
     Handle file = create_file(path);
     close_file(file, path);
     series.write_xdmf();
+    series.write_walls_xdmf();
     return series;
   }
   Handle file = checked(H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), H5Fclose, path,
@@ -271,6 +312,7 @@ SnapshotSeries SnapshotSeries::resume(fs::path folder, double checkpoint_time) {
         (kept == 0 || summary->time > series.times_.back())) {
       series.times_.push_back(summary->time);
       series.counts_.push_back(summary->count);
+      series.wall_counts_.push_back({summary->wall_points, summary->wall_triangles});
       continue;
     }
     // The space of dropped frames stays in the file (HDF5 does not reclaim it without h5repack);
@@ -282,6 +324,7 @@ SnapshotSeries SnapshotSeries::resume(fs::path folder, double checkpoint_time) {
   }
   close_file(file, path);
   series.write_xdmf();
+  series.write_walls_xdmf();
   return series;
 }
 
@@ -301,6 +344,22 @@ void SnapshotSeries::append(const SnapshotFrame& frame) {
   }
   if (n > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max())) {
     throw internal(fmt::format("{} beads do not fit the int32 connectivity", n));
+  }
+  const std::size_t m = frame.wall_points.size();
+  const std::size_t k = frame.wall_triangles.size();
+  if (frame.wall_parts.size() != k) {
+    throw internal(fmt::format("{} wall triangles but {} wall parts", k, frame.wall_parts.size()));
+  }
+  for (const auto& triangle : frame.wall_triangles) {
+    for (const std::uint32_t corner : triangle) {
+      if (corner >= m) {
+        throw internal(
+            fmt::format("a wall triangle's corner {} is not one of its {} points", corner, m));
+      }
+    }
+  }
+  if (m > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max())) {
+    throw internal(fmt::format("{} wall points do not fit the int32 connectivity", m));
   }
   if (!std::isfinite(frame.time)) throw internal("snapshot time is not finite");
   // ParaView orders a temporal collection by time; an out-of-order frame would play out of place.
@@ -335,13 +394,25 @@ void SnapshotSeries::append(const SnapshotFrame& frame) {
     std::iota(connectivity.begin(), connectivity.end(), 0);
     write_dataset(g, "connectivity", H5T_STD_I32LE, H5T_NATIVE_INT32, connectivity.data(), rows, 0,
                   h5_path_);
+    if (k > 0) {
+      static_assert(sizeof(std::array<std::uint32_t, 3>) == 3 * sizeof(std::uint32_t));
+      write_dataset(g, "wall_points", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE,
+                    frame.wall_points.data()->data(), m, 3, h5_path_);
+      // int32 as file type: XDMF's Int, which every ParaView reader takes for connectivity.
+      write_dataset(g, "wall_triangles", H5T_STD_I32LE, H5T_NATIVE_UINT32,
+                    frame.wall_triangles.data()->data(), k, 3, h5_path_);
+      write_dataset(g, "wall_part", H5T_STD_I32LE, H5T_NATIVE_UINT32, frame.wall_parts.data(), k, 0,
+                    h5_path_);
+    }
     write_scalar_attribute(g, "time", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &frame.time, h5_path_);
     if (group.close() < 0) fail(h5_path_, fmt::format("cannot close group {}", name));
     close_file(file, h5_path_);
   }
   times_.push_back(frame.time);
   counts_.push_back(n);
+  wall_counts_.push_back({k > 0 ? m : 0, k});
   write_xdmf();
+  if (k > 0) write_walls_xdmf();
 }
 
 void SnapshotSeries::write_xdmf() const {
@@ -355,6 +426,28 @@ void SnapshotSeries::write_xdmf() const {
 
   // A reader (ParaView reloading) sees the old list or the new one, never half a file.
   drumix::replace_file(xdmf_path_, out);
+}
+
+void SnapshotSeries::write_walls_xdmf() const {
+  std::string grids;
+  for (std::size_t i = 0; i < times_.size(); ++i) {
+    const WallCounts& c = wall_counts_[i];
+    if (c.triangles > 0) append_wall_grid(grids, i, times_[i], c.points, c.triangles);
+  }
+  // No walls drawn: no file (and none left from a series this one replaces).
+  if (grids.empty()) {
+    std::error_code ec;
+    fs::remove(walls_xdmf_path_, ec);
+    return;
+  }
+  const std::string out =
+      "<?xml version=\"1.0\" ?>\n"
+      "<Xdmf Version=\"3.0\" xmlns:xi=\"http://www.w3.org/2001/XInclude\">\n"
+      "  <Domain>\n"
+      "    <Grid Name=\"walls\" GridType=\"Collection\" "
+      "CollectionType=\"Temporal\">\n" +
+      grids + "    </Grid>\n  </Domain>\n</Xdmf>\n";
+  drumix::replace_file(walls_xdmf_path_, out);
 }
 
 SnapshotFrame read_snapshot(const fs::path& h5_file, std::size_t frame) {
@@ -387,6 +480,25 @@ SnapshotFrame read_snapshot(const fs::path& h5_file, std::size_t frame) {
     out.species.push_back(static_cast<std::uint8_t>(s));
   }
   out.ids = read_vector<std::uint32_t>(g, "id", H5T_NATIVE_UINT32, n, h5_file);
+  if (summary->wall_triangles > 0) {
+    out.wall_points = read_vec3s(g, "wall_points", summary->wall_points, h5_file);
+    const auto corners = read_vector<std::uint32_t>(g, "wall_triangles", H5T_NATIVE_UINT32,
+                                                    3 * summary->wall_triangles, h5_file);
+    out.wall_triangles.resize(summary->wall_triangles);
+    for (std::size_t t = 0; t < out.wall_triangles.size(); ++t) {
+      for (std::size_t c = 0; c < 3; ++c) {
+        out.wall_triangles[t][c] = corners[3 * t + c];
+        if (corners[3 * t + c] >= out.wall_points.size()) {
+          throw drumix::Error(h5_file.string(),
+                              fmt::format("{}/wall_triangles: corner {} is not "
+                                          "one of the {} wall points",
+                                          name, corners[3 * t + c], out.wall_points.size()));
+        }
+      }
+    }
+    out.wall_parts = read_vector<std::uint32_t>(g, "wall_part", H5T_NATIVE_UINT32,
+                                                summary->wall_triangles, h5_file);
+  }
   return out;
 }
 

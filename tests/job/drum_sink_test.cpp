@@ -4,7 +4,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <cmath>
+
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -200,6 +202,76 @@ TEST_F(DrumJobOutputTest, H5dumpSeesTheSameGroupsAsTheXdmf) {
   EXPECT_EQ(groups, (std::set<std::string>{"step_000000", "step_000001", "step_000002"})) << text;
 }
 
+TEST_F(DrumJobOutputTest, ParaViewOpensTheWalls) {
+  const fs::path pvpython = "/usr/bin/pvpython";
+  if (!fs::exists(pvpython)) GTEST_SKIP() << "no /usr/bin/pvpython (Debian package paraview)";
+  const fs::path script = fs::path(DRUMIX_SOURCE_DIR) / "tests" / "store" / "pv_read_snapshots.py";
+  const fs::path listing = *folder_ / "pvpython-walls.txt";
+  const int status =
+      std::system(("env -u DISPLAY " + pvpython.string() + " '" + script.string() + "' '" +
+                   (run_folder() / "walls.xdmf").string() + "' > '" + listing.string() + "' 2>&1")
+                      .c_str());
+  const std::string text = slurp(listing);
+  ASSERT_EQ(status, 0) << text;
+  std::map<std::string, std::size_t> frames;  // reader -> frames read
+  std::istringstream lines(text);
+  std::string line;
+  while (std::getline(lines, line)) {
+    std::istringstream words(line);
+    std::string kind, reader, time, arrays;
+    std::size_t index = 0, points = 0, cells = 0;
+    if (!(words >> kind) || kind != "frame") continue;
+    ASSERT_TRUE(words >> reader >> index >> time >> points >> cells >> arrays) << line;
+    EXPECT_EQ(points, 386u) << line;
+    EXPECT_EQ(cells, 384u) << line;  // the triangles
+    EXPECT_EQ(arrays, "cells:wall") << line;
+    EXPECT_EQ(std::stod(time), 0.25 * static_cast<double>(index)) << line;
+    ++frames[reader];
+  }
+  EXPECT_EQ(frames, (std::map<std::string, std::size_t>{{"XDMFReader", 3}, {"Xdmf3ReaderS", 3}}))
+      << text;
+}
+
+// scripts/render_snapshot.py, as docs/cluster.md shows it: beads and walls in one picture, under
+// a virtual X server (Debian's ParaView renders through X only); ~6 s. The server is started
+// here, on a display of this process's own, rather than by xvfb-run, so that a failed start can
+// be seen (xvfb.txt) and tried again.
+TEST_F(DrumJobOutputTest, ParaViewRendersBeadsAndWallsHeadless) {
+  const fs::path pvpython = "/usr/bin/pvpython", xvfb = "/usr/bin/Xvfb";
+  if (!fs::exists(pvpython) || !fs::exists(xvfb)) {
+    GTEST_SKIP() << "needs /usr/bin/pvpython and /usr/bin/Xvfb (paraview, xvfb)";
+  }
+  const fs::path script = fs::path(DRUMIX_SOURCE_DIR) / "scripts" / "render_snapshot.py";
+  const fs::path png = *folder_ / "render.png", log = *folder_ / "render.txt";
+  const fs::path xvfb_log = *folder_ / "xvfb.txt";
+  const std::string display = std::to_string(300 + ::getpid() % 30000);
+  const std::string socket = "/tmp/.X11-unix/X" + display;
+  // Up to three servers, each given a second beyond its socket: on a loaded machine the first
+  // may not take connections yet, and pvpython then aborts ("bad X server connection").
+  const std::string attempt =
+      xvfb.string() + " :" + display + " -screen 0 1024x768x24 -nolisten tcp 2>>\"" +
+      xvfb_log.string() + "\" & x=$!; i=0; while [ ! -S " + socket +
+      " ] && [ $i -lt 300 ]; do sleep 0.1; i=$((i + 1)); done; sleep 1; DISPLAY=:" + display + " " +
+      pvpython.string() + " \"" + script.string() + "\" \"" +
+      (run_folder() / "snapshots.xdmf").string() + "\" \"" + png.string() + "\" 0.3 > \"" +
+      log.string() + "\" 2>&1; r=$?; kill $x; wait $x; ";
+  const std::string command =
+      "sh -c 'for n in 1 2 3; do " + attempt + "[ $r -eq 0 ] && exit 0; done; exit $r'";
+  const int status = std::system(command.c_str());
+  ASSERT_EQ(status, 0) << slurp(log) << "\nXvfb: " << slurp(xvfb_log);
+  EXPECT_THAT(slurp(log), HasSubstr("(t = 0.25 s)")) << "the frame at or before 0.3 s";
+  const std::string bytes = slurp(png);
+  ASSERT_GT(bytes.size(), 24u);
+  EXPECT_EQ(bytes.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
+  const auto be32 = [&](std::size_t at) {
+    std::uint32_t v = 0;
+    for (std::size_t i = 0; i < 4; ++i) v = v << 8 | static_cast<unsigned char>(bytes[at + i]);
+    return v;
+  };
+  EXPECT_EQ(be32(16), 800u);
+  EXPECT_EQ(be32(20), 600u);
+}
+
 TEST_F(DrumJobOutputTest, ParaViewOpensTheSeries) {
   // ParaView's own XDMF readers (Debian's paraview), through the script the snapshot-series
   // tests use (tests/store/pv_read_snapshots.py); ~2.5 s.
@@ -251,6 +323,37 @@ TEST_F(DrumJobOutputTest, SectionPicturesArePngsOnePerSnapshot) {
   EXPECT_THAT(*files_, ::testing::Contains(run_folder() / "samples.csv"));
   EXPECT_THAT(*files_, ::testing::Contains(run_folder() / "snapshots.h5"));
   EXPECT_THAT(*files_, ::testing::Contains(run_folder() / "snapshots.xdmf"));
+  EXPECT_THAT(*files_, ::testing::Contains(run_folder() / "walls.xdmf"));
+}
+
+// Each frame carries the drum (its mantle and end plates) as a mesh in its pose at that moment:
+// every point on the mantle or an end plate, and the mesh turned by the drum's rotation angle
+// since the start of rotation (16 rpm, no ramp in the tiny job), as the beads are at that step.
+TEST_F(DrumJobOutputTest, SnapshotsCarryTheDrumTurningWithIt) {
+  const double radius = 0.05, width = 0.03;
+  std::vector<double> start_angle;
+  for (std::size_t k = 0; k < 3; ++k) {
+    const store::SnapshotFrame frame = store::read_snapshot(run_folder() / "snapshots.h5", k);
+    // Mantle (2 circles of 96) and two end disks (a centre and 96): 386 points, 384 triangles.
+    ASSERT_EQ(frame.wall_points.size(), 386u);
+    ASSERT_EQ(frame.wall_triangles.size(), 384u);
+    EXPECT_EQ(frame.wall_parts, std::vector<std::uint32_t>(384, 0)) << "one wall: the drum";
+    for (const auto& p : frame.wall_points) {
+      const double r = std::hypot(p.x(), p.z());
+      const bool on_mantle = std::abs(r - radius) < 1e-12;
+      const bool on_plate =
+          (std::abs(p.y()) < 1e-15 || std::abs(p.y() - width) < 1e-15) && r <= radius + 1e-12;
+      EXPECT_TRUE(on_mantle || on_plate) << p.transpose();
+    }
+    start_angle.push_back(std::atan2(frame.wall_points[0].z(), frame.wall_points[0].x()));
+  }
+  const double omega = 16.0 * 2.0 * std::acos(-1.0) / 60.0;
+  for (std::size_t k = 1; k < 3; ++k) {
+    // The drum turns about +y: x towards −z.
+    const double turned = std::remainder(start_angle[0] - start_angle[k], 2.0 * std::acos(-1.0));
+    // A frame is taken at the first step at or after its time: within one step of it.
+    EXPECT_NEAR(turned, omega * 0.25 * static_cast<double>(k), omega * job_->time_step) << k;
+  }
 }
 
 TEST_F(DrumJobOutputTest, SummaryMatchesTheJob) {

@@ -125,12 +125,29 @@ TEST_F(PlotTest, SectionPictureFollowsItsInput) {
   EXPECT_TRUE(png_size(slurp(dir_ / "empty.png")).has_value());
 }
 
-TEST_F(PlotTest, SpeciesColoursAreDistinct) {
-  EXPECT_EQ(species_colour(0), 0xD62728u);  // red
-  EXPECT_EQ(species_colour(1), 0x1F5FB4u);  // blue
+// Species 0 and 1 as ParaView colours a species array of 0 and 1 by default (Cool to Warm: its
+// RGB points (0.231, 0.298, 0.753) and (0.706, 0.016, 0.150), rounded to bytes).
+TEST_F(PlotTest, SpeciesColoursAreDistinctAndParaViews) {
+  EXPECT_EQ(species_colour(0), 0x3B4CC0u);  // blue
+  EXPECT_EQ(species_colour(1), 0xB40426u);  // red
   for (unsigned a = 0; a < 8; ++a) {
     for (unsigned b = a + 1; b < 8; ++b) EXPECT_NE(species_colour(a), species_colour(b));
   }
+}
+
+// The legend names each species beside a disc of its colour; without names there is none.
+TEST_F(PlotTest, SectionPictureHasASpeciesLegend) {
+  SectionPicture picture = half_filled_drum(10, 0, 1);
+  EXPECT_THAT(section_picture_commands(picture), ::testing::Not(HasSubstr("set label")));
+  picture.species_names = {"large (10 mm)", "small (5 mm)"};
+  const std::string commands = section_picture_commands(picture);
+  EXPECT_THAT(commands, HasSubstr("set label 1 'large (10 mm)' at graph 0.03, graph 0.97"));
+  EXPECT_THAT(commands, HasSubstr("lc rgb '#3B4CC0'"));
+  EXPECT_THAT(commands, HasSubstr("set label 2 'small (5 mm)'"));
+  EXPECT_THAT(commands, HasSubstr("lc rgb '#B40426'"));
+  write_section_picture(picture, dir_ / "legend.png");
+  write_section_picture(half_filled_drum(10, 0, 1), dir_ / "plain.png");
+  EXPECT_NE(slurp(dir_ / "legend.png"), slurp(dir_ / "plain.png"));
 }
 
 TEST_F(PlotTest, PictureIntoAMissingFolderIsAnErrorNamingIt) {

@@ -1,8 +1,8 @@
 """Reads a drumix snapshots.xdmf with ParaView's XDMF readers, without rendering (no X needed).
 
-Run: pvpython pv_read_snapshots.py FILE.xdmf
+Run: pvpython pv_read_snapshots.py FILE.xdmf   (snapshots.xdmf or walls.xdmf)
 Prints, for each reader, one line per time step:
-  frame READER INDEX TIME POINTS CELLS ARRAY,ARRAY,...
+  frame READER INDEX TIME POINTS CELLS ARRAY,ARRAY,...   (cells:ARRAY,... without point arrays)
 and first "timesteps READER COUNT". snapshot_series_test parses this output.
 """
 import os
@@ -25,7 +25,9 @@ for name, make in readers.items():
     for index, time in enumerate(times):
         reader.UpdatePipeline(time)
         info = reader.GetDataInformation()
-        arrays = ",".join(sorted(reader.PointData.keys()))
+        # Beads carry point arrays; the walls' mesh (walls.xdmf) only cell arrays.
+        arrays = ",".join(sorted(reader.PointData.keys())) or (
+            "cells:" + ",".join(sorted(reader.CellData.keys())))
         print("frame", name, index, repr(float(time)), info.GetNumberOfPoints(),
               info.GetNumberOfCells(), arrays)
     pvs.Delete(reader)

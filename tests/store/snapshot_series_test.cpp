@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -68,6 +69,27 @@ void expect_bit_exact(const SnapshotFrame& expected, const SnapshotFrame& actual
   }
   EXPECT_EQ(expected.species, actual.species);
   EXPECT_EQ(expected.ids, actual.ids);
+  ASSERT_EQ(expected.wall_points.size(), actual.wall_points.size());
+  for (std::size_t i = 0; i < expected.wall_points.size(); ++i) {
+    for (int c = 0; c < 3; ++c) {
+      EXPECT_TRUE(same_bits(expected.wall_points[i][c], actual.wall_points[i][c])) << i;
+    }
+  }
+  EXPECT_EQ(expected.wall_triangles, actual.wall_triangles);
+  EXPECT_EQ(expected.wall_parts, actual.wall_parts);
+}
+
+// A frame with walls: a unit square in two triangles (wall 0) and one more triangle (wall 1),
+// turned by `angle` about y.
+SnapshotFrame with_walls(SnapshotFrame frame, double angle) {
+  const double c = std::cos(angle), s = std::sin(angle);
+  for (const Vec3& p :
+       {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(1, 1, 0), Vec3(0, 1, 0), Vec3(0, 0, 1)}) {
+    frame.wall_points.emplace_back(c * p.x() + s * p.z(), p.y(), -s * p.x() + c * p.z());
+  }
+  frame.wall_triangles = {{0, 1, 2}, {0, 2, 3}, {0, 1, 4}};
+  frame.wall_parts = {0, 0, 1};
+  return frame;
 }
 
 std::string slurp(const fs::path& path) {
@@ -227,11 +249,54 @@ TEST_F(SnapshotSeriesTest, XdmfListsEachFrameAsHdf5HoldsIt) {
   for (std::size_t i = 0; i < connectivity.size(); ++i) EXPECT_EQ(connectivity[i], int(i));
 }
 
+// The drum's walls ride in the frames (format version 2) and get an XDMF file of their own, so
+// that ParaView shows the paddles turning beside the beads.
+TEST_F(SnapshotSeriesTest, WallsRoundTripAndGetTheirOwnXdmf) {
+  SnapshotSeries series(job());
+  EXPECT_FALSE(fs::exists(series.walls_xdmf_path())) << "no walls drawn yet: no file";
+  const std::vector<SnapshotFrame> frames = {with_walls(make_frame(10, 0.0, 1), 0.0),
+                                             with_walls(make_frame(10, 0.5, 2), 0.3)};
+  for (const auto& frame : frames) series.append(frame);
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    expect_bit_exact(frames[i], read_snapshot(series.h5_path(), i));
+  }
+  const std::string walls = slurp(series.walls_xdmf_path());
+  EXPECT_THAT(walls, HasSubstr(R"(<Topology TopologyType="Triangle" NumberOfElements="3")"));
+  EXPECT_THAT(walls, HasSubstr(R"(Dimensions="5 3" NumberType="Float" Precision="8" )"
+                               R"(Format="HDF">snapshots.h5:/step_000001/wall_points)"));
+  EXPECT_THAT(walls, HasSubstr(R"(<Time Value="0.5"/>)"));
+  EXPECT_THAT(slurp(series.xdmf_path()), ::testing::Not(HasSubstr("wall")))
+      << "the beads' file stays beads only";
+  // A corner that is no point of the frame is a caller's bug.
+  SnapshotFrame bad = with_walls(make_frame(3, 1.0, 3), 0.0);
+  bad.wall_triangles[1][2] = 5;
+  EXPECT_THROW(series.append(bad), drumix::Error);
+}
+
+TEST_F(SnapshotSeriesTest, ResumeKeepsTheWallsOfTheKeptFrames) {
+  {
+    SnapshotSeries series(job());
+    series.append(with_walls(make_frame(4, 0.1, 1), 0.1));
+    series.append(with_walls(make_frame(4, 0.2, 2), 0.2));
+    series.append(with_walls(make_frame(4, 0.3, 3), 0.3));
+  }
+  SnapshotSeries resumed = SnapshotSeries::resume(job(), 0.2);
+  const std::string walls = slurp(resumed.walls_xdmf_path());
+  EXPECT_THAT(walls, HasSubstr("step_000001/wall_points"));
+  EXPECT_THAT(walls, ::testing::Not(HasSubstr("step_000002")));
+  resumed.append(with_walls(make_frame(4, 0.25, 4), 0.25));
+  expect_bit_exact(with_walls(make_frame(4, 0.2, 2), 0.2), read_snapshot(resumed.h5_path(), 1));
+  EXPECT_THAT(slurp(resumed.walls_xdmf_path()), HasSubstr(R"(<Time Value="0.25"/>)"));
+  // A fresh start of the job drops the old series' walls file with its frames.
+  SnapshotSeries again(job());
+  EXPECT_FALSE(fs::exists(again.walls_xdmf_path()));
+}
+
 TEST_F(SnapshotSeriesTest, FileCarriesFormatVersion) {
   SnapshotSeries series(job());
   const std::string header = h5dump("-A -g /");
   EXPECT_THAT(header, HasSubstr(R"("drumix-snapshots")"));
-  const std::regex version(R"re(ATTRIBUTE "format_version" \{[^}]*\{\s*\(0\): 1\s*\})re");
+  const std::regex version(R"re(ATTRIBUTE "format_version" \{[^}]*\{\s*\(0\): 2\s*\})re");
   EXPECT_TRUE(std::regex_search(header, version)) << header;
 }
 
@@ -253,7 +318,7 @@ TEST_F(SnapshotSeriesTest, NewerFormatVersionIsRefused) {
     FAIL() << "read a newer format";
   } catch (const drumix::Error& e) {
     EXPECT_EQ(e.where(), h5.string());
-    EXPECT_THAT(e.message(), HasSubstr("version 2 is not supported"));
+    EXPECT_THAT(e.message(), HasSubstr("version 3 is not supported"));
   }
   EXPECT_THROW(SnapshotSeries::resume(job(), 1.0), drumix::Error);
 }
