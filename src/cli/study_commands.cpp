@@ -20,6 +20,7 @@
 #include "sched/mpi_executor.h"
 #include "sched/stop_signal.h"
 #include "sched/study_database.h"
+#include "sched/study_lock.h"
 #include "sched/usable_cores.h"
 #include "store/results_database.h"
 #include "study/json_document.h"
@@ -374,16 +375,29 @@ void run_status(const StudyOptions& o) {
                                done, block.jobs.size());
     }
     for (const auto& j : jobs) {
-      const std::string flag = j.incomplete_series()
-                                   ? fmt::format("  INCOMPLETE: {} of {} sample times",
-                                                 j.recorded_times, *j.sample_times)
-                                   : std::string();
+      const std::string flag =
+          j.incomplete_series() ? "  INCOMPLETE: " + j.series_shortfall() : std::string();
       std::cout << fmt::format("  {:<16} {:<24} {:<11} attempts {}  {:5.1f} %{}{}\n", j.id, j.label,
                                store::to_string(j.state), j.attempts, 100.0 * j.progress, flag,
                                j.error.empty() ? "" : "  error: " + j.error);
     }
   }
   print_remaining_cost(o, database, path);
+}
+
+// Brings a results database to this drumix's schema without running anything (drumix run does
+// the same before its first write). The database's lock keeps a running coordinator's database,
+// which an older drumix may be writing, out of reach.
+void run_upgrade(const StudyOptions& o) {
+  const std::string path = existing_database(o);
+  const sched::StudyLock lock(path, "the results database " + path,
+                              sched::StudyLock::Holder::kNotWritten);
+  const store::ResultsDatabase database(path, store::ResultsDatabase::Mode::kReadWrite);
+  const int before = database.schema_version_at_open();
+  const int after = database.schema_version();
+  std::cout << (before == after ? fmt::format("{}: already at schema version {}\n", path, after)
+                                : fmt::format("{}: schema version {} -> {} (docs/formats.md)\n",
+                                              path, before, after));
 }
 
 void run_query(const StudyOptions& o) {
@@ -516,6 +530,13 @@ void add_study_commands(CLI::App& app) {
     if (o->query_args.size() == 2) o->target = o->query_args.front();
     run_query(*o);
   });
+
+  CLI::App* upgrade = app.add_subcommand(
+      "upgrade",
+      "Bring a results database written by an older drumix to this one's schema; run nothing");
+  upgrade->add_option("STUDY", o->target, "Study file (JSON), to find its database");
+  upgrade->add_option("--db", o->db, "Results database");
+  upgrade->callback([o] { run_upgrade(*o); });
 
   CLI::App* report = app.add_subcommand("report", "Write the study's sensitivity tables and plots");
   report->add_option("STUDY", o->target, "Study file (JSON), to find its database");

@@ -215,8 +215,8 @@ class StudyReport {
     std::map<std::string, std::string> incomplete;
     for (const auto& record : db_.jobs(study_.name)) {
       if (record.incomplete_series()) {
-        incomplete[record.id] = fmt::format("INCOMPLETE: {} of {} sample times (rerun: drumix run)",
-                                            record.recorded_times, *record.sample_times);
+        incomplete[record.id] =
+            fmt::format("INCOMPLETE: {} (rerun: drumix run)", record.series_shortfall());
       } else if (record.state != store::JobState::kDone) {
         // A job still running, interrupted or failed has a series that stops short: shown as
         // far as it goes, never averaged with the finished runs of its case.

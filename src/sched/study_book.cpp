@@ -80,8 +80,7 @@ std::vector<const study::StudyJob*> StudyBook::open(std::size_t workers) {
       // Samples went missing after the job ran (a database restored from a backup, a row
       // deleted by hand): run it again rather than report a short series.
       const std::string reason =
-          fmt::format("done, but the database holds {} of its {} sample times: run again",
-                      record.recorded_times, *record.sample_times);
+          fmt::format("done, but the database holds {}: run again", record.series_shortfall());
       store::ResultsDatabase::Transaction transaction(database_);
       database_.reopen(record.id, reason);
       transaction.commit();

@@ -1,5 +1,6 @@
 #include "store/results_database.h"
 
+#include <fmt/format.h>
 #include <sqlite3.h>
 
 #include <algorithm>
@@ -316,7 +317,106 @@ INSERT INTO about (name, kind, description) VALUES
    'reference_text (as block_factors.level_text), given_json (the other factors'' levels), ' ||
    'value (% change, or the spread bound in %), quote and where_text.');
 )sql"},
+    {6, R"sql(
+-- Blocks and replicates count from 1, as the case labels ("case 1, replicate 2") and the report's
+-- block_<N>_* files do. Keys move through a high offset so that no row meets another's old key on
+-- the way (SQLite checks uniqueness row by row), and the foreign keys between the block tables are
+-- checked at commit.
+PRAGMA defer_foreign_keys = ON;
+UPDATE study_blocks SET block = block + 1000000001;
+UPDATE study_blocks SET block = block - 1000000000;
+UPDATE block_factors SET block = block + 1000000001;
+UPDATE block_factors SET block = block - 1000000000;
+UPDATE block_jobs SET block = block + 1000000001, replicate = replicate + 1;
+UPDATE block_jobs SET block = block - 1000000000;
+UPDATE published_findings SET block = block + 1;
+
+-- The sample rows a job held when it was done: losing any (one index of one region at one time,
+-- or a whole series) afterwards shows in job_series. Jobs done before this version count what
+-- they hold now.
+ALTER TABLE jobs ADD COLUMN sample_rows INTEGER CHECK (sample_rows IS NULL OR sample_rows >= 0);
+UPDATE jobs SET sample_rows = (SELECT COUNT(*) FROM samples s WHERE s.job = jobs.id)
+WHERE state = 'done';
+
+DROP VIEW job_series;
+CREATE VIEW job_series AS
+SELECT sj.study, sj.position, sj.label, sj.job, substr(sj.job, 1, 16) AS short_id, j.state,
+       j.sample_times AS expected_times,
+       (SELECT COUNT(DISTINCT s.t) FROM samples s WHERE s.job = j.id) AS recorded_times,
+       (SELECT MAX(s.t) FROM samples s WHERE s.job = j.id) AS last_t,
+       j.sample_rows AS expected_rows,
+       (SELECT COUNT(*) FROM samples s WHERE s.job = j.id) AS recorded_rows,
+       CASE WHEN j.sample_times IS NULL THEN NULL
+            WHEN (SELECT COUNT(DISTINCT s.t) FROM samples s WHERE s.job = j.id) <> j.sample_times
+            THEN 0
+            WHEN j.sample_rows IS NOT NULL
+                 AND (SELECT COUNT(*) FROM samples s WHERE s.job = j.id) <> j.sample_rows
+            THEN 0 ELSE 1 END AS complete
+FROM study_jobs sj JOIN jobs j ON j.id = sj.job;
+
+CREATE TABLE units (
+  name TEXT PRIMARY KEY CHECK (name <> ''),
+  unit TEXT NOT NULL CHECK (unit <> ''),
+  description TEXT NOT NULL
+) WITHOUT ROWID;
+
+INSERT INTO units (name, unit, description) VALUES
+  ('samples.t', 's', 'rotation time: seconds since the drum started turning (0 = end of settling)'),
+  ('samples.value', 'by index', 'the unit of the index_name: see the rows index:<name>'),
+  ('index:nn', '1', 'nearest-neighbour mixing index: 0 segregated, about 1 mixed'),
+  ('index:nn_normalised', '1', 'the nearest-neighbour index over its value for a random mixture'),
+  ('index:lacey_*', '1', 'Lacey index on the named grid: 0 segregated, 1 random mixture'),
+  ('index:kinetic_energy', 'J', 'translational + rotational kinetic energy of the beads'),
+  ('index:repose_angle', 'deg', 'dynamic angle of repose'),
+  ('index:repose_angle_robust', 'deg', 'dynamic angle of repose, outlier-resistant fit'),
+  ('index:corotation', '1', 'share of near-wall beads moving with the wall'),
+  ('index:corotation_angular', '1', 'share of near-wall beads turning with the wall'),
+  ('index:froude', '1', 'Froude number omega^2 R / g'),
+  ('index:flow_regime', 'code', '0 slipping, 1 slumping, 2 rolling, 3 cascading, ' ||
+   '4 cataracting, 5 centrifuging'),
+  ('index:fill_fraction', '1', 'bulk volume below the free surface over the drum''s free volume'),
+  ('index:fill_solid_fraction', '1', 'solid fraction of the bed''s interior'),
+  ('index:fill_surface_height', 'm', 'height of the free surface above the axis'),
+  ('index:fill_bulk_packing', '1', 'solid fraction of the bulk'),
+  ('index:fill_max_overlap', '1', 'deepest bead-bead overlap at the start of rotation, over ' ||
+   'the smaller bead''s radius'),
+  ('jobs.time_step', 's', 'engine time step'),
+  ('jobs.wall_seconds', 's', 'wall-clock time of the job''s last run'),
+  ('jobs.estimated_core_hours', 'h', 'core-hours drumix plan estimated'),
+  ('jobs.progress', '1', 'share of the job done, 0 to 1'),
+  ('jobs.particles', 'count', 'beads in the bed'),
+  ('jobs.steps', 'count', 'engine steps of the whole job (fill, settle, rotation)'),
+  ('index_summary.t_first', 's', 'rotation time of the series'' first sample'),
+  ('index_summary.t_last', 's', 'rotation time of its last sample'),
+  ('index_summary.t90', 's', 'first rotation time the index reaches 90 % of its final value'),
+  ('index_summary.mean_value', 'by index', 'in the unit of its index_name'),
+  ('index_summary.final_value', 'by index', 'in the unit of its index_name'),
+  ('index_summary.max_value', 'by index', 'in the unit of its index_name'),
+  ('index_summary.min_value', 'by index', 'in the unit of its index_name'),
+  ('job_fill.surface_height', 'm', 'as index:fill_surface_height'),
+  ('job_series.last_t', 's', 'rotation time of the last sample held');
+
+UPDATE about SET description = 'The blocks of each study''s design, in design order (block ' ||
+  'from 1, as the report''s block_<N>_* files): label, kind (factorial or cases).'
+  WHERE name = 'study_blocks';
+UPDATE about SET description = 'Which jobs make up each block: label (with the replicate), ' ||
+  'case_label (without), replicate (from 1, as in the labels) and position (a sort key); a job ' ||
+  'may belong to several blocks.' WHERE name = 'block_jobs';
+UPDATE about SET description = description || ' expected_rows (sample rows the job held when ' ||
+  'done) and recorded_rows (held now): a job that lost any sample is not complete.'
+  WHERE name = 'job_series';
+UPDATE about SET description = description || ' sample_rows: the sample rows it held when done.'
+  WHERE name = 'jobs';
+INSERT INTO about (name, kind, description) VALUES
+  ('units', 'table', 'The unit of every dimensioned column and of each index''s values ' ||
+   '(name: table.column, or index:<index_name>; unit 1 is dimensionless). Numbers elsewhere ' ||
+   'are SI: lengths in m, times in s.');
+)sql"},
 };
+
+// Blocks and replicates are stored from 1 (schema 6), as the case labels and the report's
+// block_<N>_* files count them; the records count them from 0.
+constexpr std::int64_t kStoredNumberBase = 1;
 
 constexpr int kLatestVersion = kMigrations[std::size(kMigrations) - 1].version;
 static_assert(kLatestVersion == kResultsSchemaVersion,
@@ -503,6 +603,7 @@ class Statement {
 
 struct ResultsDatabase::Impl {
   std::string path;
+  std::int64_t version_at_open = 0;  // before any migration
   Mode mode = Mode::kReadWrite;
   sqlite3* db = nullptr;
   int depth = 0;  // open Transaction guards
@@ -607,8 +708,11 @@ void ResultsDatabase::Impl::check_identity(std::int64_t version) {
   }
   if (mode == Mode::kReadOnly && version < kResultsSchemaVersion) {
     throw drumix::Error(path, "written by an older drumix (schema version " +
-                                  std::to_string(version) +
-                                  "); drumix run on its study upgrades it (finished jobs are kept)");
+                                  std::to_string(version) + "): `drumix upgrade --db " + path +
+                                  "` brings it to version " +
+                                  std::to_string(kResultsSchemaVersion) +
+                                  " without running anything, as does `drumix run` on its study "
+                                  "(finished jobs are kept either way)");
   }
 }
 
@@ -786,6 +890,7 @@ ResultsDatabase::ResultsDatabase(const std::string& path, Mode mode)
       impl_->fail("not an SQLite database", drumix::Error::Kind::kInput);
     }
     impl_->check_identity(version);
+    impl_->version_at_open = version;
     impl_->check_integrity();  // before anything is written into a damaged file
     if (mode == Mode::kReadOnly) {
       impl_->exec("PRAGMA query_only = 1");
@@ -820,6 +925,9 @@ const std::string& ResultsDatabase::path() const { return impl_->path; }
 ResultsDatabase::Mode ResultsDatabase::mode() const { return impl_->mode; }
 int ResultsDatabase::schema_version() const {
   return static_cast<int>(impl_->pragma_integer("user_version"));
+}
+int ResultsDatabase::schema_version_at_open() const {
+  return static_cast<int>(impl_->version_at_open);
 }
 std::string ResultsDatabase::journal_mode() const { return impl_->pragma_text("journal_mode"); }
 
@@ -893,13 +1001,14 @@ void ResultsDatabase::register_blocks(const std::string& study,
                                       const std::vector<BlockRecord>& blocks,
                                       const std::vector<BlockMember>& members) {
   Transaction transaction(*this);
+  const std::int64_t base = kStoredNumberBase;
   // The design may have changed since the last registration: its blocks are written anew.
   impl_->prepare("DELETE FROM study_blocks WHERE study = ?1").bind(1, study).run();
   for (std::size_t b = 0; b < blocks.size(); ++b) {
     const BlockRecord& block = blocks[b];
     impl_->prepare("INSERT INTO study_blocks (study, block, label, kind) VALUES (?1, ?2, ?3, ?4)")
         .bind(1, study)
-        .bind(2, static_cast<std::int64_t>(b))
+        .bind(2, static_cast<std::int64_t>(b) + base)
         .bind(3, block.label)
         .bind(4, block.kind)
         .run();
@@ -911,7 +1020,7 @@ void ResultsDatabase::register_blocks(const std::string& study,
                 "INSERT INTO block_factors (study, block, factor, factor_position, "
                 "level_position, level_text, level_num) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)")
             .bind(1, study)
-            .bind(2, static_cast<std::int64_t>(b))
+            .bind(2, static_cast<std::int64_t>(b) + base)
             .bind(3, factor.factor)
             .bind(4, static_cast<std::int64_t>(f))
             .bind(5, static_cast<std::int64_t>(l))
@@ -928,11 +1037,11 @@ void ResultsDatabase::register_blocks(const std::string& study,
             "INSERT INTO block_jobs (study, block, job, label, case_label, replicate, position) "
             "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7) ON CONFLICT (study, block, job) DO NOTHING")
         .bind(1, study)
-        .bind(2, static_cast<std::int64_t>(member.block))
+        .bind(2, static_cast<std::int64_t>(member.block) + base)
         .bind(3, member.job)
         .bind(4, member.label)
         .bind(5, member.case_label.empty() ? member.label : member.case_label)
-        .bind(6, static_cast<std::int64_t>(member.replicate))
+        .bind(6, static_cast<std::int64_t>(member.replicate) + base)
         .bind(7, static_cast<std::int64_t>(member.position))
         .run();
   }
@@ -941,6 +1050,18 @@ void ResultsDatabase::register_blocks(const std::string& study,
 
 std::vector<BlockRecord> ResultsDatabase::blocks(const std::string& study) const {
   std::vector<BlockRecord> blocks;
+  const std::int64_t base = kStoredNumberBase;
+  // A stored number as an index into `blocks`; a number out of range is a damaged database.
+  const auto block_index = [&](std::int64_t number) {
+    if (number < base || number - base >= static_cast<std::int64_t>(blocks.size())) {
+      throw drumix::Error(impl_->path,
+                          fmt::format("block {} of study '{}' is not one of its {} "
+                                      "blocks",
+                                      number, study, blocks.size()),
+                          drumix::Error::Kind::kInput);
+    }
+    return static_cast<std::size_t>(number - base);
+  };
   Statement statement =
       impl_->prepare("SELECT label, kind FROM study_blocks WHERE study = ?1 ORDER BY block");
   statement.bind(1, study);
@@ -950,7 +1071,7 @@ std::vector<BlockRecord> ResultsDatabase::blocks(const std::string& study) const
       "block, factor_position, level_position");
   factors.bind(1, study);
   while (factors.step()) {
-    auto& block = blocks.at(static_cast<std::size_t>(factors.integer(0)));
+    auto& block = blocks[block_index(factors.integer(0))];
     const std::string name = factors.text(1);
     if (block.factors.empty() || block.factors.back().factor != name) {
       block.factors.push_back({name, {}});
@@ -962,9 +1083,10 @@ std::vector<BlockRecord> ResultsDatabase::blocks(const std::string& study) const
       "block, position");
   jobs.bind(1, study);
   while (jobs.step()) {
-    blocks.at(static_cast<std::size_t>(jobs.integer(0)))
-        .jobs.push_back(
-            {jobs.text(1), jobs.text(2), jobs.text(3), static_cast<std::size_t>(jobs.integer(4))});
+    const std::int64_t replicate = jobs.integer(4) - base;
+    blocks[block_index(jobs.integer(0))].jobs.push_back(
+        {jobs.text(1), jobs.text(2), jobs.text(3),
+         static_cast<std::size_t>(std::max<std::int64_t>(replicate, 0))});
   }
   return blocks;
 }
@@ -972,6 +1094,7 @@ std::vector<BlockRecord> ResultsDatabase::blocks(const std::string& study) const
 void ResultsDatabase::register_published(const std::string& study,
                                          const std::optional<PublishedRecord>& record) {
   Transaction transaction(*this);
+  const std::int64_t base = kStoredNumberBase;
   impl_->prepare("DELETE FROM study_published WHERE study = ?1").bind(1, study).run();
   if (record) {
     impl_
@@ -991,7 +1114,7 @@ void ResultsDatabase::register_published(const std::string& study,
               "where_text) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13)")
           .bind(1, study)
           .bind(2, static_cast<std::int64_t>(k))
-          .bind(3, static_cast<std::int64_t>(f.block))
+          .bind(3, static_cast<std::int64_t>(f.block) + base)
           .bind(4, f.block_label)
           .bind(5, f.factor)
           .bind(6, f.kind)
@@ -1010,6 +1133,7 @@ void ResultsDatabase::register_published(const std::string& study,
 
 std::optional<PublishedRecord> ResultsDatabase::published(const std::string& study) const {
   std::optional<PublishedRecord> record;
+  const std::int64_t base = kStoredNumberBase;
   {
     Statement statement =
         impl_->prepare("SELECT source, note, scope FROM study_published WHERE study = ?1");
@@ -1027,10 +1151,11 @@ std::optional<PublishedRecord> ResultsDatabase::published(const std::string& stu
       return findings.is_null(column) ? std::nullopt
                                       : std::optional<std::string>(findings.text(column));
     };
-    record->findings.push_back({static_cast<std::size_t>(findings.integer(0)), findings.text(1),
-                                findings.text(2), findings.text(3), findings.text(4),
-                                optional_text(5), optional_text(6), findings.text(7),
-                                findings.optional_real(8), findings.text(9), findings.text(10)});
+    record->findings.push_back(
+        {static_cast<std::size_t>(std::max<std::int64_t>(findings.integer(0) - base, 0)),
+         findings.text(1), findings.text(2), findings.text(3), findings.text(4), optional_text(5),
+         optional_text(6), findings.text(7), findings.optional_real(8), findings.text(9),
+         findings.text(10)});
   }
   return record;
 }
@@ -1198,6 +1323,13 @@ void ResultsDatabase::mark_done(const std::string& id, const JobSummary& summary
       .bind(4, summary.time_step)
       .bind(5, summary.wall_seconds)
       .run();
+  // What the job holds now is its whole series: a row lost later shows in job_series.
+  impl_
+      ->prepare(
+          "UPDATE jobs SET sample_rows = (SELECT COUNT(*) FROM samples WHERE job = ?1) WHERE id = "
+          "?1")
+      .bind(1, id)
+      .run();
   transaction.commit();
 }
 
@@ -1259,7 +1391,7 @@ constexpr const char* kJobColumns =
     "j.id, sj.study, sj.label, j.spec_json, j.state, j.attempts, j.worker, j.started_at, "
     "j.finished_at, j.error, j.particles, j.steps, j.time_step, j.wall_seconds, j.progress, "
     "j.estimated_core_hours, j.sample_times, (SELECT COUNT(DISTINCT s.t) FROM samples s WHERE "
-    "s.job = j.id)";
+    "s.job = j.id), j.sample_rows, (SELECT COUNT(*) FROM samples s WHERE s.job = j.id)";
 
 JobRecord read_job(const Statement& s) {
   JobRecord job;
@@ -1281,10 +1413,22 @@ JobRecord read_job(const Statement& s) {
   job.estimated_core_hours = s.optional_real(15);
   job.sample_times = s.optional_integer(16);
   job.recorded_times = s.integer(17);
+  job.sample_rows = s.optional_integer(18);
+  job.recorded_rows = s.integer(19);
   return job;
 }
 
 }  // namespace
+
+std::string JobRecord::series_shortfall() const {
+  if (sample_times && recorded_times != *sample_times) {
+    return fmt::format("{} of {} sample times", recorded_times, *sample_times);
+  }
+  if (sample_rows && recorded_rows != *sample_rows) {
+    return fmt::format("{} of {} sample rows", recorded_rows, *sample_rows);
+  }
+  return "the whole series";
+}
 
 std::vector<JobRecord> ResultsDatabase::jobs(const std::string& study) const {
   std::vector<JobRecord> out;

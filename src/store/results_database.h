@@ -19,7 +19,7 @@ namespace store {
 //   study_factors(study, factor, position)           the factor names of each study's design
 //   jobs(id PK, spec_json, state, attempts, worker, started_at, finished_at, error, particles,
 //        steps, time_step, wall_seconds, progress, estimated_core_hours, created_at, updated_at,
-//        sample_times (version 3))
+//        sample_times (version 3), sample_rows (version 6))
 //   study_jobs(study, job, label, position)          which jobs make up a study, and their labels
 //   job_factors(job, factor, value_text, value_num)  long form: one row per job and factor
 //   samples(job, t, index_name, region, value)       long form: one row per index sample
@@ -30,11 +30,15 @@ namespace store {
 //   published_findings(study, position, block, ...)   what it reports about the blocks
 //   job_events(seq, job, at, event, detail)          log: starts, failures, resumes, ...
 //   about(name, kind, description)
+//   units(name, unit, description)                   the unit of each dimensioned column and
+//                                                     index (version 6)
 // Views: job_overview, job_factor_table, jobs_wide (one column per factor of every registered
 // study), index_summary (per job, index and region: mean, final, maximum, time to 90 %),
 // job_fill (version 2: per job, the fill its bed got when rotation started), job_series
 // (version 3: per job, the sample times expected and recorded, and whether the series is whole),
 // block_index_summary and block_jobs_wide (version 4: per design block and case).
+// Blocks and replicates are numbered from 1 in the database (version 6; from 0 before), as in the
+// case labels and the report's block_<N>_* files; the structs below count them from 0.
 //
 // A job id is a content hash of the job's resolved spec, so the same job can belong to several
 // studies kept in one database: jobs are stored once (their results are the same) and
@@ -45,7 +49,7 @@ namespace store {
 // (WAL mode). Every write is one transaction. Throws drumix::Error whose `where` is the database
 // file.
 
-inline constexpr int kResultsSchemaVersion = 5;
+inline constexpr int kResultsSchemaVersion = 6;
 inline constexpr std::int32_t kResultsApplicationId = 0x44524d58;  // "DRMX"
 
 enum class JobState { kPending, kRunning, kDone, kFailed, kInterrupted };
@@ -93,10 +97,20 @@ struct JobRecord {
   // registered before schema 3. Read back with the distinct times the samples table holds.
   std::optional<std::int64_t> sample_times;
   std::int64_t recorded_times = 0;  // read only
-  // A done job whose series is short (samples lost after it ran), as far as is known.
+  // The sample rows (one per time, index and region) it held when it was done (schema 6; unknown
+  // before), and the rows it holds now (read only).
+  std::optional<std::int64_t> sample_rows;
+  std::int64_t recorded_rows = 0;
+  // A done job whose series is short (samples lost after it ran: a whole sample time, or one
+  // index of one region), as far as is known.
   bool incomplete_series() const {
-    return state == JobState::kDone && sample_times && recorded_times != *sample_times;
+    if (state != JobState::kDone) return false;
+    return (sample_times && recorded_times != *sample_times) ||
+           (sample_rows && recorded_rows != *sample_rows);
   }
+  // What an incomplete series lacks, for messages: "41 of 151 sample times" or, with every time
+  // there, "1806 of 1807 sample rows".
+  std::string series_shortfall() const;
   std::vector<JobFactor> factors;
 };
 
@@ -122,7 +136,7 @@ struct BlockCase {
   std::string job;
   std::string label;
   std::string case_label;     // without the replicate
-  std::size_t replicate = 0;  // 0 first
+  std::size_t replicate = 0;  // 0 first (the database's replicate 1)
 };
 struct BlockRecord {
   std::string label;
@@ -142,7 +156,7 @@ struct BlockMember {
 // What a published source reports about a study's design blocks (schema version 5), for the
 // report's comparison. Levels are spelled as block_factors.level_text spells them.
 struct PublishedFindingRecord {
-  std::size_t block = 0;  // the block's number in the study (from 0)
+  std::size_t block = 0;  // the block's index in the study (from 0; the database's block 1)
   std::string block_label;
   std::string factor;
   std::string kind;  // "percent_change", "optimum" or "spread_bound"
@@ -215,7 +229,10 @@ class ResultsDatabase {
 
   const std::string& path() const;
   Mode mode() const;
-  int schema_version() const;        // PRAGMA user_version
+  int schema_version() const;  // PRAGMA user_version
+  // The version the file had when this connection opened it: older than schema_version() when
+  // the open migrated it.
+  int schema_version_at_open() const;
   std::string journal_mode() const;  // "wal" once opened read-write
 
   // Groups writes into one transaction: BEGIN IMMEDIATE (or a SAVEPOINT inside another one);

@@ -13,6 +13,7 @@
 #include <sstream>
 #include <vector>
 
+#include "../store/schema_downgrade.h"
 #include "run_drumix.h"
 #include "store/results_database.h"
 
@@ -236,6 +237,32 @@ TEST(StudyCommands, QueryCannotModifyTheDatabase) {
   const auto r = run_drumix("query --db " + db + " --csv \"SELECT name FROM studies\"");
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.out, "name\ns\n");
+}
+
+// upgrade brings an older database to this schema and runs nothing; the read-only commands name
+// it when they refuse an older database.
+TEST(StudyCommands, UpgradeBringsAnOlderDatabaseToThisSchema) {
+  const auto db = (scratch_dir() / "upgrade.sqlite").string();
+  std::filesystem::remove(db);
+  {
+    store::ResultsDatabase database(db);
+    database.register_study("s", "s.json", "{}", {"rotation.rpm"});
+  }
+  ASSERT_EQ(store::testing::downgrade_database(db, 5), "");
+  const auto refused = run_drumix("query --db " + db + " \"SELECT 1\"");
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_NE(refused.err.find("`drumix upgrade --db " + db + "` brings it to version 6"),
+            std::string::npos)
+      << refused.err;
+  const auto upgraded = run_drumix("upgrade --db " + db);
+  EXPECT_EQ(upgraded.exit_code, 0) << upgraded.err;
+  EXPECT_EQ(upgraded.out, db + ": schema version 5 -> 6 (docs/formats.md)\n");
+  const auto again = run_drumix("upgrade --db " + db);
+  EXPECT_EQ(again.out, db + ": already at schema version 6\n");
+  const auto r = run_drumix("query --db " + db + " --csv \"SELECT name FROM studies\"");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out, "name\ns\n");
+  EXPECT_EQ(run_drumix("upgrade --db " + db + ".missing").exit_code, 2);
 }
 
 // query takes the study file as status and report do; without either it says so, once.

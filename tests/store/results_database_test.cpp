@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "schema_downgrade.h"
 
 namespace store {
 namespace {
@@ -38,40 +39,11 @@ class ResultsDatabaseTest : public ::testing::Test {
   void TearDown() override { fs::remove_all(folder_); }
 
   // Runs SQL through a plain SQLite connection, as another program (or a sqlite3 user) would.
-  void raw_exec(const std::string& sql) {
-    sqlite3* db = nullptr;
-    ASSERT_EQ(sqlite3_open(path_.c_str(), &db), SQLITE_OK);
-    char* message = nullptr;
-    const int code = sqlite3_exec(db, sql.c_str(), nullptr, nullptr, &message);
-    const std::string text = message ? message : "";
-    sqlite3_free(message);
-    sqlite3_close(db);
-    ASSERT_EQ(code, SQLITE_OK) << text;
-  }
+  void raw_exec(const std::string& sql) { ASSERT_EQ(testing::raw_exec(path_, sql), ""); }
 
   // Takes a database of this drumix back to what schema `version` had (each migration undone),
   // as an older drumix would have left it.
-  void downgrade_to(int version) {
-    std::string sql;
-    if (version < 5) {
-      sql +=
-          "DROP TABLE published_findings; DROP TABLE study_published; DELETE FROM about WHERE "
-          "name IN ('published_findings', 'study_published');";
-    }
-    if (version < 4) {
-      sql +=
-          "DROP VIEW block_jobs_wide; DROP VIEW block_index_summary; DROP TABLE block_jobs; "
-          "DROP TABLE block_factors; DROP TABLE study_blocks; DELETE FROM about WHERE name LIKE "
-          "'block%' OR name = 'study_blocks';";
-    }
-    if (version < 3) {
-      sql +=
-          "DROP VIEW job_series; DELETE FROM about WHERE name = 'job_series'; ALTER TABLE jobs "
-          "DROP COLUMN sample_times;";
-    }
-    if (version < 2) sql += "DROP VIEW job_fill; DELETE FROM about WHERE name = 'job_fill';";
-    raw_exec(sql + "PRAGMA user_version = " + std::to_string(version));
-  }
+  void downgrade_to(int version) { ASSERT_EQ(testing::downgrade_database(path_, version), ""); }
 
   static JobRecord make_job(const std::string& id, const std::string& label,
                             const std::string& drum, double rpm) {
@@ -384,14 +356,16 @@ TEST_F(ResultsDatabaseTest, BlocksKeepTheirFactorsLevelsAndJobs) {
   EXPECT_EQ(blocks[1].kind, "cases");
   ASSERT_EQ(blocks[1].jobs.size(), 1u);
   EXPECT_EQ(blocks[1].jobs[0].job, "bbbb");
+  // The database counts blocks and replicates from 1, as the labels and the report's files do.
   EXPECT_EQ(scalar(db,
-                   "SELECT mean_value FROM block_index_summary WHERE block = 0 AND job = "
+                   "SELECT mean_value FROM block_index_summary WHERE block = 1 AND job = "
                    "'aaaa' AND index_name = 'nn'"),
             "0.2");
-  EXPECT_EQ(scalar(db, "SELECT drum FROM block_jobs_wide WHERE block = 1"), "C");
-  EXPECT_EQ(scalar(db, "SELECT case_label FROM block_jobs_wide WHERE block = 1"), "C 8");
-  EXPECT_EQ(scalar(db, "SELECT replicate FROM block_jobs_wide WHERE block = 1"), "1");
-  EXPECT_EQ(blocks[1].jobs[0].replicate, 1u);
+  EXPECT_EQ(scalar(db, "SELECT drum FROM block_jobs_wide WHERE block = 2"), "C");
+  EXPECT_EQ(scalar(db, "SELECT case_label FROM block_jobs_wide WHERE block = 2"), "C 8");
+  EXPECT_EQ(scalar(db, "SELECT replicate FROM block_jobs_wide WHERE block = 2"), "2");
+  EXPECT_EQ(scalar(db, "SELECT group_concat(block) FROM study_blocks"), "1,2");
+  EXPECT_EQ(blocks[1].jobs[0].replicate, 1u) << "the record counts from 0";
   // The design changed: one block left.
   db.register_blocks("paper", {speeds}, {{0, "aaaa", "fast", 0, "fast", 0}});
   EXPECT_EQ(db.blocks("paper").size(), 1u);
@@ -513,6 +487,77 @@ TEST_F(ResultsDatabaseTest, VersionFourDatabaseGainsThePublishedTablesKeepingIts
   best.level = "ordinary";
   db.register_published("paper", PublishedRecord{"source", "", "numbers", {best}});
   EXPECT_EQ(scalar(db, "SELECT kind FROM published_findings"), "optimum");
+}
+
+// Schema 6: blocks and replicates renumbered from 1 (the findings' blocks with them), the sample
+// rows of done jobs counted, and the units table.
+TEST_F(ResultsDatabaseTest, VersionFiveDatabaseIsRenumberedFromOneKeepingItsData) {
+  {
+    ResultsDatabase db(path_);
+    register_paper(db);
+    db.record_samples("aaaa", {{0.0, "nn", "all", 0.03}, {0.0, "lacey_5x5x5", "all", 0.1}});
+    db.mark_running("aaaa", "w");
+    db.mark_done("aaaa", {});
+    db.register_blocks("paper",
+                       {{"one", "factorial", {{"drum", {{"ordinary", std::nullopt}}}}, {}},
+                        {"two", "factorial", {{"drum", {{"ordinary", std::nullopt}}}}, {}}},
+                       {{0, "aaaa", "case 1", 0, "case 1", 0},
+                        {1, "aaaa", "case 1, replicate 3", 0, "case 1", 2}});
+    PublishedFindingRecord best;
+    best.block = 1;
+    best.block_label = "two";
+    best.factor = "drum";
+    best.kind = "optimum";
+    best.index_name = "nn";
+    best.level = "ordinary";
+    db.register_published("paper", PublishedRecord{"source", "", "numbers", {best}});
+  }
+  downgrade_to(5);
+  {
+    ResultsDatabase old(path_);  // migrates
+    EXPECT_EQ(old.schema_version_at_open(), 5);
+    EXPECT_EQ(old.schema_version(), kResultsSchemaVersion);
+  }
+  ResultsDatabase db(path_, ResultsDatabase::Mode::kReadOnly);
+  EXPECT_EQ(db.schema_version_at_open(), kResultsSchemaVersion);
+  EXPECT_EQ(scalar(db, "SELECT group_concat(block) FROM study_blocks"), "1,2");
+  EXPECT_EQ(scalar(db, "SELECT group_concat(block || ':' || replicate) FROM block_jobs"),
+            "1:1,2:3");
+  EXPECT_EQ(scalar(db, "SELECT block FROM published_findings"), "2");
+  const auto blocks = db.blocks("paper");
+  ASSERT_EQ(blocks.size(), 2u);
+  EXPECT_EQ(blocks[1].jobs.at(0).replicate, 2u);
+  EXPECT_EQ(db.published("paper")->findings.at(0).block, 1u);
+  EXPECT_EQ(db.job("aaaa")->sample_rows, 2) << "a done job counts what it holds";
+  EXPECT_EQ(scalar(db, "SELECT unit FROM units WHERE name = 'samples.t'"), "s");
+  EXPECT_EQ(scalar(db, "SELECT unit FROM units WHERE name = 'index:fill_surface_height'"), "m");
+  EXPECT_EQ(scalar(db, "SELECT COUNT(*) FROM about WHERE name = 'units'"), "1");
+}
+
+// One index of one region lost at one time leaves every sample time there: the rows counted when
+// the job was done show it, in the record and in job_series.
+TEST_F(ResultsDatabaseTest, DoneJobThatLostOneSeriesRowIsIncomplete) {
+  ResultsDatabase db(path_);
+  db.register_study("paper", "jobs/paper.json", "{}", {"drum", "rotation.rpm"});
+  JobRecord job = make_job("aaaa", "case 1", "ordinary", 8);
+  job.sample_times = 2;
+  db.upsert_job("paper", job);
+  db.mark_running("aaaa", "w");
+  db.record_samples("aaaa", {{0.0, "nn", "all", 0.1},
+                             {0.0, "nn", "middle", 0.1},
+                             {0.5, "nn", "all", 0.2},
+                             {0.5, "nn", "middle", 0.2}});
+  db.mark_done("aaaa", {});
+  EXPECT_EQ(db.job("aaaa")->sample_rows, 4);
+  EXPECT_FALSE(db.job("aaaa")->incomplete_series());
+  EXPECT_EQ(scalar(db, "SELECT complete FROM job_series"), "1");
+  raw_exec("DELETE FROM samples WHERE t = 0.5 AND region = 'middle'");
+  const auto lost = db.job("aaaa");
+  EXPECT_EQ(lost->recorded_times, 2) << "every time is still there";
+  EXPECT_TRUE(lost->incomplete_series());
+  EXPECT_EQ(lost->series_shortfall(), "3 of 4 sample rows");
+  EXPECT_EQ(scalar(db, "SELECT complete FROM job_series"), "0");
+  EXPECT_EQ(scalar(db, "SELECT expected_rows || '/' || recorded_rows FROM job_series"), "4/3");
 }
 
 TEST_F(ResultsDatabaseTest, AnotherProgramsFileIsRefusedAndLeftAlone) {
@@ -830,7 +875,7 @@ TEST_F(ResultsDatabaseTest, ReadOnlyQueryCannotModifyAnything) {
   const std::string other = (folder_ / "other.sqlite").string();
   ResultsDatabase db(path_, ResultsDatabase::Mode::kReadOnly);
   EXPECT_EQ(scalar(db, "SELECT COUNT(*) FROM jobs"), "2");
-  EXPECT_EQ(scalar(db, "SELECT COUNT(*) FROM pragma_table_info('jobs')"), "17");
+  EXPECT_EQ(scalar(db, "SELECT COUNT(*) FROM pragma_table_info('jobs')"), "18");
   const std::vector<std::string> writes = {
       "INSERT INTO jobs (id, spec_json, created_at, updated_at) VALUES ('x', '{}', '', '')",
       "UPDATE jobs SET state = 'done'",
