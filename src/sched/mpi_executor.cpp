@@ -13,10 +13,12 @@
 #include <filesystem>
 #include <iostream>
 #include <map>
+#include <set>
 #include <thread>
 #include <vector>
 
 #include "core/error.h"
+#include "core/safe_file.h"
 #include "sched/stop_signal.h"
 #include "sched/study_book.h"
 #include "sched/study_database.h"
@@ -36,6 +38,12 @@ constexpr int kFinished = 3;  // worker -> 0: int exit status of its current job
 constexpr int kJob = 4;       // 0 -> worker: int index of the job in the study
 constexpr int kStop = 5;      // 0 -> worker: no more jobs, finish
 constexpr int kThreads = 6;   // 0 -> worker: int engine threads of its current job from now on
+// 0 -> worker: drop the current job, whose output broke the protocol: its series can no longer be
+// trusted (the local executor kills such a worker); the rank reports kWorkerAbandoned and goes on.
+constexpr int kAbandon = 7;
+// 0 -> worker: checkpoint the current job and stop: the coordinator cannot record more (its disk
+// is full), as a SIGTERM does for the local executor's workers.
+constexpr int kCheckpointStop = 8;
 
 int rank_count() {
   int size = 1;
@@ -81,12 +89,26 @@ void send_text(const std::string& text, int tag) {
   MPI_Send(text.data(), static_cast<int>(text.size()), MPI_CHAR, 0, tag, MPI_COMM_WORLD);
 }
 
-// The next kJob or kStop from rank 0; a grant for a job that has already ended is dropped.
+// Whether rank 0 has sent `tag` (an order about the current job); takes it off the queue.
+bool received(int tag) {
+  int flag = 0;
+  MPI_Iprobe(0, tag, MPI_COMM_WORLD, &flag, MPI_STATUS_IGNORE);
+  if (!flag) return false;
+  int payload = 0;
+  MPI_Recv(&payload, 1, MPI_INT, 0, tag, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+  return true;
+}
+
+// The next kJob or kStop from rank 0; an order about a job that has already ended (a grant, an
+// abandon, a stop at a checkpoint) is dropped.
 int receive_order(int& index) {
   while (true) {
     MPI_Status status;
     MPI_Recv(&index, 1, MPI_INT, 0, MPI_ANY_TAG, MPI_COMM_WORLD, &status);
-    if (status.MPI_TAG != kThreads) return status.MPI_TAG;
+    if (status.MPI_TAG != kThreads && status.MPI_TAG != kAbandon &&
+        status.MPI_TAG != kCheckpointStop) {
+      return status.MPI_TAG;
+    }
   }
 }
 
@@ -100,12 +122,19 @@ int run_worker_rank(const study::Study& study, const RunOptions& options) {
     std::filesystem::create_directories(folder);
     int threads = std::max(1, options.threads_per_job);
     JobChannel channel;
+    bool abandoned = false;
+    bool told_to_stop = false;
     channel.write = [](const std::string& text) { send_text(text, kLines); };
-    channel.stop = [] { return stop_signal() != 0; };
+    channel.stop = [&] {
+      abandoned = abandoned || received(kAbandon);
+      told_to_stop = told_to_stop || received(kCheckpointStop);
+      return stop_signal() != 0 || abandoned || told_to_stop;
+    };
     channel.threads = [&threads] { return threads = received_threads(threads); };
     int code = options.job_runner
                    ? options.job_runner(job, folder, options.checkpoint_every, channel)
                    : run_job_streaming(job, folder, options.checkpoint_every, channel);
+    if (abandoned) code = kWorkerAbandoned;
     MPI_Send(&code, 1, MPI_INT, 0, kFinished, MPI_COMM_WORLD);
     if (code == kWorkerStopped) {
       // Stopped by a signal: wait for rank 0's stop, take no new job.
@@ -214,18 +243,35 @@ int run_coordinator(const study::Study& study, const RunOptions& options,
   int stopped_ranks = 0;
   bool stopping = false;
   Clock::time_point last_status = Clock::now();
-  const auto stop_rank = [&](int rank) {
+  std::set<int> abandoned;  // ranks told to drop their job (kAbandon)
+  const auto order = [](int rank, int tag) {
     int none = 0;
-    MPI_Send(&none, 1, MPI_INT, rank, kStop, MPI_COMM_WORLD);
+    MPI_Send(&none, 1, MPI_INT, rank, tag, MPI_COMM_WORLD);
+  };
+  const auto stop_rank = [&](int rank) {
+    order(rank, kStop);
     ++stopped_ranks;
+  };
+  // A write to the database that may meet a full disk (the coordinator's, not a job's): false when
+  // it did, and the study then stops as the local executor's does, every job at a checkpoint.
+  const auto record = [&](auto write) {
+    try {
+      write();
+      return true;
+    } catch (const drumix::Error& e) {
+      if (!drumix::is_disk_full(e.what())) throw;
+      book.storage_full(e.what());
+      return false;
+    }
   };
   while (stopped_ranks < ranks - 1) {
     if (!book.disk_full().empty() && !stopping) {
-      // No new job; the ranks that run one finish it (or stop at their own full disk).
       stopping = true;
-      book.log(book.disk_full() +
-               ": no new job is started; free space, then run the same "
-               "command to resume");
+      book.log(
+          fmt::format("{}: stopping {} running job(s) at a checkpoint; free space, then run "
+                      "the same command to resume",
+                      book.disk_full(), busy.size()));
+      for (const auto& [rank, job] : busy) order(rank, kCheckpointStop);
     }
     if (stop_signal() != 0 && !stopping) {
       stopping = true;
@@ -255,8 +301,12 @@ int run_coordinator(const study::Study& study, const RunOptions& options,
         continue;
       }
       const study::StudyJob* job = queue.front();
+      if (!record(
+              [&] { book.started(*job, fmt::format("mpi rank {} pid {}", source, ::getpid())); })) {
+        stop_rank(source);  // the job stays queued, in the database as it was
+        continue;
+      }
       queue.pop_front();
-      book.started(*job, fmt::format("mpi rank {} pid {}", source, ::getpid()));
       busy[source] = job;
       sharing.started(source);
       int index = static_cast<int>(index_of[job]);
@@ -266,17 +316,27 @@ int run_coordinator(const study::Study& study, const RunOptions& options,
       MPI_Get_count(&status, MPI_CHAR, &count);
       std::string text(static_cast<std::size_t>(count), '\0');
       MPI_Recv(text.data(), count, MPI_CHAR, source, kLines, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-      book.output(*busy.at(source), text);
+      bool trusted = true;
+      record([&] { trusted = book.output(*busy.at(source), text); });
+      // A malformed line fails the job (the book has logged why): the rank drops it at its next
+      // step, as the local executor kills such a worker.
+      if (!trusted && abandoned.insert(source).second) order(source, kAbandon);
     } else if (status.MPI_TAG == kFinished) {
       int code = 0;
       MPI_Recv(&code, 1, MPI_INT, source, kFinished, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
       const study::StudyJob* job = busy.at(source);
       busy.erase(source);
+      abandoned.erase(source);
       if (code == kWorkerStopped) {
-        book.interrupted(*job, stop_signal() == SIGINT ? "SIGINT" : "SIGTERM");
+        const std::string reason = stop_signal() == SIGINT    ? "SIGINT"
+                                   : stop_signal() == SIGTERM ? "SIGTERM"
+                                                              : book.disk_full();
+        record([&] { book.interrupted(*job, reason); });
         stop_rank(source);
-      } else if (book.finished(*job, code)) {
-        queue.push_back(job);
+      } else {
+        bool again = false;
+        record([&] { again = book.finished(*job, code); });
+        if (again) queue.push_back(job);
       }
     } else {
       // Unknown message: take it off the queue.
@@ -322,6 +382,13 @@ int run_study_mpi(const study::Study& study, const RunOptions& options) {
     }
   } else {
     code = run_worker_rank(study, options);
+    MPI_Finalize();
+    // A worker rank ends as a forked worker does (worker.cpp): its job's files are closed, its
+    // results are rank 0's, and HDF5's exit-time clean-up crashes on a checkpoint file whose
+    // write met a full disk.
+    std::cout.flush();
+    std::cerr.flush();
+    _exit(code);
   }
   MPI_Finalize();
   return code;

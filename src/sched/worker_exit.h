@@ -10,6 +10,7 @@ enum WorkerExit : int {
   kWorkerStopped = 4,          // asked to stop (SIGTERM), it checkpointed and stopped
   kWorkerLostCoordinator = 5,  // its pipe to the coordinator broke: nobody wants its results
   kWorkerOrphaned = 6,         // the coordinator died before the worker started its job
+  kWorkerAbandoned = 7,  // (an MPI rank) told to drop its job, whose output broke the protocol
 };
 
 // Whether a worker that ended with this wait(2) status was stopped from outside rather than

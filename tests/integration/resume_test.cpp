@@ -334,9 +334,9 @@ TEST_F(Resume, ADoneJobThatLostSamplesIsFlaggedAndRerun) {
 // A disk that fills up mid-study (a 700 kB tmpfs under results/; needs root and mount rights,
 // else skipped): the study stops with a plain message and exit 1, the jobs are interrupted, not
 // failed, and no retry is spent; with room again, the same command finishes them with the
-// uninterrupted result.
-TEST_F(Resume, AFullDiskStopsTheStudyCleanlyAndTheRerunResumes) {
-  Folder f("disk-full");
+// uninterrupted result. The local executor and mpirun alike.
+void expect_a_full_disk_stops_cleanly(Folder& f, const std::string& run,
+                                      const std::vector<std::string>& straight) {
   const fs::path results = f.dir / "results";
   fs::create_directories(results);
   const std::string mount =
@@ -344,7 +344,7 @@ TEST_F(Resume, AFullDiskStopsTheStudyCleanlyAndTheRerunResumes) {
   if (std::system(mount.c_str()) != 0) {
     GTEST_SKIP() << "cannot mount a small tmpfs here (needs root and mount rights)";
   }
-  const int first = wait_exit(spawn(f, kRun));
+  const int first = wait_exit(spawn(f, run));
   const std::string log = read_text(f.dir / "run.log");
   std::vector<store::JobRecord> jobs;
   {
@@ -355,7 +355,7 @@ TEST_F(Resume, AFullDiskStopsTheStudyCleanlyAndTheRerunResumes) {
   const bool grown = std::system(grow.c_str()) == 0;
   std::vector<std::string> resumed;
   if (grown) {
-    EXPECT_EQ(wait_exit(spawn(f, kRun)), 0) << read_text(f.dir / "run.log");
+    EXPECT_EQ(wait_exit(spawn(f, run)), 0) << read_text(f.dir / "run.log");
     resumed = samples(f);
   }
   // Copy what is needed before the tmpfs goes.
@@ -371,7 +371,17 @@ TEST_F(Resume, AFullDiskStopsTheStudyCleanlyAndTheRerunResumes) {
     EXPECT_NE(j.state, store::JobState::kDone) << j.label;
   }
   ASSERT_TRUE(grown);
-  EXPECT_EQ(resumed, samples(*straight_));
+  EXPECT_EQ(resumed, straight);
+}
+
+TEST_F(Resume, AFullDiskStopsTheStudyCleanlyAndTheRerunResumes) {
+  Folder f("disk-full");
+  expect_a_full_disk_stops_cleanly(f, kRun, samples(*straight_));
+}
+
+TEST_F(Resume, AFullDiskStopsAnMpiStudyCleanlyAndTheRerunResumes) {
+  Folder f("disk-full-mpi");
+  expect_a_full_disk_stops_cleanly(f, kMpiRun, samples(*straight_));
 }
 
 // mpirun -n 3 (oversubscribed on 2 cores): the same samples as the local executor; a SIGTERM
