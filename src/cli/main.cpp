@@ -1,6 +1,8 @@
 #include <CLI/CLI.hpp>
 #include <csignal>
+#include <filesystem>
 #include <iostream>
+#include <string>
 #include <string_view>
 
 #include "cli/calibrate_command.h"
@@ -9,6 +11,26 @@
 #include "cli/study_commands.h"
 #include "core/error.h"
 #include "core/version.h"
+
+namespace {
+
+// "filesystem error: cannot create directories: Read-only file system [results/demo]" as
+// "results/demo: cannot create directories: Read-only file system".
+std::string describe_filesystem_error(const std::filesystem::filesystem_error& e) {
+  std::string what = e.what();
+  constexpr std::string_view kPrefix = "filesystem error: ";
+  if (what.rfind(kPrefix, 0) == 0) what.erase(0, kPrefix.size());
+  for (const auto* path : {&e.path2(), &e.path1()}) {
+    const std::string suffix = " [" + path->string() + "]";
+    if (!path->empty() && what.size() >= suffix.size() &&
+        what.compare(what.size() - suffix.size(), suffix.size(), suffix) == 0) {
+      what.erase(what.size() - suffix.size());
+    }
+  }
+  return e.path1().empty() ? what : e.path1().string() + ": " + what;
+}
+
+}  // namespace
 
 // Exit codes (docs/commands.md): 0 success, 1 a run with failed jobs or an internal error,
 // 2 bad input or usage.
@@ -46,6 +68,11 @@ int main(int argc, char** argv) {
   } catch (const drumix::Error& e) {
     std::cerr << "drumix: " << e.what() << "\n";
     return e.kind() == drumix::Error::Kind::kInput ? 2 : 1;
+  } catch (const std::filesystem::filesystem_error& e) {
+    // A folder or file the system refused (a read-only file system, no permission): the
+    // machine's answer, said with the path first as every other error is.
+    std::cerr << "drumix: " << describe_filesystem_error(e) << "\n";
+    return 1;
   } catch (const std::exception& e) {
     std::cerr << "drumix: internal error: " << e.what() << "\n";
     return 1;

@@ -16,6 +16,8 @@ class Error : public std::runtime_error {
   enum class Kind {
     kInput,     // bad input file, bad option: the user can fix it (exit 2)
     kInternal,  // a broken invariant: a bug in drumix
+    kDiskFull,  // no room left where drumix writes (ENOSPC, EDQUOT, SQLITE_FULL): free space and
+                // rerun (exit 1); the message is drumix::write_failure's
   };
 
   Error(std::string where, std::string message, Kind kind = Kind::kInput);

@@ -590,7 +590,7 @@ class Statement {
     }
     if ((code & 0xff) == SQLITE_FULL) {
       // Rolled back whole, like every failed write: free space and run again.
-      throw drumix::Error("", drumix::write_failure(ENOSPC, path_), drumix::Error::Kind::kInternal);
+      throw drumix::Error("", drumix::write_failure(ENOSPC, path_), drumix::Error::Kind::kDiskFull);
     }
     throw drumix::Error(path_, message + " (in: " + std::string(sql ? sql : "?") + ")",
                         drumix::Error::Kind::kInternal);
@@ -654,6 +654,11 @@ struct ResultsDatabase::Impl {
         text = "the database is locked by another writer (is another drumix run going?)";
         kind = drumix::Error::Kind::kInput;
       }
+      if ((code & 0xff) == SQLITE_FULL) {
+        // A migration or pragma that found no room: rolled back whole; free space and run again.
+        throw drumix::Error("", drumix::write_failure(ENOSPC, path),
+                            drumix::Error::Kind::kDiskFull);
+      }
       throw drumix::Error(path, text, kind);
     }
   }
@@ -707,12 +712,13 @@ void ResultsDatabase::Impl::check_identity(std::int64_t version) {
                                   std::to_string(kResultsSchemaVersion) + ")");
   }
   if (mode == Mode::kReadOnly && version < kResultsSchemaVersion) {
-    throw drumix::Error(path, "written by an older drumix (schema version " +
-                                  std::to_string(version) + "): `drumix upgrade --db " + path +
-                                  "` brings it to version " +
-                                  std::to_string(kResultsSchemaVersion) +
-                                  " without running anything, as does `drumix run` on its study "
-                                  "(finished jobs are kept either way)");
+    throw drumix::Error(
+        path, "written by an older drumix (schema version " + std::to_string(version) +
+                  ", or its creation or upgrade was cut short, by a full disk "
+                  "say): `drumix upgrade --db " +
+                  path + "` brings it to version " + std::to_string(kResultsSchemaVersion) +
+                  " without running anything, as does `drumix run` on its study "
+                  "(finished jobs are kept either way)");
   }
 }
 
@@ -887,6 +893,18 @@ ResultsDatabase::ResultsDatabase(const std::string& path, Mode mode)
     try {
       version = impl_->pragma_integer("user_version");
     } catch (const drumix::Error&) {
+      std::error_code ignored;
+      if (mode == Mode::kReadOnly && std::filesystem::exists(path + "-wal", ignored) &&
+          !std::filesystem::exists(path + "-shm", ignored)) {
+        // SQLite must create the -shm index to read a write-ahead log, and cannot here; reading
+        // the main file alone would miss the transactions the log holds.
+        throw drumix::Error(path,
+                            "cannot be read here: its write-ahead log (" + path +
+                                "-wal) has no -shm file beside it and the folder cannot be "
+                                "written. Copy the database and its -wal file to a folder that "
+                                "can be, or open it once where it was written (that folds the "
+                                "log into the database)");
+      }
       impl_->fail("not an SQLite database", drumix::Error::Kind::kInput);
     }
     impl_->check_identity(version);

@@ -265,6 +265,60 @@ TEST(StudyCommands, UpgradeBringsAnOlderDatabaseToThisSchema) {
   EXPECT_EQ(run_drumix("upgrade --db " + db + ".missing").exit_code, 2);
 }
 
+// A small tmpfs at `folder` (root and mount rights; false otherwise), for the tests of a
+// read-only file system and of a full disk.
+bool mount_tmpfs(const std::filesystem::path& folder, const std::string& options) {
+  std::filesystem::create_directories(folder);
+  return std::system(
+             ("mount -t tmpfs -o " + options + " tmpfs '" + folder.string() + "' 2>/dev/null")
+                 .c_str()) == 0;
+}
+
+constexpr const char* kTinyStudy = R"({"kind": "study", "name": "q",
+    "base_job": {"kind": "drum", "drum": {"diameter": 0.1, "width": 0.03},
+                 "bed": {"diameters": [0.006, 0.006], "counts": [40, 40]},
+                 "protocol": {"fill_time": 0.3, "settle_time": 0.3},
+                 "rotation": {"rpm": 10, "duration": 0.2}, "sampling": {"every": 0.1}},
+    "design": [{"factors": {"rotation.rpm": [10]}}]})";
+
+// A folder the system refuses (here a read-only file system) is said with its path and the
+// system's reason, exit 1: not an internal error.
+TEST(StudyCommands, AReadOnlyFolderIsSaidPlainly) {
+  const auto folder = scratch_dir() / "read-only";
+  std::filesystem::remove_all(folder);
+  std::filesystem::create_directories(folder);
+  std::ofstream(folder / "q.json") << kTinyStudy;
+  const auto ro = folder / "ro";
+  if (!mount_tmpfs(ro, "size=1m,ro")) GTEST_SKIP() << "cannot mount a tmpfs here";
+  const auto run = run_drumix("run ../q.json", ro);
+  const auto report = run_drumix("report --db ../missing.sqlite", ro);
+  std::system(("umount '" + ro.string() + "'").c_str());
+  EXPECT_EQ(run.exit_code, 1) << run.err;
+  EXPECT_EQ(run.err, "drumix: results/q: cannot create directories: Read-only file system\n");
+  EXPECT_EQ(report.exit_code, 2) << "a missing database is the user's input: " << report.err;
+}
+
+// A disk that fills while the database is being created: exit 1 and the plain message, as for a
+// full disk later in the run; with room again the same command runs the study.
+TEST(StudyCommands, ADiskFullWhileTheDatabaseIsCreatedExitsOneAndTheRerunWorks) {
+  const auto folder = scratch_dir() / "full-at-create";
+  std::filesystem::remove_all(folder);
+  std::filesystem::create_directories(folder);
+  std::ofstream(folder / "q.json") << kTinyStudy;
+  const auto small = folder / "small";
+  if (!mount_tmpfs(small, "size=100k")) GTEST_SKIP() << "cannot mount a tmpfs here";
+  const auto full = run_drumix("run ../q.json", small);
+  std::system(("mount -o remount,size=64m '" + small.string() + "'").c_str());
+  const auto again = run_drumix("run ../q.json", small);
+  std::system(("umount '" + small.string() + "'").c_str());
+  EXPECT_EQ(full.exit_code, 1) << full.err;
+  EXPECT_NE(full.err.find("no space left on device while writing results/q/study.sqlite"),
+            std::string::npos)
+      << full.err;
+  EXPECT_EQ(full.err.find("internal"), std::string::npos) << full.err;
+  EXPECT_EQ(again.exit_code, 0) << again.err;
+}
+
 // query takes the study file as status and report do; without either it says so, once.
 TEST(StudyCommands, QueryFindsTheDatabaseOfAStudyFile) {
   const auto folder = scratch_dir() / "query-study";

@@ -328,6 +328,46 @@ TEST_F(ResultsDatabaseTest, ReadOnlyMediaCanBeQueried) {
   EXPECT_TRUE(refused_write);
 }
 
+// A database copied to read-only media with its write-ahead log but no -shm file (SQLite must
+// create one to read the log): refused with what to do, not "not an SQLite database"; reading
+// the main file alone would miss what the log holds.
+TEST_F(ResultsDatabaseTest, ALogWithoutItsIndexOnReadOnlyMediaIsExplained) {
+  const fs::path source = folder_ / "source";
+  fs::create_directories(source);
+  const std::string db_path = (source / "study.sqlite").string();
+  {
+    ResultsDatabase db(db_path);
+    register_paper(db);
+  }
+  const fs::path media = folder_ / "media";
+  fs::create_directories(media);
+  if (std::system(("mount -t tmpfs -o size=4m tmpfs " + media.string() + " 2>/dev/null").c_str()) !=
+      0) {
+    GTEST_SKIP() << "cannot mount a tmpfs here (needs root and mount rights)";
+  }
+  // A writer's log, copied while the writer holds it open: a transaction in the -wal, not yet
+  // folded into the database (closing the last connection would fold it in).
+  sqlite3* writer = nullptr;
+  ASSERT_EQ(sqlite3_open(db_path.c_str(), &writer), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(writer, "PRAGMA wal_autocheckpoint = 0; UPDATE jobs SET attempts = 7;",
+                         nullptr, nullptr, nullptr),
+            SQLITE_OK);
+  ASSERT_TRUE(fs::exists(db_path + "-wal"));
+  fs::copy_file(db_path, media / "study.sqlite");
+  fs::copy_file(db_path + "-wal", media / "study.sqlite-wal");
+  sqlite3_close(writer);
+  std::system(("mount -o remount,ro " + media.string()).c_str());
+  std::string message;
+  try {
+    ResultsDatabase reader((media / "study.sqlite").string(), ResultsDatabase::Mode::kReadOnly);
+  } catch (const drumix::Error& e) {
+    message = e.what();
+  }
+  std::system(("umount " + media.string()).c_str());
+  EXPECT_THAT(message, HasSubstr("its write-ahead log"));
+  EXPECT_THAT(message, HasSubstr("Copy the database and its -wal file"));
+}
+
 // Blocks and memberships round-trip; the views give per block the jobs with their factors as
 // columns and their index summaries; registering again replaces them.
 TEST_F(ResultsDatabaseTest, BlocksKeepTheirFactorsLevelsAndJobs) {
