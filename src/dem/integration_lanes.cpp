@@ -5,7 +5,6 @@
 namespace dem {
 namespace {
 
-using drumix::lanes::Mask;
 using drumix::lanes::Real;
 
 // Three registers of four consecutive 3-vectors (x0 y0 z0 x1 | y1 z1 x2 y2 | z2 x3 y3 z3).
@@ -42,12 +41,13 @@ DRUMIX_LANES Packed kick(double* velocity, const double* inverse, const double* 
 
 // The packed components by coordinate: (x0 x1 x2 x3), (y0 ..), (z0 ..).
 DRUMIX_LANES drumix::lanes::Vec3 unpack(const Packed& p) {
-  const Real x = __builtin_shuffle(__builtin_shuffle(p.r[0], p.r[1], Mask{0, 3, 6, 7}), p.r[2],
-                                   Mask{0, 1, 2, 5});
-  const Real y = __builtin_shuffle(__builtin_shuffle(p.r[0], p.r[1], Mask{1, 4, 7, 7}), p.r[2],
-                                   Mask{0, 1, 2, 6});
-  const Real z = __builtin_shuffle(__builtin_shuffle(p.r[0], p.r[1], Mask{2, 5, 5, 5}), p.r[2],
-                                   Mask{0, 1, 4, 7});
+  // __builtin_shufflevector: GCC 12 and clang both have it (clang has no __builtin_shuffle).
+  const Real x = __builtin_shufflevector(__builtin_shufflevector(p.r[0], p.r[1], 0, 3, 6, 7),
+                                         p.r[2], 0, 1, 2, 5);
+  const Real y = __builtin_shufflevector(__builtin_shufflevector(p.r[0], p.r[1], 1, 4, 7, 7),
+                                         p.r[2], 0, 1, 2, 6);
+  const Real z = __builtin_shufflevector(__builtin_shufflevector(p.r[0], p.r[1], 2, 5, 5, 5),
+                                         p.r[2], 0, 1, 4, 7);
   return {x, y, z};
 }
 
