@@ -229,7 +229,10 @@ std::vector<Case> factorial_cases(const nlohmann::ordered_json& block, std::size
   if (const auto it = block.find("case_replicates"); it != block.end()) {
     const std::string counts_pointer = pointer + "/case_replicates";
     if (!it->is_object()) at.fail(counts_pointer, "must be an object of case label → replicates");
-    for (const auto& [label, count] : it->items()) {
+    for (const auto& item : it->items()) {
+      // Names, not a structured binding: clang 14 (the fuzz build) lets no lambda capture one.
+      const std::string& label = item.key();
+      const auto& count = item.value();
       const std::string count_pointer = counts_pointer + "/" + escape_pointer_piece(label);
       const auto match =
           std::find_if(cases.begin(), cases.end(), [&](const Case& c) { return c.label == label; });
