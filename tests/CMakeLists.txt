@@ -1,3 +1,4 @@
+add_subdirectory(core)
 add_subdirectory(mixing)
 add_subdirectory(cli)
 add_subdirectory(contact)

@@ -18,7 +18,9 @@ namespace {
 constexpr std::string_view kDiskFull = "no space left on device while writing ";
 
 [[noreturn]] void fail(int error, const fs::path& path) {
-  throw Error("", write_failure(error, path));  // the message names the file
+  // The message names the file; a full disk is a kind of its own, for the executors to stop on.
+  throw Error("", write_failure(error, path),
+              error == ENOSPC || error == EDQUOT ? Error::Kind::kDiskFull : Error::Kind::kInput);
 }
 
 }  // namespace
@@ -26,6 +28,10 @@ constexpr std::string_view kDiskFull = "no space left on device while writing ";
 std::string write_failure(int error, const fs::path& path) {
   if (error == ENOSPC || error == EDQUOT) return std::string(kDiskFull) + path.string();
   return "cannot write " + path.string() + ": " + std::strerror(error);
+}
+
+bool is_disk_full(const Error& error) {
+  return error.kind() == Error::Kind::kDiskFull || is_disk_full(std::string_view(error.what()));
 }
 
 bool is_disk_full(std::string_view message) {

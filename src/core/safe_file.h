@@ -4,6 +4,8 @@
 #include <string>
 #include <string_view>
 
+#include "core/error.h"
+
 namespace drumix {
 
 // Crash-safe replacement of files, for every writer of drumix's outputs (checkpoints, snapshots'
@@ -34,7 +36,12 @@ std::string write_failure(int error, const std::filesystem::path& path);
 // Whether the filesystem holding `folder` has (next to) no room left: under 1 MiB for us.
 bool no_space_left(const std::filesystem::path& folder);
 
-// Whether an error message says the disk (or the quota) was full.
+// Whether an error is a full disk: of kind kDiskFull, as drumix throws where it meets ENOSPC,
+// EDQUOT or SQLITE_FULL, or (from a library that words it its own way) saying so.
+bool is_disk_full(const Error& error);
+
+// Whether a message says the disk (or the quota) was full: for text that crossed a process
+// boundary (a worker's Failed line) or came from a library.
 bool is_disk_full(std::string_view message);
 
 }  // namespace drumix

@@ -63,7 +63,7 @@ class LocalExecutor {
       } catch (const drumix::Error& e) {
         // The database's disk filled up (the coordinator's write, not a job's): stop every job
         // at a checkpoint, as for a job's full disk, instead of leaving them to die with us.
-        if (!drumix::is_disk_full(e.what())) throw;
+        if (!drumix::is_disk_full(e)) throw;
         book_.storage_full(e.what());
         return stop();
       }
@@ -264,7 +264,7 @@ class LocalExecutor {
       write();
       return true;
     } catch (const drumix::Error& e) {
-      if (!drumix::is_disk_full(e.what())) throw;
+      if (!drumix::is_disk_full(e)) throw;
       if (!logged_full_) book_.log(fmt::format("{}: {}", job.expanded.label, e.what()));
       logged_full_ = true;
       return false;

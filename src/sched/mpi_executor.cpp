@@ -259,7 +259,7 @@ int run_coordinator(const study::Study& study, const RunOptions& options,
       write();
       return true;
     } catch (const drumix::Error& e) {
-      if (!drumix::is_disk_full(e.what())) throw;
+      if (!drumix::is_disk_full(e)) throw;
       book.storage_full(e.what());
       return false;
     }

@@ -601,7 +601,8 @@ void write_checkpoint(const fs::path& folder, const Checkpoint& checkpoint) {
     fs::remove(partial, ec);
     // HDF5 words a full disk as its own internals ("bytes actually written = 1844..."): say it.
     if (error == ENOSPC || error == EDQUOT || drumix::no_space_left(folder)) {
-      throw drumix::Error("", drumix::write_failure(ENOSPC, current));
+      throw drumix::Error("", drumix::write_failure(ENOSPC, current),
+                          drumix::Error::Kind::kDiskFull);
     }
     throw;
   }
