@@ -23,9 +23,9 @@
 #include <vector>
 
 #include "core/parallel.h"
-#include "fnv_hash.h"
 #include "job/drum_run.h"
 #include "peak_memory.h"
+#include "state_hash.h"
 #include "study/drum_job.h"
 
 namespace {
@@ -44,21 +44,6 @@ class StateKeeper : public job::DrumJobSink {
   bool stop_at_rotation_;
   bool sampled_ = false;
 };
-
-std::uint64_t state_hash(const dem::EngineState& s) {
-  bench::FnvHash h;
-  h.add_all(s.id);
-  h.add_all(s.position);
-  h.add_all(s.velocity);
-  h.add_all(s.angular_velocity);
-  h.add_all(s.force);
-  h.add_all(s.torque);
-  for (const auto& p : s.pair_histories) h.add(p.values.data(), sizeof p.values);
-  for (const auto& w : s.wall_histories) h.add(w.values.data(), sizeof w.values);
-  h.add(&s.work_by_walls, sizeof s.work_by_walls);
-  h.add(&s.step, sizeof s.step);
-  return h.value();
-}
 
 }  // namespace
 
@@ -115,7 +100,7 @@ int main(int argc, char** argv) {
       const double wall =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       const double cpu = bench::cpu_seconds() - cpu0;
-      const std::uint64_t hash = state_hash(end.last->engine);
+      const std::uint64_t hash = bench::state_hash(end.last->engine);
       if (!first_hash) {
         first_hash = hash;
         base_wall = wall;

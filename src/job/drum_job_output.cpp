@@ -48,12 +48,11 @@ void write_section_picture(const study::DrumJob& job, const dem::Engine& engine,
                                  to_section(c + u + w), to_section(c - u + w)});
     }
   }
-  // The species' names as the scene gives them (build_drum_scene), with their diameters.
-  const bool bi = job.bed.dispersity == study::Dispersity::kBi;
-  for (std::size_t s = 0; s < 2; ++s) {
-    const char* name = bi ? (s == 0 ? "large" : "small") : (s == 0 ? "first" : "second");
+  // The species' names as the scene gives them, with their diameters.
+  const auto names = species_names(job);
+  for (std::size_t s = 0; s < names.size(); ++s) {
     picture.species_names.push_back(
-        fmt::format("{}, {:g} mm", name, 1000.0 * job.bed.diameters[s]));
+        fmt::format("{}, {:g} mm", names[s], 1000.0 * job.bed.diameters[s]));
   }
   const auto& p = engine.particles();
   const double large = 0.5 * std::max(job.bed.diameters[0], job.bed.diameters[1]);

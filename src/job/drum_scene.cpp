@@ -42,6 +42,11 @@ dem::DrumShape drum_shape(const study::DrumJob& job) {
   return drum;
 }
 
+std::array<std::string, 2> species_names(const study::DrumJob& job) {
+  if (job.bed.dispersity == study::Dispersity::kBi) return {"large", "small"};
+  return {"first", "second"};
+}
+
 std::vector<dem::Wall> drum_job_walls(const study::DrumJob& job) {
   const dem::DrumShape drum = drum_shape(job);
   std::vector<dem::Wall> walls = dem::drum_walls(drum);
@@ -60,9 +65,8 @@ std::vector<dem::Wall> drum_internals(const study::DrumJob& job) {
 DrumSetup prepare_drum(const study::DrumJob& job) {
   DrumSetup setup;
   dem::Scene& scene = setup.scene;
-  const bool bi = job.bed.dispersity == study::Dispersity::kBi;
-  scene.species = {{bi ? "large" : "first", job.bed.material},
-                   {bi ? "small" : "second", job.bed.material}};
+  const auto names = species_names(job);
+  scene.species = {{names[0], job.bed.material}, {names[1], job.bed.material}};
   scene.wall_materials = {job.drum.wall_material};
   const auto& c = job.contact;
   const contact::PairCoefficients bead_bead{c.restitution, c.friction_bead_bead, c.rolling_friction,

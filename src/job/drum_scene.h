@@ -1,6 +1,8 @@
 #pragma once
 
+#include <array>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "dem/drum.h"
@@ -14,6 +16,10 @@ namespace job {
 // The drum of a job as the engine sees it: its radius, width, internals and spin (rotation from
 // the end of settling, with the job's ramp).
 dem::DrumShape drum_shape(const study::DrumJob& job);
+
+// The names the scene gives the job's two species: "large" and "small" for a bi-disperse bed,
+// "first" and "second" for a mono-disperse one.
+std::array<std::string, 2> species_names(const study::DrumJob& job);
 
 // The drum's walls at rest, the splitter excepted: "drum" (mantle and end disks), "paddles" (the
 // shaft and paddles) when there are any, then one wall per STL file in the drum file's order.

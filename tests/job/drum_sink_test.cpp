@@ -29,20 +29,6 @@ using jobtest::json;
 using jobtest::resolve;
 using ::testing::HasSubstr;
 
-// A tiny job: a 100 x 30 mm ordinary drum with 60 + 60 beads of 6 mm (one wave), short fill and
-// settle, 0.5 s at 16 rpm; samples every 0.125 s and snapshots every 0.25 s. ~0.4 s of stepping
-// (~10 s under AddressSanitizer, where each test of the fixture below runs it once).
-json tiny_job() {
-  return {{"kind", "drum"},
-          {"name", "tiny"},
-          {"drum", {{"diameter", 0.1}, {"width", 0.03}}},
-          {"bed", {{"diameters", {0.006, 0.006}}, {"counts", {60, 60}}}},
-          {"protocol", {{"fill_time", 0.3}, {"settle_time", 0.3}}},
-          {"rotation", {{"rpm", 16}, {"duration", 0.5}}},
-          {"sampling", {{"every", 0.125}, {"lacey_grids", {{{"cartesian", {3, 2, 3}}}}}}},
-          {"snapshots", {{"every", 0.25}, {"pictures", true}}}};
-}
-
 std::string slurp(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
   std::ostringstream s;
@@ -62,7 +48,7 @@ class DrumJobOutputTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     folder_ = new fs::path(jobtest::fresh_folder("output"));
-    job_ = new study::DrumJob(resolve(tiny_job()));
+    job_ = new study::DrumJob(resolve(jobtest::tiny_drum_job()));
     output_ = new job::DrumJobOutput(*job_, *folder_ / "run");
     summary_ = new job::DrumJobSummary(job::run_drum_job(*job_, *output_));
     csv_before_commit_ = fs::exists(*folder_ / "run" / "samples.csv");
@@ -370,7 +356,7 @@ TEST_F(DrumJobOutputTest, SummaryMatchesTheJob) {
 }
 
 TEST(DrumJobOutput, NoSnapshotsMeansNoSeriesAndNoPictures) {
-  json j = tiny_job();
+  json j = jobtest::tiny_drum_job();
   j["rotation"]["duration"] = 0.1;
   j["sampling"]["every"] = 0.1;
   j["snapshots"] = {{"every", 0}};
@@ -388,7 +374,7 @@ TEST(DrumJobOutput, NoSnapshotsMeansNoSeriesAndNoPictures) {
 // --- the stop hook and determinism -----------------------------------------------------------
 
 TEST(DrumJobStop, StopRequestThrowsJobStoppedAtOnce) {
-  const auto job = resolve(tiny_job());
+  const auto job = resolve(jobtest::tiny_drum_job());
   jobtest::MemorySink sink;
   sink.stop_after_samples = 1;  // ask to stop once the sample at rotation time 0 is in
   EXPECT_THROW(job::run_drum_job(job, sink), job::JobStopped);
@@ -400,7 +386,7 @@ TEST(DrumJobStop, StopRequestThrowsJobStoppedAtOnce) {
 }
 
 TEST(DrumJobStop, StopDuringFillingStopsBeforeAnySample) {
-  const auto job = resolve(tiny_job());
+  const auto job = resolve(jobtest::tiny_drum_job());
   jobtest::MemorySink sink;
   sink.stop_after_samples = 0;  // at the first poll
   EXPECT_THROW(job::run_drum_job(job, sink), job::JobStopped);
@@ -413,7 +399,7 @@ TEST(DrumJobStop, StopDuringFillingStopsBeforeAnySample) {
 // threads_now, polled between chunks of steps): a job whose thread count changes every chunk,
 // 1 -> 2 -> 3 -> 1 ..., gives the samples and beds of one that ran on one thread throughout.
 TEST(DrumJobDeterminism, ChangingTheThreadsMidRunChangesNoBit) {
-  json j = tiny_job();
+  json j = jobtest::tiny_drum_job();
   j["rotation"]["duration"] = 0.2;
   j["sampling"]["every"] = 0.1;
   j["snapshots"] = {{"every", 0.1}, {"pictures", false}};
@@ -442,7 +428,7 @@ TEST(DrumJobDeterminism, ChangingTheThreadsMidRunChangesNoBit) {
 }
 
 TEST(DrumJobDeterminism, TwoRunsGiveBitIdenticalSamplesAndBeds) {
-  json j = tiny_job();
+  json j = jobtest::tiny_drum_job();
   j["rotation"]["duration"] = 0.2;
   j["sampling"]["every"] = 0.1;
   j["snapshots"] = {{"every", 0.1}, {"pictures", false}};

@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "../../bench/fnv_hash.h"
+#include "../../bench/state_hash.h"
 #include "job/drum_run.h"
 #include "job_test_support.h"
 
@@ -25,18 +25,14 @@ using jobtest::json;
 
 const fs::path kGolden = fs::path(DRUMIX_SOURCE_DIR) / "tests/data/golden/contact_models.json";
 
-// The tiny drum of the sink tests: 100 x 30 mm, 60 + 60 beads of 6 mm, 0.3 s fill and settle,
-// 0.5 s at 16 rpm, sampled every 0.125 s; ~0.4 s of stepping a model.
+// The sink tests' tiny drum (jobtest::tiny_drum_job) under the given contact models, with one
+// snapshot at the end of rotation, whose state is hashed.
 json tiny_job(const json& contact) {
-  return {{"kind", "drum"},
-          {"name", "golden"},
-          {"drum", {{"diameter", 0.1}, {"width", 0.03}}},
-          {"bed", {{"diameters", {0.006, 0.006}}, {"counts", {60, 60}}}},
-          {"protocol", {{"fill_time", 0.3}, {"settle_time", 0.3}}},
-          {"rotation", {{"rpm", 16}, {"duration", 0.5}}},
-          {"sampling", {{"every", 0.125}, {"lacey_grids", {{{"cartesian", {3, 2, 3}}}}}}},
-          {"snapshots", {{"every", 0.5}}},
-          {"contact", contact}};
+  json job = jobtest::tiny_drum_job();
+  job["name"] = "golden";
+  job["snapshots"] = {{"every", 0.5}};
+  job["contact"] = contact;
+  return job;
 }
 
 // The default models (hooke, history, no rolling resistance) and one change each: every normal,
@@ -53,25 +49,10 @@ const std::vector<std::pair<std::string, json>>& models() {
   return list;
 }
 
-// FNV-1a over every array of the engine's state (positions, velocities, forces, histories).
-std::uint64_t state_hash(const dem::EngineState& s) {
-  bench::FnvHash h;
-  h.add_all(s.id);
-  h.add_all(s.position);
-  h.add_all(s.velocity);
-  h.add_all(s.angular_velocity);
-  h.add_all(s.force);
-  h.add_all(s.torque);
-  for (const auto& p : s.pair_histories) h.add(p.values.data(), sizeof p.values);
-  for (const auto& w : s.wall_histories) h.add(w.values.data(), sizeof w.values);
-  h.add(&s.step, sizeof s.step);
-  return h.value();
-}
-
 class GoldenSink : public jobtest::MemorySink {
  public:
   void snapshot(double, const dem::Engine& engine) override {
-    last_hash = state_hash(engine.state());
+    last_hash = bench::state_hash(engine.state());
   }
   std::uint64_t last_hash = 0;
 };

@@ -42,6 +42,20 @@ inline study::DrumJob resolve(const json& j) {
   return study::resolve_drum_job(study::JsonDocument{inline_path(), j}, j);
 }
 
+// A tiny job: a 100 x 30 mm ordinary drum with 60 + 60 beads of 6 mm (one wave), short fill and
+// settle, 0.5 s at 16 rpm; samples every 0.125 s and snapshots every 0.25 s. ~0.4 s of stepping
+// (~10 s under AddressSanitizer).
+inline json tiny_drum_job() {
+  return {{"kind", "drum"},
+          {"name", "tiny"},
+          {"drum", {{"diameter", 0.1}, {"width", 0.03}}},
+          {"bed", {{"diameters", {0.006, 0.006}}, {"counts", {60, 60}}}},
+          {"protocol", {{"fill_time", 0.3}, {"settle_time", 0.3}}},
+          {"rotation", {{"rpm", 16}, {"duration", 0.5}}},
+          {"sampling", {{"every", 0.125}, {"lacey_grids", {{{"cartesian", {3, 2, 3}}}}}}},
+          {"snapshots", {{"every", 0.25}, {"pictures", true}}}};
+}
+
 // A folder of its own under the system's temporary folder, emptied first.
 inline std::filesystem::path fresh_folder(const std::string& name) {
   const auto folder = std::filesystem::temp_directory_path() /

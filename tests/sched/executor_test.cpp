@@ -14,6 +14,7 @@
 #include <string>
 #include <thread>
 
+#include "fake_study.h"
 #include "sched/local_executor.h"
 #include "sched/protocol.h"
 #include "sched/study_database.h"
@@ -27,14 +28,7 @@ namespace fs = std::filesystem;
 namespace p = protocol;
 using ::testing::HasSubstr;
 
-// Two jobs (10 and 20 rpm) of 1 s sampled every 0.5 s: 3 sample times each. Never simulated.
-constexpr const char* kStudy = R"({
-  "kind": "study", "name": "fake",
-  "base_job": {"kind": "drum", "drum": {"diameter": 0.1, "width": 0.03},
-               "bed": {"diameters": [0.006, 0.006]},
-               "rotation": {"rpm": 10, "duration": 1}, "sampling": {"every": 0.5}},
-  "design": [{"factors": {"rotation.rpm": [10, 20]}}]
-})";
+using fakes::kFakeStudy;
 
 class Executor : public ::testing::Test {
  protected:
@@ -45,7 +39,7 @@ class Executor : public ::testing::Test {
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     fs::current_path(dir_);  // results/ goes here (each test runs in its own process)
-    std::ofstream("study.json") << kStudy;
+    std::ofstream("study.json") << kFakeStudy;
     study_ = study::load_study("study.json");
     options_.jobs = 2;
     options_.retries = 0;

@@ -13,6 +13,7 @@
 #include <string>
 #include <thread>
 
+#include "fake_study.h"
 #include "sched/local_executor.h"
 #include "sched/mpi_executor.h"
 #include "sched/protocol.h"
@@ -26,14 +27,7 @@ namespace fs = std::filesystem;
 namespace p = protocol;
 using ::testing::HasSubstr;
 
-// Two jobs of 1 s sampled every 0.5 s, never simulated.
-constexpr const char* kStudy = R"({
-  "kind": "study", "name": "fake",
-  "base_job": {"kind": "drum", "drum": {"diameter": 0.1, "width": 0.03},
-               "bed": {"diameters": [0.006, 0.006]},
-               "rotation": {"rpm": 10, "duration": 1}, "sampling": {"every": 0.5}},
-  "design": [{"factors": {"rotation.rpm": [10, 20]}}]
-})";
+using fakes::kFakeStudy;
 
 bool inside_mpirun() { return std::getenv("DRUMIX_MPI_TEST_DIR") != nullptr; }
 
@@ -42,7 +36,7 @@ bool inside_mpirun() { return std::getenv("DRUMIX_MPI_TEST_DIR") != nullptr; }
 int run_as_ranks(const fs::path& dir) {
   fs::remove_all(dir);
   fs::create_directories(dir);
-  std::ofstream(dir / "study.json") << kStudy;
+  std::ofstream(dir / "study.json") << kFakeStudy;
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
   const std::string filter = std::string(info->test_suite_name()) + "." + info->name();
   const std::string command =
