@@ -1019,14 +1019,13 @@ void ResultsDatabase::register_blocks(const std::string& study,
                                       const std::vector<BlockRecord>& blocks,
                                       const std::vector<BlockMember>& members) {
   Transaction transaction(*this);
-  const std::int64_t base = kStoredNumberBase;
   // The design may have changed since the last registration: its blocks are written anew.
   impl_->prepare("DELETE FROM study_blocks WHERE study = ?1").bind(1, study).run();
   for (std::size_t b = 0; b < blocks.size(); ++b) {
     const BlockRecord& block = blocks[b];
     impl_->prepare("INSERT INTO study_blocks (study, block, label, kind) VALUES (?1, ?2, ?3, ?4)")
         .bind(1, study)
-        .bind(2, static_cast<std::int64_t>(b) + base)
+        .bind(2, static_cast<std::int64_t>(b) + kStoredNumberBase)
         .bind(3, block.label)
         .bind(4, block.kind)
         .run();
@@ -1038,7 +1037,7 @@ void ResultsDatabase::register_blocks(const std::string& study,
                 "INSERT INTO block_factors (study, block, factor, factor_position, "
                 "level_position, level_text, level_num) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)")
             .bind(1, study)
-            .bind(2, static_cast<std::int64_t>(b) + base)
+            .bind(2, static_cast<std::int64_t>(b) + kStoredNumberBase)
             .bind(3, factor.factor)
             .bind(4, static_cast<std::int64_t>(f))
             .bind(5, static_cast<std::int64_t>(l))
@@ -1055,11 +1054,11 @@ void ResultsDatabase::register_blocks(const std::string& study,
             "INSERT INTO block_jobs (study, block, job, label, case_label, replicate, position) "
             "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7) ON CONFLICT (study, block, job) DO NOTHING")
         .bind(1, study)
-        .bind(2, static_cast<std::int64_t>(member.block) + base)
+        .bind(2, static_cast<std::int64_t>(member.block) + kStoredNumberBase)
         .bind(3, member.job)
         .bind(4, member.label)
         .bind(5, member.case_label.empty() ? member.label : member.case_label)
-        .bind(6, static_cast<std::int64_t>(member.replicate) + base)
+        .bind(6, static_cast<std::int64_t>(member.replicate) + kStoredNumberBase)
         .bind(7, static_cast<std::int64_t>(member.position))
         .run();
   }
@@ -1068,17 +1067,17 @@ void ResultsDatabase::register_blocks(const std::string& study,
 
 std::vector<BlockRecord> ResultsDatabase::blocks(const std::string& study) const {
   std::vector<BlockRecord> blocks;
-  const std::int64_t base = kStoredNumberBase;
   // A stored number as an index into `blocks`; a number out of range is a damaged database.
   const auto block_index = [&](std::int64_t number) {
-    if (number < base || number - base >= static_cast<std::int64_t>(blocks.size())) {
+    if (number < kStoredNumberBase ||
+        number - kStoredNumberBase >= static_cast<std::int64_t>(blocks.size())) {
       throw drumix::Error(impl_->path,
                           fmt::format("block {} of study '{}' is not one of its {} "
                                       "blocks",
                                       number, study, blocks.size()),
                           drumix::Error::Kind::kInput);
     }
-    return static_cast<std::size_t>(number - base);
+    return static_cast<std::size_t>(number - kStoredNumberBase);
   };
   Statement statement =
       impl_->prepare("SELECT label, kind FROM study_blocks WHERE study = ?1 ORDER BY block");
@@ -1101,7 +1100,7 @@ std::vector<BlockRecord> ResultsDatabase::blocks(const std::string& study) const
       "block, position");
   jobs.bind(1, study);
   while (jobs.step()) {
-    const std::int64_t replicate = jobs.integer(4) - base;
+    const std::int64_t replicate = jobs.integer(4) - kStoredNumberBase;
     blocks[block_index(jobs.integer(0))].jobs.push_back(
         {jobs.text(1), jobs.text(2), jobs.text(3),
          static_cast<std::size_t>(std::max<std::int64_t>(replicate, 0))});
@@ -1112,7 +1111,6 @@ std::vector<BlockRecord> ResultsDatabase::blocks(const std::string& study) const
 void ResultsDatabase::register_published(const std::string& study,
                                          const std::optional<PublishedRecord>& record) {
   Transaction transaction(*this);
-  const std::int64_t base = kStoredNumberBase;
   impl_->prepare("DELETE FROM study_published WHERE study = ?1").bind(1, study).run();
   if (record) {
     impl_
@@ -1132,7 +1130,7 @@ void ResultsDatabase::register_published(const std::string& study,
               "where_text) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13)")
           .bind(1, study)
           .bind(2, static_cast<std::int64_t>(k))
-          .bind(3, static_cast<std::int64_t>(f.block) + base)
+          .bind(3, static_cast<std::int64_t>(f.block) + kStoredNumberBase)
           .bind(4, f.block_label)
           .bind(5, f.factor)
           .bind(6, f.kind)
@@ -1151,7 +1149,6 @@ void ResultsDatabase::register_published(const std::string& study,
 
 std::optional<PublishedRecord> ResultsDatabase::published(const std::string& study) const {
   std::optional<PublishedRecord> record;
-  const std::int64_t base = kStoredNumberBase;
   {
     Statement statement =
         impl_->prepare("SELECT source, note, scope FROM study_published WHERE study = ?1");
@@ -1169,11 +1166,12 @@ std::optional<PublishedRecord> ResultsDatabase::published(const std::string& stu
       return findings.is_null(column) ? std::nullopt
                                       : std::optional<std::string>(findings.text(column));
     };
-    record->findings.push_back(
-        {static_cast<std::size_t>(std::max<std::int64_t>(findings.integer(0) - base, 0)),
-         findings.text(1), findings.text(2), findings.text(3), findings.text(4), optional_text(5),
-         optional_text(6), findings.text(7), findings.optional_real(8), findings.text(9),
-         findings.text(10)});
+    record->findings.push_back({static_cast<std::size_t>(std::max<std::int64_t>(
+                                    findings.integer(0) - kStoredNumberBase, 0)),
+                                findings.text(1), findings.text(2), findings.text(3),
+                                findings.text(4), optional_text(5), optional_text(6),
+                                findings.text(7), findings.optional_real(8), findings.text(9),
+                                findings.text(10)});
   }
   return record;
 }
