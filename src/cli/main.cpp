@@ -11,6 +11,7 @@
 #include "cli/study_commands.h"
 #include "core/error.h"
 #include "core/version.h"
+#include "sched/stop_signal.h"
 
 namespace {
 
@@ -38,10 +39,7 @@ int main(int argc, char** argv) {
   // `run` stops a study cleanly on SIGTERM and SIGINT (exit 0 and 130, jobs checkpointed), once
   // its handler is in place: until then the signals are held back, not left to kill drumix
   // while it parses and loads the study. Every other command lets them act at once.
-  sigset_t stop_signals;
-  sigemptyset(&stop_signals);
-  sigaddset(&stop_signals, SIGINT);
-  sigaddset(&stop_signals, SIGTERM);
+  const sigset_t stop_signals = sched::stop_signal_set();
   sigprocmask(SIG_BLOCK, &stop_signals, nullptr);
   if (argc < 2 || std::string_view(argv[1]) != "run") {
     sigprocmask(SIG_UNBLOCK, &stop_signals, nullptr);

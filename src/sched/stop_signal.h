@@ -1,6 +1,12 @@
 #pragma once
 
+#include <csignal>
+
 namespace sched {
+
+// The signals that stop a run, SIGINT and SIGTERM, as a set: `drumix` holds them back from the
+// start of main() until `run` has installed its handlers (install_stop_handlers releases them).
+sigset_t stop_signal_set();
 
 // SIGINT and SIGTERM ask a study run to stop: workers checkpoint, jobs are marked interrupted and
 // the run exits 0 (SIGTERM, as Slurm sends before a time limit) or 130 (SIGINT). The handlers are
