@@ -11,7 +11,7 @@ foreach(schema scene job drum material study packing)
 endforeach()
 
 drumix_module(study
-  SOURCES json_document.cpp scene_spec.cpp design_expansion.cpp job_id.cpp drum_job.cpp packing_table.cpp safe_name.cpp study_spec.cpp published_findings.cpp makespan.cpp rate_estimate.cpp ${schema_sources}
+  SOURCES json_document.cpp scene_spec.cpp design_expansion.cpp job_id.cpp drum_job.cpp packing_table.cpp safe_name.cpp study_spec.cpp published_findings.cpp makespan.cpp core_sharing.cpp rate_estimate.cpp ${schema_sources}
   DEPENDS drumix_core drumix_dem drumix_geometry nlohmann_json::nlohmann_json valijson fmt::fmt
           OpenSSL::Crypto)
 

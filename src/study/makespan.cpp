@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <functional>
 
+#include "study/core_sharing.h"
+
 namespace study {
 
 double ThreadModel::efficiency(int threads) const {
@@ -56,29 +58,23 @@ Makespan projected_makespan(std::vector<double> job_core_hours, int cores, int n
       if (free[node] == 0) break;
       const std::size_t waiting = job_core_hours.size() - next;
       // The jobs that can start on this node with this one: one per free core at most.
-      const int starting =
-          static_cast<int>(std::min<std::size_t>(waiting, static_cast<std::size_t>(free[node])));
-      // A remainder to the first of them, the largest, as drumix run does.
-      const int threads = std::max(1, (free[node] + starting - 1) / std::max(1, starting));
+      const int threads = threads_for_starting_job(
+          free[node], std::min<std::size_t>(waiting, static_cast<std::size_t>(free[node])));
       running.push_back({next, job_core_hours[next], static_cast<int>(node), threads});
       free[node] -= threads;
       ++next;
     }
-    // No job waits: each node's cores go to the jobs it runs, an equal share each and one more
-    // for those with the most left (as the executors share them).
+    // No job waits: each node's cores go to the jobs it runs, as drumix run shares them.
     if (next == job_core_hours.size()) {
       std::vector<std::vector<Running*>> on_node(static_cast<std::size_t>(nodes));
       for (Running& r : running) on_node[static_cast<std::size_t>(r.node)].push_back(&r);
       for (std::size_t node = 0; node < on_node.size(); ++node) {
         auto& jobs = on_node[node];
         if (jobs.empty()) continue;
-        std::stable_sort(jobs.begin(), jobs.end(),
-                         [](const Running* a, const Running* b) { return a->left > b->left; });
-        const int count = static_cast<int>(jobs.size());
-        for (int k = 0; k < count; ++k) {
-          jobs[static_cast<std::size_t>(k)]->threads =
-              std::max(1, cores / count + (k < cores % count ? 1 : 0));
-        }
+        std::vector<RunningJob> shares;
+        for (const Running* r : jobs) shares.push_back({r->left, r->threads});
+        const std::vector<int> threads = shared_threads(cores, shares);
+        for (std::size_t k = 0; k < jobs.size(); ++k) jobs[k]->threads = threads[k];
         free[node] = 0;  // (a node runs at most one job per core)
       }
     }
