@@ -18,10 +18,12 @@
 #include "report/study_report.h"
 #include "sched/local_executor.h"
 #include "sched/mpi_executor.h"
+#include "sched/srun_executor.h"
 #include "sched/stop_signal.h"
 #include "sched/study_database.h"
 #include "sched/study_lock.h"
 #include "sched/usable_cores.h"
+#include "sched/worker_command.h"
 #include "store/results_database.h"
 #include "study/json_document.h"
 #include "study/makespan.h"
@@ -43,6 +45,8 @@ struct StudyOptions {
   int retries = 1;
   double checkpoint_every = 5.0;
   int threads_per_job = 0;
+  std::string
+      launcher;   // run --launcher; empty: mpi under mpirun/srun with several ranks, else local
   int cores = 0;  // plan --cores
   int nodes = 1;
   std::string sql;
@@ -50,6 +54,10 @@ struct StudyOptions {
   std::string format;
   bool list_job_folders = false;        // status --jobs
   std::vector<std::string> query_args;  // query [STUDY.json] SQL
+  std::string job;                      // worker --job
+  int threads = 1;                      // worker --threads
+  int protocol_fd = 1;                  // worker --protocol-fd
+  int grant_fd = -1;                    // worker --grant-fd
 };
 
 // The database of a study file, or the one given.
@@ -262,8 +270,12 @@ void run_run(const StudyOptions& o) {
   options.retries = o.retries;
   options.checkpoint_every = o.checkpoint_every;
   options.threads_per_job = o.threads_per_job;
-  command_exit_code() = sched::launched_with_several_ranks() ? sched::run_study_mpi(s, options)
-                                                             : sched::run_study(s, options);
+  const std::string launcher = !o.launcher.empty()                    ? o.launcher
+                               : sched::launched_with_several_ranks() ? "mpi"
+                                                                      : "local";
+  command_exit_code() = launcher == "mpi"    ? sched::run_study_mpi(s, options)
+                        : launcher == "srun" ? sched::run_study_srun(s, options)
+                                             : sched::run_study(s, options);
 }
 
 // status --jobs: each job's label, state and folder (beside the database, as `drumix run` lays
@@ -503,7 +515,36 @@ void add_study_commands(CLI::App& app) {
                   "each while jobs wait, then among the running jobs as others end; under "
                   "mpirun per node). Results do not depend on it")
       ->check(thread_count());
+  run->add_option("--launcher", o->launcher,
+                  "What runs the jobs: local (worker processes on this machine), mpi (the ranks "
+                  "of mpirun: rank 0 coordinates), srun (each job a step of the Slurm allocation "
+                  "this runs in; docs/cluster.md). Default: mpi when started with several ranks, "
+                  "else local")
+      ->check(CLI::IsMember({"local", "mpi", "srun"}));
   run->callback([o] { run_run(*o); });
+
+  CLI::App* worker = app.add_subcommand(
+      "worker",
+      "Run one job of a study and stream its results as protocol lines (what `drumix run` "
+      "starts for each job; docs/commands.md)");
+  worker->add_option("STUDY", o->target, "Study file (JSON)")->required();
+  worker->add_option("--job", o->job, "The job's id (drumix plan lists them)")->required();
+  worker->add_option("--threads", o->threads, "Engine threads to start on (default 1)")
+      ->check(thread_count());
+  worker
+      ->add_option("--checkpoint-every", o->checkpoint_every,
+                   "Simulated seconds between checkpoints (default 5; 0: none)")
+      ->check(CLI::NonNegativeNumber);
+  worker
+      ->add_option("--protocol-fd", o->protocol_fd,
+                   "Descriptor the protocol lines go to (default 1, standard output)")
+      ->check(CLI::NonNegativeNumber);
+  worker->add_option("--grant-fd", o->grant_fd,
+                     "Descriptor the coordinator's thread grants come on (default: none)");
+  worker->callback([o] {
+    sched::run_worker_command(o->target, o->job, o->threads, o->checkpoint_every, o->protocol_fd,
+                              o->grant_fd);
+  });
 
   CLI::App* status = app.add_subcommand(
       "status", "Jobs of the study by state, with attempts, errors and progress");

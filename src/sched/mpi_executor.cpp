@@ -9,18 +9,17 @@
 #include <chrono>
 #include <csignal>
 #include <cstdlib>
-#include <deque>
 #include <filesystem>
 #include <iostream>
 #include <map>
-#include <set>
 #include <thread>
 #include <vector>
 
 #include "core/error.h"
-#include "core/safe_file.h"
+#include "sched/coordinator.h"
+#include "sched/launcher.h"
+#include "sched/local_executor.h"
 #include "sched/stop_signal.h"
-#include "sched/study_book.h"
 #include "sched/study_database.h"
 #include "sched/worker.h"
 #include "sched/worker_exit.h"
@@ -35,7 +34,7 @@ using Clock = std::chrono::steady_clock;
 constexpr int kReady = 1;     // worker -> 0: idle, give me a job (no payload)
 constexpr int kLines = 2;     // worker -> 0: protocol text of its current job
 constexpr int kFinished = 3;  // worker -> 0: int exit status of its current job
-constexpr int kJob = 4;       // 0 -> worker: int index of the job in the study
+constexpr int kJob = 4;       // 0 -> worker: int index of the job in the study, int threads
 constexpr int kStop = 5;      // 0 -> worker: no more jobs, finish
 constexpr int kThreads = 6;   // 0 -> worker: int engine threads of its current job from now on
 // 0 -> worker: drop the current job, whose output broke the protocol: its series can no longer be
@@ -99,12 +98,12 @@ bool received(int tag) {
   return true;
 }
 
-// The next kJob or kStop from rank 0; an order about a job that has already ended (a grant, an
-// abandon, a stop at a checkpoint) is dropped.
-int receive_order(int& index) {
+// The next kJob or kStop from rank 0 (a job's index and threads); an order about a job that has
+// already ended (a grant, an abandon, a stop at a checkpoint) is dropped.
+int receive_order(int (&job)[2]) {
   while (true) {
     MPI_Status status;
-    MPI_Recv(&index, 1, MPI_INT, 0, MPI_ANY_TAG, MPI_COMM_WORLD, &status);
+    MPI_Recv(job, 2, MPI_INT, 0, MPI_ANY_TAG, MPI_COMM_WORLD, &status);
     if (status.MPI_TAG != kThreads && status.MPI_TAG != kAbandon &&
         status.MPI_TAG != kCheckpointStop) {
       return status.MPI_TAG;
@@ -115,12 +114,12 @@ int receive_order(int& index) {
 int run_worker_rank(const study::Study& study, const RunOptions& options) {
   while (true) {
     MPI_Send(nullptr, 0, MPI_CHAR, 0, kReady, MPI_COMM_WORLD);
-    int index = -1;
-    if (receive_order(index) == kStop) return 0;
-    const study::StudyJob& job = study.jobs.at(static_cast<std::size_t>(index));
+    int order[2] = {-1, 1};
+    if (receive_order(order) == kStop) return 0;
+    const study::StudyJob& job = study.jobs.at(static_cast<std::size_t>(order[0]));
     const std::string folder = job_folder(study, job);
     std::filesystem::create_directories(folder);
-    int threads = std::max(1, options.threads_per_job);
+    int threads = std::max(1, order[1]);
     JobChannel channel;
     bool abandoned = false;
     bool told_to_stop = false;
@@ -138,215 +137,190 @@ int run_worker_rank(const study::Study& study, const RunOptions& options) {
     MPI_Send(&code, 1, MPI_INT, 0, kFinished, MPI_COMM_WORLD);
     if (code == kWorkerStopped) {
       // Stopped by a signal: wait for rank 0's stop, take no new job.
-      while (receive_order(index) != kStop) {
+      while (receive_order(order) != kStop) {
       }
       return 0;
     }
   }
 }
 
-// Once no job waits, rank 0 shares each node's CPUs among the ranks of that node that still run
-// a job, as the local executor shares a machine's: an equal share each, one more for those with
-// the most work left. A rank runs only on its own CPU set (its affinity), so the ranks share by
-// set: those that may run on the same CPUs share those CPUs (all of them, for ranks left unbound:
-// launch with --bind-to none), and a rank bound to one core stays on one thread. CPUs of idle
-// ranks that no busy rank may run on stay idle; a node whose busy ranks' sets overlap only in
-// part is left as it is.
-class NodeCoreSharing {
+// The worker ranks as a launcher for the coordinator on rank 0. Each rank runs one job at a time.
+// The ranks of a node that may run on the same CPUs (all of them, for ranks left unbound: launch
+// with --bind-to none) form one core pool of those CPUs, so that once no job waits the
+// coordinator can grow the node's running jobs onto the CPUs of idle ranks; a rank bound to one
+// core is a pool of one core, and on a node whose ranks' CPU sets overlap only in part (whose
+// CPUs are whose?) each rank is a pool of one core.
+class MpiLauncher final : public Launcher {
  public:
-  explicit NodeCoreSharing(std::vector<RankPlace> places) : places_(std::move(places)) {}
-
-  void share(const std::map<int, const study::StudyJob*>& busy, StudyBook& book) {
-    // The busy ranks of each node, grouped by their CPU set: ranks left unbound all have the
-    // node's (or the allocation's); ranks bound to a socket, that socket's.
-    std::map<int, std::vector<CpuGroup>> groups;  // by node
-    for (const auto& [rank, job] : busy) {
-      const RankPlace& place = places_[static_cast<std::size_t>(rank)];
-      auto& node = groups[place.node];
-      auto group = std::find_if(node.begin(), node.end(),
-                                [&](const CpuGroup& g) { return CPU_EQUAL(&g.cpus, &place.cpus); });
-      if (group == node.end()) group = node.insert(node.end(), CpuGroup{place.cpus, {}});
-      group->ranks.push_back(rank);
+  MpiLauncher(const study::Study& study, const std::vector<RankPlace>& places) : study_(study) {
+    for (std::size_t k = 0; k < study.jobs.size(); ++k) index_of_[&study.jobs[k]] = k;
+    const int ranks = static_cast<int>(places.size());
+    rank_.resize(static_cast<std::size_t>(ranks));
+    // The worker ranks of each node, grouped by their CPU set.
+    std::map<int, std::vector<std::vector<int>>> groups;  // by node: rank lists
+    for (int rank = 1; rank < ranks; ++rank) {
+      auto& node = groups[places[static_cast<std::size_t>(rank)].node];
+      auto same = std::find_if(node.begin(), node.end(), [&](const std::vector<int>& g) {
+        return CPU_EQUAL(&places[static_cast<std::size_t>(g.front())].cpus,
+                         &places[static_cast<std::size_t>(rank)].cpus);
+      });
+      if (same == node.end()) same = node.insert(node.end(), std::vector<int>{});
+      same->push_back(rank);
     }
-    for (auto& [node, node_groups] : groups) {
-      if (!disjoint(node_groups)) continue;  // CPU sets that overlap in part: whose are whose?
-      for (auto& group : node_groups) share_set(group.cpus, group.ranks, busy, book);
+    for (const auto& [node, node_groups] : groups) {
+      const bool disjoint = sets_disjoint(node_groups, places);
+      for (const auto& group : node_groups) {
+        if (disjoint) {
+          const int cpus = CPU_COUNT(&places[static_cast<std::size_t>(group.front())].cpus);
+          pool_cores_.push_back(std::max(1, cpus));
+          for (const int rank : group)
+            rank_[static_cast<std::size_t>(rank)].pool = pool_cores_.size() - 1;
+        } else {
+          for (const int rank : group) {
+            pool_cores_.push_back(1);
+            rank_[static_cast<std::size_t>(rank)].pool = pool_cores_.size() - 1;
+          }
+        }
+      }
     }
   }
-  // A rank took a new job: it starts on one thread again.
-  void started(int rank) { granted_[rank] = 1; }
+
+  std::vector<CorePool> pools() const override {
+    std::vector<CorePool> pools;
+    for (const int cores : pool_cores_) pools.push_back(CorePool{cores, 0});
+    for (std::size_t rank = 1; rank < rank_.size(); ++rank) {
+      if (rank_[rank].idle()) ++pools[rank_[rank].pool].slots;
+    }
+    return pools;
+  }
+  bool resizes_running_jobs() const override { return true; }
+
+  WorkerId start(const study::StudyJob& job, std::size_t pool, int threads) override {
+    // An idle rank of the pool, one that has said it is ready first.
+    int chosen = -1;
+    for (std::size_t rank = 1; rank < rank_.size(); ++rank) {
+      const RankState& r = rank_[rank];
+      if (r.pool != pool || !r.idle()) continue;
+      if (chosen < 0 || (r.ready && !rank_[static_cast<std::size_t>(chosen)].ready)) {
+        chosen = static_cast<int>(rank);
+      }
+    }
+    if (chosen < 0)
+      throw drumix::Error("drumix run", "no idle MPI rank in the pool",
+                          drumix::Error::Kind::kInternal);
+    RankState& r = rank_[static_cast<std::size_t>(chosen)];
+    if (!r.ready) {
+      // It is between jobs and says so at once (kReady follows its kFinished, or its start).
+      MPI_Recv(nullptr, 0, MPI_CHAR, chosen, kReady, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+    }
+    r.ready = false;
+    r.busy = true;
+    int order[2] = {static_cast<int>(index_of_.at(&job)), std::max(1, threads)};
+    MPI_Send(order, 2, MPI_INT, chosen, kJob, MPI_COMM_WORLD);
+    return chosen;
+  }
+  std::string where(WorkerId worker) const override { return fmt::format("MPI rank {}", worker); }
+  bool grant(WorkerId worker, int threads) override {
+    MPI_Send(&threads, 1, MPI_INT, worker, kThreads, MPI_COMM_WORLD);
+    return true;
+  }
+  void stop(WorkerId worker) override { order(worker, kCheckpointStop); }
+  void abandon(WorkerId worker) override { order(worker, kAbandon); }
+
+  std::vector<LauncherEvent> wait(std::chrono::milliseconds timeout) override {
+    std::vector<LauncherEvent> events;
+    const auto give_up = Clock::now() + timeout;
+    while (events.empty() && Clock::now() < give_up) {
+      int flag = 0;
+      MPI_Status status;
+      MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &status);
+      if (!flag) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+        continue;
+      }
+      for (; flag; MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &status)) {
+        receive(status, events);
+      }
+    }
+    return events;
+  }
+
+  // Every rank that has not left takes its kStop once it is idle (it says kReady).
+  void finish() override {
+    for (std::size_t rank = 1; rank < rank_.size(); ++rank) {
+      RankState& r = rank_[rank];
+      if (r.gone) continue;
+      if (!r.ready) {
+        MPI_Recv(nullptr, 0, MPI_CHAR, static_cast<int>(rank), kReady, MPI_COMM_WORLD,
+                 MPI_STATUS_IGNORE);
+      }
+      order(static_cast<int>(rank), kStop);
+      r.gone = true;
+    }
+  }
 
  private:
-  struct CpuGroup {
-    cpu_set_t cpus;
-    std::vector<int> ranks;
+  struct RankState {
+    std::size_t pool = 0;
+    bool busy = false;   // runs a job
+    bool ready = false;  // its kReady has come and no job was sent since
+    bool gone = false;   // told kStop: it takes no more jobs
+    bool idle() const { return !busy && !gone; }
   };
 
-  static bool disjoint(const std::vector<CpuGroup>& groups) {
+  static bool sets_disjoint(const std::vector<std::vector<int>>& groups,
+                            const std::vector<RankPlace>& places) {
     for (std::size_t a = 0; a < groups.size(); ++a) {
       for (std::size_t b = a + 1; b < groups.size(); ++b) {
         cpu_set_t both;
-        CPU_AND(&both, &groups[a].cpus, &groups[b].cpus);
+        CPU_AND(&both, &places[static_cast<std::size_t>(groups[a].front())].cpus,
+                &places[static_cast<std::size_t>(groups[b].front())].cpus);
         if (CPU_COUNT(&both) > 0) return false;
       }
     }
     return true;
   }
 
-  // The CPUs of `set` among the busy ranks that may run on exactly those: an equal share each,
-  // one more for those with the most work left (as much left: those on more threads already).
-  void share_set(const cpu_set_t& set, std::vector<int>& ranks,
-                 const std::map<int, const study::StudyJob*>& busy, StudyBook& book) {
-    const int total = CPU_COUNT(&set);
-    const int count = static_cast<int>(ranks.size());
-    if (count >= total) return;
-    const auto left = [&](int r) {
-      const study::StudyJob& job = *busy.at(r);
-      return job.estimated_core_hours * book.fraction_left(job);
-    };
-    std::stable_sort(ranks.begin(), ranks.end(), [&](int a, int b) {
-      if (left(a) != left(b)) return left(a) > left(b);
-      return granted(a) > granted(b);
-    });
-    for (int k = 0; k < count; ++k) {
-      const int rank = ranks[static_cast<std::size_t>(k)];
-      int threads = total / count + (k < total % count ? 1 : 0);
-      if (threads == granted(rank)) continue;
-      book.threads_granted(*busy.at(rank), threads, granted(rank),
-                           fmt::format(" on MPI rank {}", rank));
-      granted_[rank] = threads;
-      MPI_Send(&threads, 1, MPI_INT, rank, kThreads, MPI_COMM_WORLD);
-    }
-  }
-
-  int granted(int rank) const {
-    const auto found = granted_.find(rank);
-    return found == granted_.end() ? 1 : found->second;
-  }
-
-  std::vector<RankPlace> places_;
-  std::map<int, int> granted_;  // rank -> the threads its current job runs on
-};
-
-int run_coordinator(const study::Study& study, const RunOptions& options,
-                    std::vector<RankPlace> places) {
-  const int ranks = rank_count();
-  NodeCoreSharing sharing(std::move(places));
-  const bool share_cores = options.threads_per_job <= 0;
-  RunOptions o = options;
-  StudyBook book(study, o.database, o.retries);
-  const auto queued = book.open(static_cast<std::size_t>(ranks - 1));
-  std::map<const study::StudyJob*, std::size_t> index_of;
-  for (std::size_t k = 0; k < study.jobs.size(); ++k) index_of[&study.jobs[k]] = k;
-  std::deque<const study::StudyJob*> queue(queued.begin(), queued.end());
-  std::map<int, const study::StudyJob*> busy;  // rank -> its job
-  int stopped_ranks = 0;
-  bool stopping = false;
-  Clock::time_point last_status = Clock::now();
-  std::set<int> abandoned;  // ranks told to drop their job (kAbandon)
-  const auto order = [](int rank, int tag) {
+  static void order(int rank, int tag) {
     int none = 0;
     MPI_Send(&none, 1, MPI_INT, rank, tag, MPI_COMM_WORLD);
-  };
-  const auto stop_rank = [&](int rank) {
-    order(rank, kStop);
-    ++stopped_ranks;
-  };
-  // A write to the database that may meet a full disk (the coordinator's, not a job's): false when
-  // it did, and the study then stops as the local executor's does, every job at a checkpoint.
-  const auto record = [&](auto write) {
-    try {
-      write();
-      return true;
-    } catch (const drumix::Error& e) {
-      if (!drumix::is_disk_full(e)) throw;
-      book.storage_full(e.what());
-      return false;
-    }
-  };
-  while (stopped_ranks < ranks - 1) {
-    if (!book.disk_full().empty() && !stopping) {
-      stopping = true;
-      book.log(
-          fmt::format("{}: stopping {} running job(s) at a checkpoint; free space, then run "
-                      "the same command to resume",
-                      book.disk_full(), busy.size()));
-      for (const auto& [rank, job] : busy) order(rank, kCheckpointStop);
-    }
-    if (stop_signal() != 0 && !stopping) {
-      stopping = true;
-      book.log(
-          fmt::format("{}: every rank checkpoints its job and stops; run the same command "
-                      "to resume",
-                      stop_signal() == SIGINT ? "interrupted" : "terminated"));
-    }
-    int flag = 0;
-    MPI_Status status;
-    MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &status);
-    if (!flag) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(5));
-      if (Clock::now() - last_status > std::chrono::seconds(30)) {
-        last_status = Clock::now();
-        book.print_status(queue.size());
-      }
-      continue;
-    }
+  }
+
+  void receive(const MPI_Status& status, std::vector<LauncherEvent>& events) {
     const int source = status.MPI_SOURCE;
+    RankState& r = rank_[static_cast<std::size_t>(source)];
     if (status.MPI_TAG == kReady) {
       MPI_Recv(nullptr, 0, MPI_CHAR, source, kReady, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-      if (stopping || queue.empty()) {
-        stop_rank(source);
-        // This rank's CPUs are free now: the node's running jobs may take them.
-        if (share_cores && !stopping) sharing.share(busy, book);
-        continue;
-      }
-      const study::StudyJob* job = queue.front();
-      if (!record(
-              [&] { book.started(*job, fmt::format("mpi rank {} pid {}", source, ::getpid())); })) {
-        stop_rank(source);  // the job stays queued, in the database as it was
-        continue;
-      }
-      queue.pop_front();
-      busy[source] = job;
-      sharing.started(source);
-      int index = static_cast<int>(index_of[job]);
-      MPI_Send(&index, 1, MPI_INT, source, kJob, MPI_COMM_WORLD);
+      r.ready = true;
     } else if (status.MPI_TAG == kLines) {
       int count = 0;
       MPI_Get_count(&status, MPI_CHAR, &count);
       std::string text(static_cast<std::size_t>(count), '\0');
       MPI_Recv(text.data(), count, MPI_CHAR, source, kLines, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-      bool trusted = true;
-      record([&] { trusted = book.output(*busy.at(source), text); });
-      // A malformed line fails the job (the book has logged why): the rank drops it at its next
-      // step, as the local executor kills such a worker.
-      if (!trusted && abandoned.insert(source).second) order(source, kAbandon);
+      events.push_back(LauncherEvent::output(source, std::move(text)));
     } else if (status.MPI_TAG == kFinished) {
       int code = 0;
       MPI_Recv(&code, 1, MPI_INT, source, kFinished, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-      const study::StudyJob* job = busy.at(source);
-      busy.erase(source);
-      abandoned.erase(source);
+      r.busy = false;
       if (code == kWorkerStopped) {
-        const std::string reason = stop_signal() == SIGINT    ? "SIGINT"
-                                   : stop_signal() == SIGTERM ? "SIGTERM"
-                                                              : book.disk_full();
-        record([&] { book.interrupted(*job, reason); });
-        stop_rank(source);
-      } else {
-        bool again = false;
-        record([&] { again = book.finished(*job, code); });
-        if (again) queue.push_back(job);
+        // A rank stopped by a signal takes no new job: it waits for its kStop.
+        order(source, kStop);
+        r.gone = true;
       }
+      events.push_back(LauncherEvent::end(
+          source, code, fmt::format("the job on MPI rank {} ended with status {}", source, code),
+          code == kWorkerStopped));
     } else {
       // Unknown message: take it off the queue.
       MPI_Recv(nullptr, 0, MPI_CHAR, source, status.MPI_TAG, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
     }
   }
-  book.summary();
-  if (!book.disk_full().empty()) return 1;
-  return stopping ? (stop_signal() == SIGINT ? 130 : 0) : book.exit_code();
-}
+
+  const study::Study& study_;
+  std::map<const study::StudyJob*, std::size_t> index_of_;
+  std::vector<RankState> rank_;  // by rank; rank 0 (the coordinator) unused
+  std::vector<int> pool_cores_;
+};
 
 }  // namespace
 
@@ -373,7 +347,8 @@ int run_study_mpi(const study::Study& study, const RunOptions& options) {
   std::vector<RankPlace> places = gather_places();
   if (rank == 0) {
     try {
-      code = run_coordinator(study, options, std::move(places));
+      MpiLauncher launcher(study, places);
+      code = run_coordinator(study, options, launcher);
     } catch (const drumix::Error& e) {
       // The other ranks wait for jobs that will never come (a study locked by another run, a
       // damaged database): end them all, with the exit code a one-process run would give.

@@ -1,6 +1,6 @@
 #pragma once
 
-#include "sched/local_executor.h"
+#include "sched/run_options.h"
 
 namespace sched {
 

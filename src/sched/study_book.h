@@ -35,7 +35,7 @@ class StudyBook {
   void started(const study::StudyJob& job, const std::string& worker);
   // Protocol text (whole lines or parts of them, sched/protocol.h) from the job's worker.
   // Returns false once the worker said something malformed: the job has failed, and whatever
-  // the worker says from then on is ignored (a local executor kills it).
+  // the worker says from then on is ignored (the coordinator abandons it).
   bool output(const study::StudyJob& job, const std::string& text);
   // The worker ended with `status` (0 done, 3 failed, 4 stopped; a signal as 128 + signal) or
   // `failure` (its description when the worker died). Returns true when the job is to be retried.

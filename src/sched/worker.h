@@ -3,7 +3,7 @@
 #include <functional>
 #include <string>
 
-#include "sched/local_executor.h"
+#include "sched/run_options.h"
 #include "study/study_spec.h"
 
 namespace sched {

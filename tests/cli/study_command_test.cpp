@@ -265,6 +265,35 @@ TEST(StudyCommands, UpgradeBringsAnOlderDatabaseToThisSchema) {
   EXPECT_EQ(run_drumix("upgrade --db " + db + ".missing").exit_code, 2);
 }
 
+// `drumix worker`, what `drumix run` starts for each job: the job's protocol lines on standard
+// output, from "R 0" to its "D" line, its files in the job's folder, and no database. A job id
+// the study does not hold is a failed job (exit 3) whose E line says so.
+TEST(StudyCommands, WorkerStreamsOneJobsProtocolAndWritesNoDatabase) {
+  const auto dir = scratch_dir() / "worker";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  json study = valid_study();
+  study["name"] = "worker";
+  std::ofstream(dir / "study.json") << study.dump();
+  const auto plan = run_drumix("plan study.json --json", dir);
+  ASSERT_EQ(plan.exit_code, 0) << plan.err;
+  const std::string id = json::parse(plan.out)["jobs"][0]["id"];
+
+  const auto r = run_drumix("worker study.json --job " + id + " --checkpoint-every 0", dir);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out.rfind("R 0\n", 0), 0u) << r.out.substr(0, 200);
+  EXPECT_NE(r.out.find("\nS 0 nn all "), std::string::npos);
+  EXPECT_NE(r.out.find("\nD "), std::string::npos) << "its done line";
+  EXPECT_TRUE(std::filesystem::exists(dir / "results/worker/jobs" / id / "samples.csv"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "results/worker/study.sqlite"));
+
+  const auto missing = run_drumix("worker study.json --job 0123456789abcdef", dir);
+  EXPECT_EQ(missing.exit_code, 3);
+  EXPECT_NE(missing.out.find("E "), std::string::npos);
+  EXPECT_NE(missing.out.find("no longer holds job 0123456789abcdef"), std::string::npos)
+      << missing.out;
+}
+
 // A small tmpfs at `folder` (root and mount rights; false otherwise), for the tests of a
 // read-only file system and of a full disk.
 bool mount_tmpfs(const std::filesystem::path& folder, const std::string& options) {

@@ -11,6 +11,7 @@
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <thread>
 
@@ -33,20 +34,10 @@ using fakes::kFakeStudy;
 class Executor : public ::testing::Test {
  protected:
   void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("drumix-sched-" + std::to_string(::getpid()) + "-" + info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-    fs::current_path(dir_);  // results/ goes here (each test runs in its own process)
-    std::ofstream("study.json") << kFakeStudy;
-    study_ = study::load_study("study.json");
+    folder_.emplace("drumix-sched-");
+    study_ = folder_->study();
     options_.jobs = 2;
     options_.retries = 0;
-  }
-  void TearDown() override {
-    fs::current_path(fs::temp_directory_path());
-    fs::remove_all(dir_);
   }
 
   store::ResultsDatabase database() const {
@@ -94,7 +85,7 @@ class Executor : public ::testing::Test {
     return stop() ? 4 : 3;
   }
 
-  fs::path dir_;
+  std::optional<fakes::FakeStudyFolder> folder_;
   study::Study study_;
   RunOptions options_;
 };

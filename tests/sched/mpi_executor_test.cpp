@@ -17,6 +17,7 @@
 #include "sched/local_executor.h"
 #include "sched/mpi_executor.h"
 #include "sched/protocol.h"
+#include "sched/run_options.h"
 #include "store/results_database.h"
 #include "study/study_spec.h"
 

@@ -7,41 +7,9 @@
 #
 # usage: slurm_cluster_test.sh DRUMIX_BINARY SOURCE_DIR
 # exit 0 pass, 1 fail, 77 skipped (not root: the cluster's daemons need root).
-set -euo pipefail
-drumix=$1 source_dir=$2
-
-fail() { echo "FAIL: $*" >&2; exit 1; }
-[[ $(id -u) == 0 ]] || { echo "SKIP: a local Slurm cluster needs root"; exit 77; }
-command -v sbatch >/dev/null || fail "sbatch not found: scripts/setup.sh installs slurm-wlm and munge"
-command -v sqlite3 >/dev/null || fail "sqlite3 not found: scripts/setup.sh installs it"
-
-work=$(mktemp -d /tmp/drumix-slurm-test.XXXXXX)
-cluster=$work/cluster
-cleanup() {
-  "$source_dir/scripts/slurm/local-cluster.sh" down "$cluster" >/dev/null 2>&1 || true
-  if [[ ${keep:-0} == 1 ]]; then echo "kept $work"; else rm -rf "$work"; fi
-}
-trap cleanup EXIT
-keep=1  # until the end: on a failure the logs stay for a look
-
-"$source_dir/scripts/slurm/local-cluster.sh" up "$cluster"
-export SLURM_CONF=$cluster/etc/slurm.conf
-
-# Two jobs of ~850 beads (7 s each on one core), 3 s of rotation sampled every 0.25 s.
-mkdir -p "$work/slurm" "$work/reference"
-cat >"$work/study.json" <<'EOF'
-{
-  "kind": "study", "name": "slurm",
-  "base_job": {"kind": "drum", "drum": {"diameter": 0.1, "width": 0.03},
-               "bed": {"diameters": [0.006, 0.006]},
-               "protocol": {"fill_time": 0.5, "settle_time": 0.5},
-               "rotation": {"rpm": 10, "duration": 3}, "sampling": {"every": 0.25},
-               "snapshots": {"every": 0}},
-  "design": [{"factors": {"rotation.rpm": [10, 20]}}]
-}
-EOF
-cp "$work/study.json" "$work/slurm/study.json"
-cp "$work/study.json" "$work/reference/study.json"
+name=slurm
+# shellcheck source=tests/slurm/cluster_study.sh
+source "$(dirname "$0")/cluster_study.sh"
 
 # The template's own #SBATCH lines, with what a 2-core machine needs on the command line.
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
