@@ -119,6 +119,7 @@ class Coordinator {
         const auto& counts = job->job.bed.counts;
         threads = study::default_thread_count(static_cast<double>(counts[0] + counts[1]), threads);
       }
+      book_.starting(*job);  // first: it may discard a checkpoint the worker would resume from
       const WorkerId worker = launcher_.start(*job, best, threads);
       queue_.pop_front();
       running_[worker] = Running{job, best, threads};

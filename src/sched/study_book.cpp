@@ -154,13 +154,14 @@ std::string job_description(const study::Study& study, const study::StudyJob& jo
 
 }  // namespace
 
-void StudyBook::started(const study::StudyJob& job, const std::string& worker) {
+void StudyBook::starting(const study::StudyJob& job) {
   check_checkpoint(job);
-  {
-    const std::filesystem::path folder = job_folder(study_, job);
-    std::filesystem::create_directories(folder);
-    drumix::replace_file(folder / "job.json", job_description(study_, job));
-  }
+  const std::filesystem::path folder = job_folder(study_, job);
+  std::filesystem::create_directories(folder);
+  drumix::replace_file(folder / "job.json", job_description(study_, job));
+}
+
+void StudyBook::started(const study::StudyJob& job, const std::string& worker) {
   store::ResultsDatabase::Transaction transaction(database_);
   database_.mark_running(job.id(), worker);
   transaction.commit();

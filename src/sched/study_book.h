@@ -32,6 +32,10 @@ class StudyBook {
   // do not end up last on an otherwise idle machine.
   std::vector<const study::StudyJob*> open(std::size_t workers);
 
+  // Before a job's worker starts: a checkpoint the database disagrees with is discarded (below),
+  // and the job's folder gets its job.json.
+  void starting(const study::StudyJob& job);
+  // Its worker has started, on `worker` ("local pid 4711").
   void started(const study::StudyJob& job, const std::string& worker);
   // Protocol text (whole lines or parts of them, sched/protocol.h) from the job's worker.
   // Returns false once the worker said something malformed: the job has failed, and whatever
