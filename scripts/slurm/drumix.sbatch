@@ -5,7 +5,8 @@
 #
 # Rank 0 coordinates and writes results/<study>/study.sqlite; every other rank runs one job at a
 # time (so --ntasks = 1 + the number of jobs in flight): on --cpus-per-task threads when that is
-# above 1, else on one thread, growing onto the cores of finished jobs once no job waits. Run it
+# above 1, else on its share of the node's free cores, growing onto the cores of finished jobs
+# once no job waits. Without MPI, scripts/slurm/drumix-srun.sbatch runs each job as a step. Run it
 # from the project folder on a filesystem every node sees: job files go to
 # results/<study>/jobs/<id>/.
 #
@@ -35,9 +36,9 @@ MPIRUN_ARGS=${MPIRUN_ARGS:-}     # e.g. --oversubscribe, --bind-to core
 DRUMIX_ARGS=${DRUMIX_ARGS:-}     # e.g. --checkpoint-every 10 --retries 2
 # Threads of each job: Slurm's --cpus-per-task. Above 1 it is fixed (--threads-per-job) and each
 # rank is bound to as many cores (Open MPI binds a rank to one core by default, where its
-# threads would share it). At 1 (the default) each job starts on one thread and the ranks are left
-# unbound, so that once no job waits rank 0 can give the cores of finished jobs to the jobs still
-# running on the node (the tail of a study is where its wall time goes).
+# threads would share it). At 1 (the default) the ranks are left unbound and rank 0 shares the
+# node's cores: one each while jobs wait, and once no job waits the cores of finished jobs go to
+# the jobs still running on the node (the tail of a study is where its wall time goes).
 THREADS=${SLURM_CPUS_PER_TASK:-1}
 if ((THREADS > 1)); then
   MPIRUN_ARGS="--map-by slot:PE=$THREADS $MPIRUN_ARGS"
