@@ -1,11 +1,13 @@
-# drumix_module(NAME SOURCES ... DEPENDS ...)
+# drumix_module(NAME SOURCES ... DEPENDS ... [PRIVATE_DEPENDS ...])
 #
 # Declares the static library drumix_<NAME> for the folder src/<NAME>. Its headers are reachable as
 # "<NAME>/header.h" only by targets that link it: each module gets a private include root holding a
 # single link to its own folder, so an #include of a module that docs/architecture.md does not
-# allow fails to build instead of silently crossing a boundary.
+# allow fails to build instead of silently crossing a boundary. PRIVATE_DEPENDS are libraries the
+# module's sources use and its headers do not show: they are linked, but their include folders and
+# compile settings do not pass on to the module's users.
 function(drumix_module name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;DEPENDS" ${ARGN})
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPENDS;PRIVATE_DEPENDS" ${ARGN})
   set(root ${PROJECT_BINARY_DIR}/module-includes/${name})
   file(MAKE_DIRECTORY ${root})
   if(NOT EXISTS ${root}/${name})
@@ -13,7 +15,8 @@ function(drumix_module name)
   endif()
   add_library(drumix_${name} STATIC ${ARG_SOURCES})
   target_include_directories(drumix_${name} PUBLIC ${root})
-  target_link_libraries(drumix_${name} PUBLIC ${ARG_DEPENDS} PRIVATE drumix_build_flags)
+  target_link_libraries(drumix_${name} PUBLIC ${ARG_DEPENDS} PRIVATE ${ARG_PRIVATE_DEPENDS}
+                                                                drumix_build_flags)
 endfunction()
 
 # drumix_test(NAME SOURCES ... DEPENDS ... [LABELS ...])

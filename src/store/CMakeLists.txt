@@ -1,5 +1,9 @@
 # Files of a study: HDF5 snapshots (+ XDMF for ParaView), HDF5 checkpoints, the SQLite results
-# database. Knows the engine's state struct; knows nothing of MPI.
+# database. Knows the engine's state struct; knows nothing of MPI. SQLite is private: only the
+# store's sources include sqlite3.h.
 drumix_module(store
-  SOURCES snapshot_series.cpp results_database.cpp checkpoint_file.cpp hdf5_support.cpp
-  DEPENDS drumix_core drumix_dem fmt::fmt HDF5::HDF5 SQLite::SQLite3)
+  SOURCES snapshot_series.cpp checkpoint_file.cpp hdf5_support.cpp sqlite_connection.cpp
+          results_schema.cpp results_database.cpp study_records.cpp job_records.cpp
+          run_records.cpp sample_records.cpp block_records.cpp
+  DEPENDS drumix_core drumix_dem fmt::fmt HDF5::HDF5
+  PRIVATE_DEPENDS SQLite::SQLite3)

@@ -7,6 +7,9 @@
 #include <string_view>
 #include <vector>
 
+#include "store/query_result.h"
+#include "store/results_schema.h"
+
 namespace store {
 
 // The results database of a study (SQLite, `results/<study>/study.sqlite`): studies, jobs and
@@ -48,9 +51,12 @@ namespace store {
 // seconds. One writer process at a time (the study's coordinator); readers may run alongside
 // (WAL mode). Every write is one transaction. Throws drumix::Error whose `where` is the database
 // file.
-
-inline constexpr int kResultsSchemaVersion = 6;
-inline constexpr std::int32_t kResultsApplicationId = 0x44524d58;  // "DRMX"
+//
+// The schema's SQL and migrations live in store/results_schema.cpp, the SQLite wrapper in
+// store/sqlite_connection.cpp, and the methods below by the records they read and write:
+// store/study_records.cpp, job_records.cpp, run_records.cpp (a job's states and events),
+// sample_records.cpp (samples), block_records.cpp (blocks and
+// published findings).
 
 enum class JobState { kPending, kRunning, kDone, kFailed, kInterrupted };
 
@@ -191,21 +197,6 @@ struct JobEvent {
   std::string detail;
 };
 
-// One cell of a query result: SQLite's storage class and the value as text (integers in decimal,
-// reals in their shortest round-trip spelling, blobs as hex).
-struct QueryCell {
-  enum class Type { kNull, kInteger, kReal, kText, kBlob };
-  Type type = Type::kNull;
-  std::string text;
-
-  bool is_null() const { return type == Type::kNull; }
-};
-
-struct QueryResult {
-  std::vector<std::string> columns;
-  std::vector<std::vector<QueryCell>> rows;
-};
-
 class ResultsDatabase {
  public:
   enum class Mode {
@@ -321,8 +312,18 @@ class ResultsDatabase {
   QueryResult query(const std::string& sql);
 
  private:
-  struct Impl;
-  std::unique_ptr<Impl> impl_;
+  void require_writable() const;
+  // The job's state; a job not in the database is a scheduler bug (kInternal).
+  JobState state_of(const std::string& id) const;
+  void log(const std::string& id, const std::string& event, const std::string& detail);
+  void set_state_from_running(const std::string& id, JobState state, const std::string& event,
+                              const std::string& detail);
+  void insert_samples(const std::string& id, const std::vector<Sample>& samples);
+
+  std::unique_ptr<SqliteConnection> connection_;
+  Mode mode_ = Mode::kReadWrite;
+  std::int64_t version_at_open_ = 0;  // before any migration
+  int transaction_depth_ = 0;         // open Transaction guards
 };
 
 }  // namespace store

@@ -1,3 +1,3 @@
 drumix_test(store_snapshot_test SOURCES snapshot_series_test.cpp DEPENDS drumix_store)
-drumix_test(store_database_test SOURCES results_database_test.cpp DEPENDS drumix_store)
+drumix_test(store_database_test SOURCES results_database_test.cpp DEPENDS drumix_store SQLite::SQLite3)
 drumix_test(store_checkpoint_test SOURCES checkpoint_file_test.cpp DEPENDS drumix_store)
