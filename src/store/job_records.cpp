@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <map>
 #include <set>
 
 #include "core/error.h"
@@ -166,25 +167,28 @@ std::string JobRecord::series_shortfall() const {
 
 std::vector<JobRecord> ResultsDatabase::jobs(const std::string& study) const {
   std::vector<JobRecord> out;
+  std::map<std::string, std::size_t> place;  // job id -> index into out
   {
     Statement statement =
         connection_->prepare(std::string("SELECT ") + kJobColumns +
                              " FROM study_jobs sj JOIN jobs j ON j.id = sj.job WHERE sj.study = "
                              "?1 ORDER BY sj.position");
     statement.bind(1, study);
-    while (statement.step()) out.push_back(read_job(statement));
-  }
-  for (auto& job : out) {
-    // The study's factors in design order, then any a job has from other studies.
-    Statement statement = connection_->prepare(
-        "SELECT f.factor, f.value_text, f.value_num FROM job_factors f LEFT JOIN study_factors "
-        "sf ON sf.study = ?2 AND sf.factor = f.factor WHERE f.job = ?1 ORDER BY sf.position IS "
-        "NULL, sf.position, f.factor");
-    statement.bind(1, job.id).bind(2, study);
     while (statement.step()) {
-      job.factors.push_back(
-          JobFactor{statement.text(0), statement.text(1), statement.optional_real(2)});
+      out.push_back(read_job(statement));
+      place[out.back().id] = out.size() - 1;
     }
+  }
+  // Every job's factors in one read: the study's in design order, then any a job has from other
+  // studies.
+  Statement statement = connection_->prepare(
+      "SELECT f.job, f.factor, f.value_text, f.value_num FROM study_jobs sj JOIN job_factors f ON "
+      "f.job = sj.job LEFT JOIN study_factors sf ON sf.study = sj.study AND sf.factor = f.factor "
+      "WHERE sj.study = ?1 ORDER BY sj.position, sf.position IS NULL, sf.position, f.factor");
+  statement.bind(1, study);
+  while (statement.step()) {
+    out[place.at(statement.text(0))].factors.push_back(
+        JobFactor{statement.text(1), statement.text(2), statement.optional_real(3)});
   }
   return out;
 }

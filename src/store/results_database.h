@@ -1,10 +1,12 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "store/query_result.h"
@@ -55,7 +57,7 @@ namespace store {
 // The schema's SQL and migrations live in store/results_schema.cpp, the SQLite wrapper in
 // store/sqlite_connection.cpp, and the methods below by the records they read and write:
 // store/study_records.cpp, job_records.cpp, run_records.cpp (a job's states and events),
-// sample_records.cpp (samples), block_records.cpp (blocks and
+// sample_records.cpp (samples, series and their summaries), block_records.cpp (blocks and
 // published findings).
 
 enum class JobState { kPending, kRunning, kDone, kFailed, kInterrupted };
@@ -197,6 +199,34 @@ struct JobEvent {
   std::string detail;
 };
 
+// index_summary's figures of one series (one job, index and region).
+struct SeriesSummary {
+  std::int64_t samples = 0;
+  double mean = 0.0;         // over the samples
+  double final_value = 0.0;  // at the last sample time
+  double max = 0.0;
+  std::optional<double> t90;  // [s]: none when the series never reached 90 % of its final value
+};
+
+// A job of a study, in study order, with the summary of one of its series when it has one.
+struct StudyJobSummary {
+  std::string job;
+  std::string label;
+  std::optional<SeriesSummary> summary;
+};
+
+// One series of a job of a study (a row of study_index_summary).
+struct IndexSummaryRow {
+  std::string label;
+  std::string job;
+  std::string index_name;
+  std::string region;
+  SeriesSummary summary;
+};
+
+// One index of one region of a job over rotation time: (t [s], value) in time order.
+using IndexSeries = std::vector<std::pair<double, double>>;
+
 class ResultsDatabase {
  public:
   enum class Mode {
@@ -306,6 +336,17 @@ class ResultsDatabase {
     double last = 0.0;
   };
   SampleTimes sample_times_before(const std::string& id, double t_end) const;
+
+  // What the report reads of a study's series. Per job of `study` in study order, with the
+  // summary of its `index_name` series in `region` (none without samples there).
+  std::vector<StudyJobSummary> series_summaries(const std::string& study,
+                                                const std::string& index_name,
+                                                const std::string& region) const;
+  // Every series of every job of `study`, by the job's place in the study, index and region.
+  std::vector<IndexSummaryRow> index_summaries(const std::string& study) const;
+  // The `index_name` series in `region` of each job of `study` that has one, in one read.
+  std::map<std::string, IndexSeries> series(const std::string& study, const std::string& index_name,
+                                            const std::string& region) const;
 
   // Runs one SQL statement (for `drumix query`; a read-only database refuses any write with
   // SQLite's error). An error is kInput, naming the database file.

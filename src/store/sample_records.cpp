@@ -88,4 +88,59 @@ std::vector<Sample> ResultsDatabase::samples(const std::string& id) const {
   return out;
 }
 
+namespace {
+
+// The columns samples, mean_value, final_value, max_value, t90 of index_summary from `first` on.
+SeriesSummary read_summary(const Statement& statement, int first) {
+  return SeriesSummary{statement.integer(first), statement.real(first + 1),
+                       statement.real(first + 2), statement.real(first + 3),
+                       statement.optional_real(first + 4)};
+}
+
+}  // namespace
+
+std::vector<StudyJobSummary> ResultsDatabase::series_summaries(const std::string& study,
+                                                               const std::string& index_name,
+                                                               const std::string& region) const {
+  Statement statement = connection_->prepare(
+      "SELECT sj.job, sj.label, s.samples, s.mean_value, s.final_value, s.max_value, s.t90 FROM "
+      "study_jobs sj LEFT JOIN index_summary s ON s.job = sj.job AND s.index_name = ?2 AND "
+      "s.region = ?3 WHERE sj.study = ?1 ORDER BY sj.position");
+  statement.bind(1, study).bind(2, index_name).bind(3, region);
+  std::vector<StudyJobSummary> out;
+  while (statement.step()) {
+    StudyJobSummary job{statement.text(0), statement.text(1), std::nullopt};
+    if (!statement.is_null(3)) job.summary = read_summary(statement, 2);
+    out.push_back(std::move(job));
+  }
+  return out;
+}
+
+std::vector<IndexSummaryRow> ResultsDatabase::index_summaries(const std::string& study) const {
+  Statement statement = connection_->prepare(
+      "SELECT label, job, index_name, region, samples, mean_value, final_value, max_value, t90 "
+      "FROM study_index_summary WHERE study = ?1 ORDER BY position, index_name, region");
+  statement.bind(1, study);
+  std::vector<IndexSummaryRow> out;
+  while (statement.step()) {
+    out.push_back({statement.text(0), statement.text(1), statement.text(2), statement.text(3),
+                   read_summary(statement, 4)});
+  }
+  return out;
+}
+
+std::map<std::string, IndexSeries> ResultsDatabase::series(const std::string& study,
+                                                           const std::string& index_name,
+                                                           const std::string& region) const {
+  Statement statement = connection_->prepare(
+      "SELECT s.job, s.t, s.value FROM samples s JOIN study_jobs sj ON sj.job = s.job WHERE "
+      "sj.study = ?1 AND s.index_name = ?2 AND s.region = ?3 ORDER BY s.job, s.t");
+  statement.bind(1, study).bind(2, index_name).bind(3, region);
+  std::map<std::string, IndexSeries> out;
+  while (statement.step()) {
+    out[statement.text(0)].emplace_back(statement.real(1), statement.real(2));
+  }
+  return out;
+}
+
 }  // namespace store

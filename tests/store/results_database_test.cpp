@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "core/shortest_decimal.h"
 #include "schema_downgrade.h"
 
 namespace store {
@@ -818,6 +819,48 @@ TEST_F(ResultsDatabaseTest, IndexSummaryOnAHandMadeSeries) {
                    "SELECT label FROM study_index_summary WHERE job = 'aaaa' AND region = "
                    "'bed' AND study = 'paper'"),
             "case 1");
+}
+
+// What the report reads: the summaries and series of a study's jobs, typed, as index_summary
+// and the samples table hold them.
+TEST_F(ResultsDatabaseTest, SeriesAndTheirSummariesAreReadPerStudy) {
+  ResultsDatabase db(path_);
+  register_paper(db);
+  db.register_study("other", "jobs/other.json", "{}", {"drum"});
+  db.upsert_job("other", make_job("cccc", "elsewhere", "A", 8));
+  db.record_samples("bbbb", {{1.0, "nn", "bed", 0.5},
+                             {0.0, "nn", "bed", 0.1},
+                             {2.0, "nn", "bed", 0.6},
+                             {0.0, "lacey", "bed", 0.3}});
+  db.record_samples("cccc", {{0.0, "nn", "bed", 0.7}});
+
+  const auto summaries = db.series_summaries("paper", "nn", "bed");
+  ASSERT_EQ(summaries.size(), 2u);
+  EXPECT_EQ(summaries[0].job, "aaaa");
+  EXPECT_EQ(summaries[0].label, "case 1");
+  EXPECT_FALSE(summaries[0].summary.has_value()) << "no samples: not measured";
+  ASSERT_TRUE(summaries[1].summary.has_value());
+  EXPECT_EQ(summaries[1].summary->samples, 3);
+  EXPECT_DOUBLE_EQ(summaries[1].summary->mean, (0.1 + 0.5 + 0.6) / 3);
+  EXPECT_EQ(summaries[1].summary->final_value, 0.6);
+  EXPECT_EQ(summaries[1].summary->max, 0.6);
+  EXPECT_EQ(summaries[1].summary->t90, 2.0);
+  EXPECT_EQ(scalar(db,
+                   "SELECT mean_value FROM index_summary WHERE job = 'bbbb' AND index_name = "
+                   "'nn'"),
+            drumix::shortest_decimal(summaries[1].summary->mean));
+
+  const auto rows = db.index_summaries("paper");
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[0].index_name, "lacey") << "by index name within the job";
+  EXPECT_EQ(rows[1].index_name, "nn");
+  EXPECT_EQ(rows[1].label, "case 4");
+  EXPECT_EQ(rows[1].summary.samples, 3);
+
+  const auto series = db.series("paper", "nn", "bed");
+  ASSERT_EQ(series.size(), 1u) << "jobs without samples and other studies' jobs are absent";
+  EXPECT_EQ(series.at("bbbb"), (IndexSeries{{0.0, 0.1}, {1.0, 0.5}, {2.0, 0.6}}));
+  EXPECT_TRUE(db.series("paper", "nn", "wall").empty());
 }
 
 TEST_F(ResultsDatabaseTest, JobsWideHasOneColumnPerFactor) {
