@@ -15,6 +15,7 @@
 
 #include "cli/option_parsing.h"
 #include "core/error.h"
+#include "report/report_table.h"
 #include "report/study_report.h"
 #include "sched/local_executor.h"
 #include "sched/mpi_executor.h"

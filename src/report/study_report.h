@@ -37,12 +37,10 @@ namespace report {
 // With report.average_every the mean index over the rotation is the mean at its multiples
 // (report/averaging_window.h), in every table but cases_all_indices.csv.
 // `format` "md", "csv" or "json" writes tables in that format only; empty writes all three.
-// Returns the files written.
-std::vector<std::string> write_study_report(store::ResultsDatabase& database,
+// Returns the files written. The study's results are read from the database once
+// (report/study_results.h); the tables, figures and comparison are written from them
+// (report/study_tables.h, study_figures.h, study_comparison.h).
+std::vector<std::string> write_study_report(const store::ResultsDatabase& database,
                                             const std::string& out, const std::string& format);
-
-// `text` as one CSV field (RFC 4180): quoted, with doubled quotes, when it holds a comma, a quote
-// or a line break.
-std::string csv_field(const std::string& text);
 
 }  // namespace report

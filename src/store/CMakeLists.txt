@@ -1,6 +1,6 @@
 # Files of a study: HDF5 snapshots (+ XDMF for ParaView), HDF5 checkpoints, the SQLite results
-# database. Knows the engine's state struct; knows nothing of MPI. SQLite is private: only the
-# store's sources include sqlite3.h.
+# database. Knows the engine's state struct; knows nothing of MPI. SQLite is private: the
+# database's users ask it typed questions (store/results_database.h) and write no SQL.
 drumix_module(store
   SOURCES snapshot_series.cpp checkpoint_file.cpp hdf5_support.cpp sqlite_connection.cpp
           results_schema.cpp results_database.cpp study_records.cpp job_records.cpp
