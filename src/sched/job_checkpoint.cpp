@@ -30,17 +30,21 @@ store::Checkpoint to_checkpoint(const study::StudyJob& job, const job::JobResume
   return c;
 }
 
-job::JobResumeState from_checkpoint(const store::Checkpoint& c) {
+namespace {
+
+// The job's cursor as a checkpoint keeps it (every field of the resume state but the engine's);
+// a name a checkpoint lacks reads as 0.
+job::JobResumeState from_cursor(const std::map<std::string, std::int64_t>& counters,
+                                const std::map<std::string, double>& values) {
   const auto counter = [&](const char* name) {
-    const auto it = c.counters.find(name);
-    return it == c.counters.end() ? std::int64_t{0} : it->second;
+    const auto it = counters.find(name);
+    return it == counters.end() ? std::int64_t{0} : it->second;
   };
   const auto value = [&](const char* name) {
-    const auto it = c.values.find(name);
-    return it == c.values.end() ? 0.0 : it->second;
+    const auto it = values.find(name);
+    return it == values.end() ? 0.0 : it->second;
   };
   job::JobResumeState s;
-  s.engine = c.engine;
   s.next_sample = static_cast<std::uint64_t>(counter("next_sample"));
   s.next_snapshot = static_cast<std::uint64_t>(counter("next_snapshot"));
   s.next_wave = static_cast<std::uint64_t>(counter("next_wave"));
@@ -56,12 +60,28 @@ job::JobResumeState from_checkpoint(const store::Checkpoint& c) {
   return s;
 }
 
+}  // namespace
+
+job::JobResumeState from_checkpoint(const store::Checkpoint& c) {
+  job::JobResumeState s = from_cursor(c.counters, c.values);
+  s.engine = c.engine;
+  return s;
+}
+
 ResumePoint find_resume_point(const study::StudyJob& job, const std::filesystem::path& folder) {
   ResumePoint point;
   const auto load = store::load_newest_checkpoint(folder, job.expanded.id.full, spec_hash(job));
   point.problems = load.problems;
   if (load.checkpoint) point.state = from_checkpoint(*load.checkpoint);
   return point;
+}
+
+std::optional<job::JobResumeState> find_resume_cursor(const study::StudyJob& job,
+                                                      const std::filesystem::path& folder) {
+  const auto load =
+      store::load_newest_checkpoint_cursor(folder, job.expanded.id.full, spec_hash(job));
+  if (!load.cursor) return std::nullopt;
+  return from_cursor(load.cursor->counters, load.cursor->values);
 }
 
 }  // namespace sched

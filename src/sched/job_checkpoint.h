@@ -26,4 +26,10 @@ struct ResumePoint {
 };
 ResumePoint find_resume_point(const study::StudyJob& job, const std::filesystem::path& folder);
 
+// Where the job's newest usable checkpoint in `folder` resumes, read from its cursor alone: the
+// resume state without the engine's (empty), for the coordinator to check against the database.
+// None without a checkpoint; why files were passed over is the worker's to report.
+std::optional<job::JobResumeState> find_resume_cursor(const study::StudyJob& job,
+                                                      const std::filesystem::path& folder);
+
 }  // namespace sched

@@ -104,12 +104,12 @@ std::vector<const study::StudyJob*> StudyBook::open(std::size_t workers) {
 void StudyBook::check_checkpoint(const study::StudyJob& job) {
   const std::filesystem::path folder = job_folder(study_, job);
   if (!std::filesystem::exists(folder)) return;
-  const ResumePoint resume = find_resume_point(job, folder);
-  if (!resume.state) return;  // the worker starts afresh and reports why
+  const auto resume = find_resume_cursor(job, folder);
+  if (!resume) return;  // the worker starts afresh and reports why
   // Resuming at sample number n keeps the database's samples before its time and rewrites the
   // rest: the database must hold exactly those n sample times, 0, every, ..., (n - 1) every.
-  const std::uint64_t next = resume.state->next_sample;
-  const double t = resume.state->resume_sample_time(job.job);
+  const std::uint64_t next = resume->next_sample;
+  const double t = resume->resume_sample_time(job.job);
   const auto held = database_.sample_times_before(job.id(), t);
   const double last = static_cast<double>(next) * job.job.sampling.every - job.job.sampling.every;
   const bool agree =

@@ -627,7 +627,14 @@ void write_checkpoint(const fs::path& folder, const Checkpoint& checkpoint) {
   drumix::sync_path(folder, true);
 }
 
-Checkpoint read_checkpoint(const fs::path& path) {
+namespace {
+
+// Opens a checkpoint file and reads what every reader of it needs: the format and its version
+// (looked at before anything else can complain, so another kind of HDF5 file, a snapshots.h5 put
+// in its place, is called what it is), the identity and the cursor. Hands the open file to
+// `rest`, for what else the reader wants of it.
+template <typename Rest>
+CheckpointCursor read_identity_and_cursor(const fs::path& path, Rest&& rest) {
   silence_hdf5();
   std::error_code ec;
   const std::uintmax_t size = fs::file_size(path, ec);
@@ -638,8 +645,6 @@ Checkpoint read_checkpoint(const fs::path& path) {
   Handle file = checked_read(H5Fopen(path.c_str(), H5F_ACC_RDONLY, fapl.get()), H5Fclose, path,
                              "the superblock", "cannot open checkpoint file");
   const hid_t f = file.get();
-  // The format attribute is looked at before anything else can complain, so another kind of HDF5
-  // file (a snapshots.h5 put in its place) is called what it is.
   const htri_t has_format = H5Aexists(f, "format");
   if (has_format < 0) fail_read(path, "the root group", "cannot read the root attributes");
   if (has_format == 0 || reader.string_attribute(f, "/", "format") != kFormatName) {
@@ -650,31 +655,26 @@ Checkpoint read_checkpoint(const fs::path& path) {
       reader.attribute<std::int32_t>(f, "/", "format_version", Stored::kI32, H5T_NATIVE_INT32),
       kCheckpointFormatVersion, "checkpoint format");
 
-  Checkpoint checkpoint;
-  checkpoint.job_id = reader.string_attribute(f, "/", "job_id");
-  checkpoint.spec_hash = reader.string_attribute(f, "/", "spec_hash");
-  checkpoint.model_version = reader.string_attribute(f, "/", "model_version");
-  checkpoint.engine = read_engine(reader, f);
+  CheckpointCursor cursor;
+  cursor.job_id = reader.string_attribute(f, "/", "job_id");
+  cursor.spec_hash = reader.string_attribute(f, "/", "spec_hash");
+  cursor.model_version = reader.string_attribute(f, "/", "model_version");
+  rest(reader, f);
 
-  Handle cursor = reader.open_group(f, "/cursor");
-  checkpoint.counters = read_entries<std::int64_t>(
-      reader, cursor.get(), "counter_names", "counter_values", Stored::kI64, H5T_NATIVE_INT64);
-  checkpoint.values = read_entries<double>(reader, cursor.get(), "value_names", "value_values",
-                                           Stored::kF64, H5T_NATIVE_DOUBLE);
-  return checkpoint;
+  Handle group = reader.open_group(f, "/cursor");
+  cursor.counters = read_entries<std::int64_t>(reader, group.get(), "counter_names",
+                                               "counter_values", Stored::kI64, H5T_NATIVE_INT64);
+  cursor.values = read_entries<double>(reader, group.get(), "value_names", "value_values",
+                                       Stored::kF64, H5T_NATIVE_DOUBLE);
+  return cursor;
 }
 
-void remove_checkpoints(const fs::path& folder) {
-  for (const std::string& name : {std::string(kFileName), std::string(kPreviousName),
-                                  std::string(kFileName) + kPartialSuffix}) {
-    std::error_code ignored;
-    fs::remove(folder / name, ignored);
-  }
-}
-
-CheckpointLoad load_newest_checkpoint(const fs::path& folder, const std::string& job_id,
-                                      const std::string& spec_hash) {
-  CheckpointLoad load;
+// The newest file of `folder` that `read` reads and that was written for this job and spec
+// (checkpoint.h5, then checkpoint.prev.h5), with why the others were passed over.
+template <typename Found, typename Slot, typename Read>
+Found load_newest(const fs::path& folder, const std::string& job_id, const std::string& spec_hash,
+                  Slot Found::*slot, Read&& read) {
+  Found load;
   const std::array<const char*, 2> names = {kFileName, kPreviousName};
   for (std::size_t i = 0; i < names.size(); ++i) {
     const fs::path path = folder / names[i];
@@ -683,14 +683,14 @@ CheckpointLoad load_newest_checkpoint(const fs::path& folder, const std::string&
 
     std::string reason;
     try {
-      Checkpoint checkpoint = read_checkpoint(path);
-      if (checkpoint.job_id != job_id) {
-        reason = fmt::format("written for job {}, not for this job {}", checkpoint.job_id, job_id);
-      } else if (checkpoint.spec_hash != spec_hash) {
-        reason = fmt::format("written for spec hash {}, not for this job's {}",
-                             checkpoint.spec_hash, spec_hash);
+      auto found = read(path);
+      if (found.job_id != job_id) {
+        reason = fmt::format("written for job {}, not for this job {}", found.job_id, job_id);
+      } else if (found.spec_hash != spec_hash) {
+        reason = fmt::format("written for spec hash {}, not for this job's {}", found.spec_hash,
+                             spec_hash);
       } else {
-        load.checkpoint = std::move(checkpoint);
+        load.*slot = std::move(found);
         load.file = path;
         return load;
       }
@@ -704,6 +704,44 @@ CheckpointLoad load_newest_checkpoint(const fs::path& folder, const std::string&
         previous_left ? fmt::format("fell back to {}", names[i + 1]) : "no valid checkpoint left"));
   }
   return load;
+}
+
+}  // namespace
+
+Checkpoint read_checkpoint(const fs::path& path) {
+  dem::EngineState engine;
+  CheckpointCursor cursor = read_identity_and_cursor(
+      path, [&](const Reader& reader, hid_t file) { engine = read_engine(reader, file); });
+  Checkpoint checkpoint;
+  checkpoint.job_id = std::move(cursor.job_id);
+  checkpoint.spec_hash = std::move(cursor.spec_hash);
+  checkpoint.model_version = std::move(cursor.model_version);
+  checkpoint.engine = std::move(engine);
+  checkpoint.counters = std::move(cursor.counters);
+  checkpoint.values = std::move(cursor.values);
+  return checkpoint;
+}
+
+CheckpointCursor read_checkpoint_cursor(const fs::path& path) {
+  return read_identity_and_cursor(path, [](const Reader&, hid_t) {});
+}
+
+void remove_checkpoints(const fs::path& folder) {
+  for (const std::string& name : {std::string(kFileName), std::string(kPreviousName),
+                                  std::string(kFileName) + kPartialSuffix}) {
+    std::error_code ignored;
+    fs::remove(folder / name, ignored);
+  }
+}
+
+CheckpointLoad load_newest_checkpoint(const fs::path& folder, const std::string& job_id,
+                                      const std::string& spec_hash) {
+  return load_newest(folder, job_id, spec_hash, &CheckpointLoad::checkpoint, read_checkpoint);
+}
+
+CursorLoad load_newest_checkpoint_cursor(const fs::path& folder, const std::string& job_id,
+                                         const std::string& spec_hash) {
+  return load_newest(folder, job_id, spec_hash, &CursorLoad::cursor, read_checkpoint_cursor);
 }
 
 }  // namespace store

@@ -58,6 +58,21 @@ void write_checkpoint(const std::filesystem::path& folder, const Checkpoint& che
 // version newer than this program's, missing or malformed dataset or attribute.
 Checkpoint read_checkpoint(const std::filesystem::path& file);
 
+// A checkpoint's identity and cursor without its engine state: what the coordinator checks
+// against the database before a job resumes, read without loading every bead.
+struct CheckpointCursor {
+  std::string job_id;
+  std::string spec_hash;
+  std::string model_version;
+  std::map<std::string, std::int64_t> counters;
+  std::map<std::string, double> values;
+};
+
+// Reads one checkpoint file's identity and cursor with the checks read_checkpoint makes of them,
+// and not /engine: damage inside the engine's datasets goes unnoticed here. The worker's full read
+// finds it and falls back to checkpoint.prev.h5, an earlier point of the same run.
+CheckpointCursor read_checkpoint_cursor(const std::filesystem::path& file);
+
 // What load_newest_checkpoint found.
 struct CheckpointLoad {
   std::optional<Checkpoint> checkpoint;  // the newest valid one matching the job, if any
@@ -73,6 +88,18 @@ struct CheckpointLoad {
 // empty result without problems. Never throws for a bad file.
 CheckpointLoad load_newest_checkpoint(const std::filesystem::path& folder,
                                       const std::string& job_id, const std::string& spec_hash);
+
+// What load_newest_checkpoint_cursor found: as CheckpointLoad, the cursor alone.
+struct CursorLoad {
+  std::optional<CheckpointCursor> cursor;
+  std::filesystem::path file;
+  std::vector<std::string> problems;
+};
+
+// As load_newest_checkpoint, reading each file's identity and cursor alone
+// (read_checkpoint_cursor).
+CursorLoad load_newest_checkpoint_cursor(const std::filesystem::path& folder,
+                                         const std::string& job_id, const std::string& spec_hash);
 
 // Removes every checkpoint file of `folder` (checkpoint.h5, checkpoint.prev.h5 and a leftover
 // checkpoint.h5.partial), so that the job's next run starts from t = 0. Files that do not exist

@@ -380,6 +380,57 @@ TEST_F(CheckpointFileTest, FlippedByteInAnAttributeIsAChecksumMismatch) {
   }
 }
 
+TEST_F(CheckpointFileTest, CursorReadGivesTheFullReadsIdentityAndCursor) {
+  Checkpoint first = make_checkpoint(500, 800, 20, 1);
+  write_checkpoint(dir_, first);
+  Checkpoint second = make_checkpoint(500, 800, 20, 2);
+  second.counters["next_sample"] = 18;
+  second.values["wall_seconds"] = 90.5;
+  write_checkpoint(dir_, second);
+  const Checkpoint full = read_checkpoint(current());
+  const CheckpointCursor cursor = read_checkpoint_cursor(current());
+  EXPECT_EQ(cursor.job_id, full.job_id);
+  EXPECT_EQ(cursor.spec_hash, full.spec_hash);
+  EXPECT_EQ(cursor.model_version, full.model_version);
+  EXPECT_EQ(cursor.counters, full.counters);
+  EXPECT_EQ(cursor.values, full.values);
+  const CursorLoad load = load_newest_checkpoint_cursor(dir_, kJob, kSpec);
+  ASSERT_TRUE(load.cursor.has_value());
+  EXPECT_EQ(load.file, current());
+  EXPECT_TRUE(load.problems.empty());
+  EXPECT_EQ(load.cursor->counters.at("next_sample"), 18);
+}
+
+TEST_F(CheckpointFileTest, CursorReadRefusesWhatTheFullReadRefusesOfItsCursor) {
+  Checkpoint first = make_checkpoint(10, 0, 0, 1);
+  first.counters["next_sample"] = 5;
+  write_checkpoint(dir_, first);
+  Checkpoint second = make_checkpoint(10, 0, 0, 2);
+  second.spec_hash = "ffffffffffffffff";
+  write_checkpoint(dir_, second);
+  const CursorLoad load = load_newest_checkpoint_cursor(dir_, kJob, kSpec);
+  ASSERT_TRUE(load.cursor.has_value());
+  EXPECT_EQ(load.file, previous());
+  EXPECT_EQ(load.cursor->counters.at("next_sample"), 5);
+  ASSERT_EQ(load.problems.size(), 1u);
+  EXPECT_THAT(load.problems[0], HasSubstr("written for spec hash ffffffffffffffff"));
+
+  rewrite_i32_attribute(previous(), "/", "format_version", kCheckpointFormatVersion + 1);
+  EXPECT_FALSE(load_newest_checkpoint_cursor(dir_, kJob, kSpec).cursor.has_value());
+  fs::resize_file(current(), fs::file_size(current()) / 2);
+  EXPECT_THROW(read_checkpoint_cursor(current()), drumix::Error);
+}
+
+// The engine's datasets are not read: their damage is for the worker's full read to find.
+TEST_F(CheckpointFileTest, CursorReadLeavesTheEngineUnread) {
+  write_two();
+  const auto [address, size] = first_chunk(current(), "/engine/position");
+  ASSERT_NE(address, HADDR_UNDEF);
+  flip_byte(current(), address + size / 2);
+  EXPECT_THROW(read_checkpoint(current()), drumix::Error);
+  EXPECT_EQ(read_checkpoint_cursor(current()).counters.at("next_sample"), 17);
+}
+
 TEST_F(CheckpointFileTest, WrongJobIdIsRefused) {
   Checkpoint c = make_checkpoint(10, 0, 0, 1);
   c.job_id = "0123456789abcdef";
