@@ -55,6 +55,9 @@ Estimate statistic_estimate(const Runs& runs, double CaseRow::*statistic);
 class StudyResults {
  public:
   StudyResults(const store::ResultsDatabase& database, const store::StudyRecord& study);
+  // Its cases are looked up by pointer (by_job_, Runs): not copied.
+  StudyResults(const StudyResults&) = delete;
+  StudyResults& operator=(const StudyResults&) = delete;
 
   const std::string& name() const { return study_.name; }
   const std::string& index() const { return index_; }
