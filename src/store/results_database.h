@@ -1,11 +1,16 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
+
+#include "store/query_result.h"
+#include "store/results_schema.h"
 
 namespace store {
 
@@ -48,9 +53,12 @@ namespace store {
 // seconds. One writer process at a time (the study's coordinator); readers may run alongside
 // (WAL mode). Every write is one transaction. Throws drumix::Error whose `where` is the database
 // file.
-
-inline constexpr int kResultsSchemaVersion = 6;
-inline constexpr std::int32_t kResultsApplicationId = 0x44524d58;  // "DRMX"
+//
+// The schema's SQL and migrations live in store/results_schema.cpp, the SQLite wrapper in
+// store/sqlite_connection.cpp, and the methods below by the records they read and write:
+// store/study_records.cpp, job_records.cpp, run_records.cpp (a job's states and events),
+// sample_records.cpp (samples, series and their summaries), block_records.cpp (blocks and
+// published findings).
 
 enum class JobState { kPending, kRunning, kDone, kFailed, kInterrupted };
 
@@ -191,20 +199,33 @@ struct JobEvent {
   std::string detail;
 };
 
-// One cell of a query result: SQLite's storage class and the value as text (integers in decimal,
-// reals in their shortest round-trip spelling, blobs as hex).
-struct QueryCell {
-  enum class Type { kNull, kInteger, kReal, kText, kBlob };
-  Type type = Type::kNull;
-  std::string text;
-
-  bool is_null() const { return type == Type::kNull; }
+// index_summary's figures of one series (one job, index and region).
+struct SeriesSummary {
+  std::int64_t samples = 0;
+  double mean = 0.0;         // over the samples
+  double final_value = 0.0;  // at the last sample time
+  double max = 0.0;
+  std::optional<double> t90;  // [s]: none when the series never reached 90 % of its final value
 };
 
-struct QueryResult {
-  std::vector<std::string> columns;
-  std::vector<std::vector<QueryCell>> rows;
+// A job of a study, in study order, with the summary of one of its series when it has one.
+struct StudyJobSummary {
+  std::string job;
+  std::string label;
+  std::optional<SeriesSummary> summary;
 };
+
+// One series of a job of a study (a row of study_index_summary).
+struct IndexSummaryRow {
+  std::string label;
+  std::string job;
+  std::string index_name;
+  std::string region;
+  SeriesSummary summary;
+};
+
+// One index of one region of a job over rotation time: (t [s], value) in time order.
+using IndexSeries = std::vector<std::pair<double, double>>;
 
 class ResultsDatabase {
  public:
@@ -316,13 +337,34 @@ class ResultsDatabase {
   };
   SampleTimes sample_times_before(const std::string& id, double t_end) const;
 
+  // What the report reads of a study's series. Per job of `study` in study order, with the
+  // summary of its `index_name` series in `region` (none without samples there).
+  std::vector<StudyJobSummary> series_summaries(const std::string& study,
+                                                const std::string& index_name,
+                                                const std::string& region) const;
+  // Every series of every job of `study`, by the job's place in the study, index and region.
+  std::vector<IndexSummaryRow> index_summaries(const std::string& study) const;
+  // The `index_name` series in `region` of each job of `study` that has one, in one read.
+  std::map<std::string, IndexSeries> series(const std::string& study, const std::string& index_name,
+                                            const std::string& region) const;
+
   // Runs one SQL statement (for `drumix query`; a read-only database refuses any write with
   // SQLite's error). An error is kInput, naming the database file.
   QueryResult query(const std::string& sql);
 
  private:
-  struct Impl;
-  std::unique_ptr<Impl> impl_;
+  void require_writable() const;
+  // The job's state; a job not in the database is a scheduler bug (kInternal).
+  JobState state_of(const std::string& id) const;
+  void log(const std::string& id, const std::string& event, const std::string& detail);
+  void set_state_from_running(const std::string& id, JobState state, const std::string& event,
+                              const std::string& detail);
+  void insert_samples(const std::string& id, const std::vector<Sample>& samples);
+
+  std::unique_ptr<SqliteConnection> connection_;
+  Mode mode_ = Mode::kReadWrite;
+  std::int64_t version_at_open_ = 0;  // before any migration
+  int transaction_depth_ = 0;         // open Transaction guards
 };
 
 }  // namespace store
