@@ -92,8 +92,8 @@ dem::Scene drum_scene(const Case& c, const std::string& dump, const std::string&
   const contact::PairCoefficients bead_wall{0.67, 0.8, 0.0, 0.0};
   scene.particle_pairs = {{bead_bead, bead_bead}, {bead_bead, bead_bead}};
   scene.wall_pairs = {{bead_wall}, {bead_wall}};
-  scene.contact.hooke.characteristic_velocity = 2.0;  // as the anchors
-  scene.neighbours.skin = g_skin;                     // 2 mm as the anchors unless --skin
+  scene.contact.params.of<contact::NormalHooke>().characteristic_velocity = 2.0;  // as the anchors
+  scene.neighbours.skin = g_skin;  // 2 mm as the anchors unless --skin
   dem::DrumShape drum;
   drum.radius = kDrumRadius;
   drum.width = kDrumWidth;

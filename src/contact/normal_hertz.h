@@ -2,10 +2,13 @@
 
 #include <cmath>
 #include <string>
+#include <string_view>
+#include <tuple>
 
 #include "contact/normal_force.h"
 #include "contact/pair_material.h"
 #include "contact/pair_quantities.h"
+#include "contact/param_key.h"
 #include "core/inline.h"
 
 namespace contact {
@@ -21,10 +24,14 @@ namespace contact {
 //   Fn = kn δ − γn v_n = (4/3) Y* √R* δ^(3/2) − γn v_n   [N]; max(Fn, 0) with limit_force.
 // There is no √(5/3) factor anywhere. Precondition δ > 0 (LIGGGHTS stops on δ < 0).
 struct NormalHertz {
+  static constexpr std::string_view kName = "hertz";  // its LIGGGHTS name
   struct Params {
     bool tangential_damping = true;  // γt as above, else 0
     bool limit_force = false;        // Fn = max(Fn, 0)
   };
+  static constexpr std::tuple kParamKeys{
+      ParamKey{"tangential_damping", &Params::tangential_damping},
+      ParamKey{"limit_force", &Params::limit_force}};
 
   // Nothing to check; kept so that every normal model has the same setup interface.
   static void check(const Params&, const std::string& = "") {}
@@ -37,6 +44,15 @@ struct NormalHertz {
   // St = kt = 8 G* √(R* δ) [N/m].
   static double tangential_stiffness(double shear_modulus, double r_eff, double delta) noexcept {
     return 8.0 * shear_modulus * std::sqrt(r_eff * delta);
+  }
+
+  // The contact duration that bounds the time step (dem::ContactTables): the elastic Hertz
+  // estimate at impact speed v [m/s], 2.868 (m*² / (R* Y*² v))^(1/5) [s] (spec §10).
+  static double contact_time(const Params&, const PairMaterial& material,
+                             const PairQuantities& pair, double impact_velocity) noexcept {
+    const double m = pair.m_eff;
+    const double y = material.youngs_modulus;
+    return 2.868 * std::pow(m * m / (pair.r_eff * y * y * impact_velocity), 0.2);
   }
 
   // What the pair alone decides (ContactModel::Coefficients): every coefficient depends on δ,

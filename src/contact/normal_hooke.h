@@ -3,10 +3,13 @@
 #include <cmath>
 #include <numbers>
 #include <string>
+#include <string_view>
+#include <tuple>
 
 #include "contact/normal_force.h"
 #include "contact/pair_material.h"
 #include "contact/pair_quantities.h"
+#include "contact/param_key.h"
 #include "core/inline.h"
 
 namespace contact {
@@ -23,12 +26,18 @@ namespace contact {
 //   may turn attractive near the end of unloading.
 // `viscous` is not supported.
 struct NormalHooke {
+  static constexpr std::string_view kName = "hooke";  // its LIGGGHTS name
   struct Params {
     double characteristic_velocity = 0.0;  // V [m/s], >= 0.01 (LIGGGHTS' SI check)
     bool tangential_damping = true;        // γt = γn, else 0
     bool limit_force = false;              // Fn = max(Fn, 0)
     bool kt_to_kn_user = false;            // kt = 2/7 kn (as 0.285714286, like LIGGGHTS)
   };
+  static constexpr std::tuple kParamKeys{
+      ParamKey{"characteristic_velocity", &Params::characteristic_velocity},
+      ParamKey{"tangential_damping", &Params::tangential_damping},
+      ParamKey{"limit_force", &Params::limit_force},
+      ParamKey{"kt_to_kn_user", &Params::kt_to_kn_user}};
 
   static constexpr double kKtToKnUser = 0.285714286;
   static constexpr double kMinCharacteristicVelocity = 1e-2;  // [m/s]
@@ -66,6 +75,11 @@ struct NormalHooke {
 
   // What the pair alone decides (ContactModel::Coefficients): kn, kt, γn, γt (fn unused).
   using Coefficients = NormalForce;
+
+  // The contact duration that bounds the time step (dem::ContactTables): the closed form above
+  // with this pair's kn and γn [s]. `impact_velocity` is unused: kn has its own V.
+  static double contact_time(const Params& params, const PairMaterial& material,
+                             const PairQuantities& pair, double /*impact_velocity*/) noexcept;
 
   // kn, kt, γn, γt of one contact (fn = 0). They depend on the pair only, so an engine may cache
   // them per contact or per (type, radius) pair.
@@ -120,5 +134,11 @@ struct NormalHooke {
   // kt at overlap δ [N/m]: constant.
   static double tangential_stiffness(const Coefficients& c, double) noexcept { return c.kt; }
 };
+
+inline double NormalHooke::contact_time(const Params& params, const PairMaterial& material,
+                                        const PairQuantities& pair, double) noexcept {
+  const Coefficients c = coefficients(params, material, pair);
+  return contact_time(c.kn, c.gamma_n, pair.m_eff);
+}
 
 }  // namespace contact

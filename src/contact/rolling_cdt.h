@@ -1,11 +1,14 @@
 #pragma once
 
 #include <string>
+#include <string_view>
+#include <tuple>
 
 #include "contact/kinematics.h"
 #include "contact/normal_force.h"
 #include "contact/pair_material.h"
 #include "contact/pair_quantities.h"
+#include "contact/param_key.h"
 #include "core/inline.h"
 #include "core/vec3.h"
 
@@ -20,9 +23,11 @@ namespace contact {
 // |ω_r,t|/|ω_r|; the LIGGGHTS doc describes the unit vector of the projected ω_r instead.
 // Particle i receives −T, j receives +T.
 struct RollingCdt {
+  static constexpr std::string_view kName = "cdt";  // its LIGGGHTS name
   struct Params {
     bool torsion_torque = false;  // keep the component of T along n
   };
+  static constexpr std::tuple kParamKeys{ParamKey{"torsion_torque", &Params::torsion_torque}};
   struct History {};
 
   static void check(const Params&, const std::string& = "") {}

@@ -2,11 +2,14 @@
 
 #include <cmath>
 #include <string>
+#include <string_view>
+#include <tuple>
 
 #include "contact/kinematics.h"
 #include "contact/normal_force.h"
 #include "contact/pair_material.h"
 #include "contact/pair_quantities.h"
+#include "contact/param_key.h"
 #include "core/inline.h"
 #include "core/vec3.h"
 
@@ -19,9 +22,14 @@ namespace contact {
 //   if update_history: M ← M'.  T = M' (no dashpot).
 // The stored M is never projected or rotated when n changes. i receives −T, j receives +T.
 struct RollingEpsd2 {
+  static constexpr std::string_view kName = "epsd2";  // its LIGGGHTS name
+  // Its spring torque lives in the contact history, which LIGGGHTS keeps only with tangential
+  // history.
+  static constexpr bool kNeedsTangentialHistory = true;
   struct Params {
     bool torsion_torque = false;  // use the full ω_r
   };
+  static constexpr std::tuple kParamKeys{ParamKey{"torsion_torque", &Params::torsion_torque}};
 
   // Spring torque M [N m], zero when the contact is created.
   struct History {

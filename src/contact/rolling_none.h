@@ -1,6 +1,7 @@
 #pragma once
 
 #include <string>
+#include <string_view>
 
 #include "contact/kinematics.h"
 #include "contact/normal_force.h"
@@ -14,6 +15,7 @@ namespace contact {
 // rolling_friction none: no rolling torque. Same interface as the other rolling models: particle i
 // receives −T and j receives +T [N m].
 struct RollingNone {
+  static constexpr std::string_view kName = "none";  // its LIGGGHTS name
   struct Params {};
   struct History {};
 

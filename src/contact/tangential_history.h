@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <string>
+#include <string_view>
 
 #include "contact/kinematics.h"
 #include "contact/normal_force.h"
@@ -24,6 +25,7 @@ namespace contact {
 //   6. torques −c_i n × F_t on i and −c_j n × F_t on j.
 // With hertz, kt = 8G*√(R*δ) at the current δ: a total-displacement model, not incremental Mindlin.
 struct TangentialHistory {
+  static constexpr std::string_view kName = "history";  // its LIGGGHTS name
   struct Params {};
 
   // Elastic tangential displacement ξ [m], zero when the contact is created.

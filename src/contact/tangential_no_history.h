@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <string_view>
 
 #include "contact/kinematics.h"
 #include "contact/normal_force.h"
@@ -17,6 +18,7 @@ namespace contact {
 //   F_t = −min(μ|Fn|, γt |v_tr|) v_tr/|v_tr|   [N]  (0 when v_tr = 0),
 // with torques −c_i n × F_t on i and −c_j n × F_t on j. No history, no spring.
 struct TangentialNoHistory {
+  static constexpr std::string_view kName = "no_history";  // its LIGGGHTS name
   struct Params {};
   struct History {};
 

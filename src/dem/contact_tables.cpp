@@ -5,31 +5,26 @@
 #include <limits>
 #include <map>
 
-#include "contact/normal_hooke.h"
+#include "contact/model_table.h"
 #include "core/error.h"
 
 namespace dem {
 
 namespace {
 
-// Elastic Hertz contact time at impact speed v: 2.868 (m*^2 / (R* Y*^2 v))^(1/5) (spec §10).
-double hertz_contact_time(double m_eff, double r_eff, double youngs, double v) {
-  return 2.868 * std::pow(m_eff * m_eff / (r_eff * youngs * youngs * v), 0.2);
-}
-
 ContactCoefficients make_coefficients(const Scene& scene, const contact::PairMaterial& material,
                                       const contact::PairQuantities& quantities) {
   ContactCoefficients c;
   c.material = material;
   c.quantities = quantities;
-  if (scene.contact.models.normal == contact::NormalModel::kHooke) {
-    const auto hooke =
-        contact::NormalHooke::coefficients(scene.contact.hooke, material, quantities);
-    c.contact_time = contact::NormalHooke::contact_time(hooke.kn, hooke.gamma_n, quantities.m_eff);
-  } else {
-    c.contact_time = hertz_contact_time(quantities.m_eff, quantities.r_eff, material.youngs_modulus,
-                                        scene.contact.hooke.characteristic_velocity);
-  }
+  // The normal model's own estimate (contact/model_table.h); the impact speed of hertz's is
+  // hooke's characteristic velocity.
+  const double impact_velocity =
+      scene.contact.params.of<contact::NormalHooke>().characteristic_velocity;
+  c.contact_time = contact::NormalModels::visit(scene.contact.models.normal, [&]<class Normal>() {
+    return Normal::contact_time(scene.contact.params.of<Normal>(), material, quantities,
+                                impact_velocity);
+  });
   return c;
 }
 

@@ -3,11 +3,8 @@
 #include <cmath>
 #include <limits>
 
+#include "contact/model_table.h"
 #include "contact/rayleigh_time.h"
-#include "contact/rolling_cdt.h"
-#include "contact/rolling_epsd.h"
-#include "contact/rolling_epsd2.h"
-#include "contact/tangential_no_history.h"
 #include "core/error.h"
 #include "dem/simulation.h"
 
@@ -36,62 +33,35 @@ double scene_time_step(const Scene& scene) {
 
 namespace {
 
-// Each normal model's parameters, from the scene's.
-void take_normal_params(contact::NormalHooke::Params& params, const Scene& scene) {
-  params = scene.contact.hooke;
-}
-void take_normal_params(contact::NormalHertz::Params& params, const Scene& scene) {
-  params = scene.contact.hertz;
-}
-
 template <class Normal, class Tangential, class Rolling>
 std::unique_ptr<Engine> instantiate(const Scene& scene, const EngineState* state) {
   using Model = contact::ContactModel<Normal, Tangential, Rolling>;
-  typename Model::Params params{};
-  take_normal_params(params.normal, scene);
-  if constexpr (requires { params.rolling.torsion_torque; }) {
-    params.rolling.torsion_torque = scene.contact.torsion_torque;
-  }
+  typename Model::Params params{scene.contact.params.of<Normal>(),
+                                scene.contact.params.of<Tangential>(),
+                                scene.contact.params.of<Rolling>()};
   Model::check(params, "contact model");
   if (state) return std::make_unique<Simulation<Model>>(scene, params, *state);
   return std::make_unique<Simulation<Model>>(scene, params);
 }
 
-template <class Normal, class Tangential>
-std::unique_ptr<Engine> with_rolling(const Scene& scene, const EngineState* state) {
-  switch (scene.contact.models.rolling) {
-    case contact::RollingModel::kNone:
-      return instantiate<Normal, Tangential, contact::RollingNone>(scene, state);
-    case contact::RollingModel::kCdt:
-      return instantiate<Normal, Tangential, contact::RollingCdt>(scene, state);
-    case contact::RollingModel::kEpsd:
-    case contact::RollingModel::kEpsd2:
-      if constexpr (std::is_same_v<Tangential, contact::TangentialHistory>) {
-        if (scene.contact.models.rolling == contact::RollingModel::kEpsd) {
-          return instantiate<Normal, Tangential, contact::RollingEpsd>(scene, state);
-        }
-        return instantiate<Normal, Tangential, contact::RollingEpsd2>(scene, state);
-      } else {
-        throw drumix::Error("contact model",
-                            "rolling epsd and epsd2 need tangential history (as in LIGGGHTS)");
-      }
-  }
-  throw drumix::Error("contact model", "unknown rolling model");
-}
-
-template <class Normal>
-std::unique_ptr<Engine> with_tangential(const Scene& scene, const EngineState* state) {
-  if (scene.contact.models.tangential == contact::TangentialModel::kHistory) {
-    return with_rolling<Normal, contact::TangentialHistory>(scene, state);
-  }
-  return with_rolling<Normal, contact::TangentialNoHistory>(scene, state);
-}
-
+// One instantiation per combination of the table's rows (contact/model_table.h); an enum value
+// without a row is an internal error, never another model.
 std::unique_ptr<Engine> dispatch(const Scene& scene, const EngineState* state) {
-  if (scene.contact.models.normal == contact::NormalModel::kHooke) {
-    return with_tangential<contact::NormalHooke>(scene, state);
-  }
-  return with_tangential<contact::NormalHertz>(scene, state);
+  const contact::ModelSelection& m = scene.contact.models;
+  return contact::NormalModels::visit(m.normal, [&]<class Normal>() {
+    return contact::TangentialModels::visit(m.tangential, [&]<class Tangential>() {
+      return contact::RollingModels::visit(
+          m.rolling, [&]<class Rolling>() -> std::unique_ptr<Engine> {
+            if constexpr (contact::combines<Tangential, Rolling>()) {
+              return instantiate<Normal, Tangential, Rolling>(scene, state);
+            } else {
+              throw drumix::Error("contact model",
+                                  "rolling model '" + std::string(Rolling::kName) +
+                                      "' needs tangential history (as in LIGGGHTS)");
+            }
+          });
+    });
+  });
 }
 
 }  // namespace

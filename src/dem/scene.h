@@ -7,8 +7,6 @@
 
 #include "contact/materials.h"
 #include "contact/model_names.h"
-#include "contact/normal_hertz.h"
-#include "contact/normal_hooke.h"
 #include "contact/pair_material.h"
 #include "core/vec3.h"
 #include "geometry/element.h"
@@ -64,11 +62,18 @@ struct NeighbourSettings {
   SeparatedHistory separated_history = SeparatedHistory::kClear;
 };
 
+// Every model's parameters at their defaults, and hooke's characteristic velocity 2 m/s as the
+// anchors.
+inline contact::ModelParams default_model_params() {
+  contact::ModelParams params;
+  params.of<contact::NormalHooke>().characteristic_velocity = 2.0;
+  return params;
+}
+
 struct ContactSettings {
   contact::ModelSelection models;
-  contact::NormalHooke::Params hooke{2.0};  // characteristic velocity 2 m/s as the anchors
-  contact::NormalHertz::Params hertz;
-  bool torsion_torque = false;  // rolling models keep the torque component along n
+  // The engine takes the Params of the models it runs (`models`).
+  contact::ModelParams params = default_model_params();
   contact::MaterialCheckOptions material_checks;
 };
 

@@ -77,7 +77,8 @@ DrumSetup prepare_drum(const study::DrumJob& job) {
   scene.wall_pairs = {{bead_wall}, {bead_wall}};
   scene.contact.models =
       contact::parse_model_selection(c.normal, c.tangential, c.rolling, job.file + ": /contact");
-  scene.contact.hooke.characteristic_velocity = c.characteristic_velocity;
+  scene.contact.params.of<contact::NormalHooke>().characteristic_velocity =
+      c.characteristic_velocity;
   scene.time_step = job.time_step;
   scene.neighbours.skin = job.skin;
   scene.seed = job.seed;

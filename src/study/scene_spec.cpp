@@ -8,6 +8,8 @@
 #include <map>
 #include <numbers>
 #include <set>
+#include <string_view>
+#include <type_traits>
 
 #include "contact/materials.h"
 #include "core/error.h"
@@ -114,13 +116,11 @@ class SceneReader {
     settings.models =
         contact::parse_model_selection(c.value("normal", "hooke"), c.value("tangential", "history"),
                                        c.value("rolling", "none"), doc_.path + ": /contact");
-    settings.hooke.characteristic_velocity = c.value("characteristic_velocity", 2.0);
-    settings.hooke.tangential_damping = c.value("tangential_damping", true);
-    settings.hooke.limit_force = c.value("limit_force", false);
-    settings.hooke.kt_to_kn_user = c.value("kt_to_kn_user", false);
-    settings.hertz.tangential_damping = settings.hooke.tangential_damping;
-    settings.hertz.limit_force = settings.hooke.limit_force;
-    settings.torsion_torque = c.value("torsion_torque", false);
+    // Each model's settings by the keys it declares (kParamKeys); absent keys keep the defaults.
+    settings.params.for_each_key([&](std::string_view key, auto& value) {
+      const std::string name(key);
+      if (c.contains(name)) value = c[name].get<std::remove_reference_t<decltype(value)>>();
+    });
     settings.material_checks.soft_particles = c.value("soft_particles", false);
     settings.material_checks.hard_particles = c.value("hard_particles", false);
     scene.neighbours.separated_history = c.value("separated_history", "clear") == "clear"

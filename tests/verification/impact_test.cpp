@@ -72,7 +72,8 @@ double hooke_duration(const dem::Scene& scene, bool against_wall) {
   const double m = bead_mass(kRadius);
   const auto q = against_wall ? contact::wall_quantities(kRadius, m)
                               : contact::pair_quantities(kRadius, m, kRadius, m);
-  const auto c = contact::NormalHooke::coefficients(scene.contact.hooke, material, q);
+  const auto c = contact::NormalHooke::coefficients(scene.contact.params.of<contact::NormalHooke>(),
+                                                    material, q);
   return contact::NormalHooke::contact_time(c.kn, c.gamma_n, q.m_eff);
 }
 
@@ -108,9 +109,9 @@ TEST(HeadOnImpact, WorkedNumbersOfTheSpec) {
   EXPECT_NEAR(pp.duration, 1.0027e-3, 2e-7);
   EXPECT_NEAR(pp.restitution, 0.6700, 5e-4);
   EXPECT_NEAR(run_impact(scene, 2.0, true, 1e-7).duration, 1.1518e-3, 2e-7);
-  scene.contact.hooke.limit_force = true;
+  scene.contact.params.of<contact::NormalHooke>().limit_force = true;
   EXPECT_NEAR(run_impact(scene, 2.0, false, 1e-7).restitution, 0.6920, 5e-4);
-  scene.contact.hooke.limit_force = false;
+  scene.contact.params.of<contact::NormalHooke>().limit_force = false;
   scene.contact.models.normal = contact::NormalModel::kHertz;
   EXPECT_NEAR(run_impact(scene, 2.0, false, 1e-7).duration, 9.766e-4, 2e-7);
   EXPECT_NEAR(run_impact(scene, 2.0, true, 1e-7).duration, 1.1218e-3, 2e-7);

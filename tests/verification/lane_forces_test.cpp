@@ -42,9 +42,8 @@ TEST(LaneForces, EveryModelWithLanesGivesTheSameBitsAsOneContactAtATime) {
     dem::Scene scene = bidisperse_scene(false, v.side);
     scene.contact.models.normal = v.normal;
     scene.contact.models.rolling = v.rolling;
-    scene.contact.hooke.limit_force = v.limit_force;
-    scene.contact.hertz.limit_force = v.limit_force;
-    scene.contact.torsion_torque = v.limit_force;
+    scene.contact.params.set("limit_force", v.limit_force);
+    scene.contact.params.set("torsion_torque", v.limit_force);
     if (v.keep_separated_history) {
       scene.neighbours.separated_history = dem::SeparatedHistory::kKeepUntilRebuild;
     }

@@ -30,8 +30,8 @@ struct Rebound {
 // damping off) so the impulse relation of Coulomb friction holds exactly.
 Rebound oblique(double angle_deg, bool textbook = true) {
   dem::Scene scene = basic_scene(kRestitution, kFriction);
-  scene.contact.hooke.limit_force = textbook;
-  scene.contact.hooke.tangential_damping = !textbook;
+  scene.contact.params.of<contact::NormalHooke>().limit_force = textbook;
+  scene.contact.params.of<contact::NormalHooke>().tangential_damping = !textbook;
   scene.time_step = 1e-7;
   const double angle = angle_deg * std::numbers::pi / 180.0;
   const Vec3 v(kSpeed * std::sin(angle), 0.0, -kSpeed * std::cos(angle));

@@ -16,8 +16,8 @@ constexpr double kG = 9.81;
 double resting_overlap(const dem::Scene& scene) {
   const double m = bead_mass(kRadius);
   const auto material = contact::make_pair_material(glass(), glass(), scene.wall_pairs[0][0]);
-  const auto c = contact::NormalHooke::coefficients(scene.contact.hooke, material,
-                                                    contact::wall_quantities(kRadius, m));
+  const auto c = contact::NormalHooke::coefficients(scene.contact.params.of<contact::NormalHooke>(),
+                                                    material, contact::wall_quantities(kRadius, m));
   return m * kG / c.kn;
 }
 
