@@ -2,6 +2,7 @@
 
 #include <string>
 
+#include "contact/cohesion_off.h"
 #include "contact/kinematics.h"
 #include "contact/normal_force.h"
 #include "contact/pair_material.h"
@@ -21,20 +22,22 @@ struct ContactForces {
   double fn = 0.0;                               // scalar normal force [N]
 };
 
-// One contact model: a normal (NormalHooke, NormalHertz), a tangential (TangentialHistory,
-// TangentialNoHistory) and a rolling model (RollingNone, RollingCdt, RollingEpsd2, RollingEpsd),
-// evaluated in LIGGGHTS' order normal → tangential → rolling; later ones read Fn, kn, kt, γt.
-// The engine's loop is a template over this struct, so everything inlines.
-template <class Normal, class Tangential, class Rolling>
+// One contact model: a normal, a tangential, a rolling and a cohesion model (the rows of
+// contact/model_table.h), evaluated in LIGGGHTS' order normal → cohesion → tangential → rolling;
+// later ones read Fn, kn, kt, γt. The engine's loop is a template over this struct, so everything
+// inlines. Without cohesion (CohesionOff, kActs false) the code is that of the other three alone.
+template <class Normal, class Tangential, class Rolling, class Cohesion = CohesionOff>
 struct ContactModel {
   using NormalModelType = Normal;
   using TangentialModelType = Tangential;
   using RollingModelType = Rolling;
+  using CohesionModelType = Cohesion;
 
   struct Params {
     typename Normal::Params normal;
     typename Tangential::Params tangential;
     typename Rolling::Params rolling;
+    [[no_unique_address]] typename Cohesion::Params cohesion;
   };
 
   // Per-contact state, zero (value-initialised) when the contact is created.
@@ -48,6 +51,7 @@ struct ContactModel {
     Normal::check(params.normal, where);
     Tangential::check(params.tangential, where);
     Rolling::check(params.rolling, where);
+    Cohesion::check(params.cohesion, where);
   }
 
   // Everything about a contact that depends only on which two kinds of bead (or bead and wall
@@ -56,13 +60,15 @@ struct ContactModel {
   // γt; hertz: the constants its δ-dependent coefficients come from).
   struct Coefficients {
     PairMaterial material;
-    PairQuantities quantities;  // R*, m*, I_r
+    PairQuantities quantities;  // R*, m*, I_r, the radii
     typename Normal::Coefficients normal;
+    [[no_unique_address]] typename Cohesion::Coefficients cohesion;
   };
 
   static Coefficients coefficients(const Params& params, const PairMaterial& material,
                                    const PairQuantities& pair) noexcept {
-    return {material, pair, Normal::coefficients(params.normal, material, pair)};
+    return {material, pair, Normal::coefficients(params.normal, material, pair),
+            Cohesion::coefficients(params.cohesion, material, pair)};
   }
 
   // `dt` [s]; `update_history` false in a setup force pass. No allocation, no exceptions.
@@ -70,15 +76,30 @@ struct ContactModel {
                                                   const PairKinematics& k, double dt,
                                                   bool update_history, History& history) noexcept {
     const NormalForce normal = Normal::force(params.normal, c.normal, k.delta, k.v_n);
-    const TangentialForce tangential = Tangential::force(params.tangential, c.material, normal, k,
-                                                         dt, update_history, history.tangential);
-    const drumix::Vec3 rolling = Rolling::torque(params.rolling, c.material, c.quantities, normal,
-                                                 k, dt, update_history, history.rolling);
     ContactForces f;
-    f.fn = normal.fn;
-    f.force_i = normal.fn * k.n + tangential.force;
-    f.torque_i = tangential.torque_i - rolling;
-    f.torque_j = tangential.torque_j + rolling;
+    if constexpr (Cohesion::kActs) {
+      const double fn_coh = Cohesion::force(params.cohesion, c.cohesion, k);
+      NormalForce seen = normal;
+      seen.fn = Cohesion::seen_normal_force(params.cohesion, normal.fn, fn_coh);
+      const TangentialForce tangential = Tangential::force(params.tangential, c.material, seen, k,
+                                                           dt, update_history, history.tangential);
+      const drumix::Vec3 rolling = Rolling::torque(params.rolling, c.material, c.quantities, seen,
+                                                   k, dt, update_history, history.rolling);
+      f.fn = normal.fn + fn_coh;
+      // In LIGGGHTS' order of adding to the force: normal, cohesion, tangential.
+      f.force_i = normal.fn * k.n + fn_coh * k.n + tangential.force;
+      f.torque_i = tangential.torque_i - rolling;
+      f.torque_j = tangential.torque_j + rolling;
+    } else {
+      const TangentialForce tangential = Tangential::force(params.tangential, c.material, normal, k,
+                                                           dt, update_history, history.tangential);
+      const drumix::Vec3 rolling = Rolling::torque(params.rolling, c.material, c.quantities, normal,
+                                                   k, dt, update_history, history.rolling);
+      f.fn = normal.fn;
+      f.force_i = normal.fn * k.n + tangential.force;
+      f.torque_i = tangential.torque_i - rolling;
+      f.torque_j = tangential.torque_j + rolling;
+    }
     return f;
   }
 
@@ -92,7 +113,8 @@ struct ContactModel {
   // Whether the three models have a lane form (force_lanes); an engine without it computes one
   // contact at a time.
   static constexpr bool kHasLanes = requires {
-    requires Normal::kHasLanes && Tangential::kHasLanes && Rolling::kHasLanes;
+    requires Normal::kHasLanes && Tangential::kHasLanes && Rolling::kHasLanes &&
+        Cohesion::kHasLanes;
   };
 
   struct LaneForces {
@@ -139,19 +161,36 @@ struct ContactModel {
     }
     const LaneNormalForce normal =
         Normal::force_lanes(params.normal, normal_coefficients, k.delta, k.v_n);
-    const LaneTangentialForce tangential =
-        Tangential::force_lanes(params.tangential, material, normal, k, dt, history.tangential);
-    const drumix::lanes::Vec3 rolling =
-        Rolling::torque_lanes(params.rolling, material, quantities, normal, k, dt, history.rolling);
     LaneForces f;
-    f.force_i = normal.fn * k.n + tangential.force;
-    f.torque_i = tangential.torque_i - rolling;
-    f.torque_j = tangential.torque_j + rolling;
+    if constexpr (Cohesion::kActs) {
+      const typename Cohesion::Coefficients* cohesion_coefficients[drumix::lanes::kWidth];
+      for (int l = 0; l < drumix::lanes::kWidth; ++l) cohesion_coefficients[l] = &c[l]->cohesion;
+      const drumix::lanes::Real fn_coh =
+          Cohesion::force_lanes(params.cohesion, cohesion_coefficients, k);
+      LaneNormalForce seen = normal;
+      seen.fn = Cohesion::seen_normal_force(params.cohesion, normal.fn, fn_coh);
+      const LaneTangentialForce tangential =
+          Tangential::force_lanes(params.tangential, material, seen, k, dt, history.tangential);
+      const drumix::lanes::Vec3 rolling =
+          Rolling::torque_lanes(params.rolling, material, quantities, seen, k, dt, history.rolling);
+      f.force_i = normal.fn * k.n + fn_coh * k.n + tangential.force;
+      f.torque_i = tangential.torque_i - rolling;
+      f.torque_j = tangential.torque_j + rolling;
+    } else {
+      const LaneTangentialForce tangential =
+          Tangential::force_lanes(params.tangential, material, normal, k, dt, history.tangential);
+      const drumix::lanes::Vec3 rolling = Rolling::torque_lanes(
+          params.rolling, material, quantities, normal, k, dt, history.rolling);
+      f.force_i = normal.fn * k.n + tangential.force;
+      f.torque_i = tangential.torque_i - rolling;
+      f.torque_j = tangential.torque_j + rolling;
+    }
     return f;
   }
 #endif
 
-  // Elastic energy stored in one contact [J]: the normal and the tangential spring's.
+  // Elastic energy stored in one contact [J]: the normal and the tangential spring's (cohesion
+  // adds none).
   static double elastic_energy(const Coefficients& c, const PairKinematics& k,
                                const History& history) noexcept {
     return Normal::elastic_energy(c.normal, k.delta) +

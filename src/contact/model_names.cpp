@@ -44,9 +44,14 @@ RollingModel parse_rolling_model(std::string_view name, const std::string& where
   return parse<RollingModels>("rolling", name, where);
 }
 
+CohesionModel parse_cohesion_model(std::string_view name, const std::string& where) {
+  return parse<CohesionModels>("cohesion", name, where);
+}
+
 std::string_view to_string(NormalModel model) { return name_of<NormalModels>(model); }
 std::string_view to_string(TangentialModel model) { return name_of<TangentialModels>(model); }
 std::string_view to_string(RollingModel model) { return name_of<RollingModels>(model); }
+std::string_view to_string(CohesionModel model) { return name_of<CohesionModels>(model); }
 
 ModelSelection parse_model_selection(std::string_view normal, std::string_view tangential,
                                      std::string_view rolling, const std::string& where) {

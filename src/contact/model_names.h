@@ -13,6 +13,7 @@ struct ModelSelection {
   NormalModel normal = NormalModel::kHooke;
   TangentialModel tangential = TangentialModel::kHistory;
   RollingModel rolling = RollingModel::kNone;
+  CohesionModel cohesion = CohesionModel::kOff;
 };
 
 // Name → enum, from the table. Throws drumix::Error naming `where` and listing the known names for
@@ -20,15 +21,17 @@ struct ModelSelection {
 NormalModel parse_normal_model(std::string_view name, const std::string& where = "");
 TangentialModel parse_tangential_model(std::string_view name, const std::string& where = "");
 RollingModel parse_rolling_model(std::string_view name, const std::string& where = "");
+CohesionModel parse_cohesion_model(std::string_view name, const std::string& where = "");
 
 // Enum → name (the inverse of the parsers).
 std::string_view to_string(NormalModel model);
 std::string_view to_string(TangentialModel model);
 std::string_view to_string(RollingModel model);
+std::string_view to_string(CohesionModel model);
 
-// Parses the names and checks that they combine (contact::combines: epsd and epsd2 keep their
-// spring torque in the contact history, which LIGGGHTS has only with tangential history). Throws
-// drumix::Error.
+// Parses the normal, tangential and rolling names (cohesion combines with any of them) and checks
+// that they combine (contact::combines: epsd and epsd2 keep their spring torque in the contact
+// history, which LIGGGHTS has only with tangential history). Throws drumix::Error.
 ModelSelection parse_model_selection(std::string_view normal, std::string_view tangential,
                                      std::string_view rolling, const std::string& where = "");
 

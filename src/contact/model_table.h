@@ -8,6 +8,7 @@
 #include <type_traits>
 #include <utility>
 
+#include "contact/cohesion_off.h"
 #include "contact/normal_hertz.h"
 #include "contact/normal_hooke.h"
 #include "contact/rolling_cdt.h"
@@ -20,7 +21,8 @@
 
 namespace contact {
 
-// The one table of contact models. Each part of a contact (normal, tangential, rolling) has an
+// The one table of contact models. Each part of a contact (normal, tangential, rolling, cohesion)
+// has an
 // enum and a type list of rows, one row per model: its enum value and its struct, whose kName is
 // its LIGGGHTS name. The names, the parsers (model_names.h), the engine's dispatch, the contact
 // time that bounds the time step and the test that the schemas' enums equal these names all read
@@ -94,8 +96,12 @@ using RollingModels =
                Row<RollingModel::kNone, RollingNone>, Row<RollingModel::kCdt, RollingCdt>,
                Row<RollingModel::kEpsd, RollingEpsd>, Row<RollingModel::kEpsd2, RollingEpsd2>>;
 
+enum class CohesionModel { kOff };
+using CohesionModels = ModelTable<CohesionModel,  //
+                                  Row<CohesionModel::kOff, CohesionOff>>;
+
 static_assert(NormalModels::in_enum_order() && TangentialModels::in_enum_order() &&
-              RollingModels::in_enum_order());
+              RollingModels::in_enum_order() && CohesionModels::in_enum_order());
 
 // The Params of every model of every table, each default-initialised; an engine takes those of the
 // models it runs. Built from the tables, so a new row brings its Params along.
@@ -165,8 +171,8 @@ struct Concat<TypeList<A...>, TypeList<B...>, Rest...> {
   using Type = typename Concat<TypeList<A..., B...>, Rest...>::Type;
 };
 
-using ModelParams = ParamsOf<
-    typename Concat<NormalModels::Models, TangentialModels::Models, RollingModels::Models>::Type>;
+using ModelParams = ParamsOf<typename Concat<NormalModels::Models, TangentialModels::Models,
+                                             RollingModels::Models, CohesionModels::Models>::Type>;
 
 // Whether a rolling model may be combined with a tangential model: one that keeps its spring
 // torque in the contact history (kNeedsTangentialHistory) needs tangential history.

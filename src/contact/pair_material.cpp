@@ -35,6 +35,7 @@ PairMaterial make_pair_material(const Material& a, const Material& b,
   check_non_negative(coefficients.rolling_friction, "coefficient of rolling friction", where);
   check_non_negative(coefficients.rolling_viscous_damping, "coefficient of rolling viscous damping",
                      where);
+  check_non_negative(coefficients.cohesion_energy_density, "cohesion energy density", where);
   PairMaterial pair;
   pair.youngs_modulus = effective_youngs_modulus(a, b);
   pair.shear_modulus = effective_shear_modulus(a, b);
@@ -43,6 +44,7 @@ PairMaterial make_pair_material(const Material& a, const Material& b,
   pair.friction = coefficients.friction;
   pair.rolling_friction = coefficients.rolling_friction;
   pair.rolling_viscous_damping = coefficients.rolling_viscous_damping;
+  pair.cohesion_energy_density = coefficients.cohesion_energy_density;
   return pair;
 }
 

@@ -3,11 +3,15 @@
 namespace contact {
 
 // Reduced quantities of one contact. Pair: R* = R_iR_j/(R_i+R_j), m* = m_im_j/(m_i+m_j). Wall
-// (mesh and every primitive, curved or not): R* = R_i, m* = m_i.
+// (mesh and every primitive, curved or not): R* = R_i, m* = m_i. The radii themselves are read by
+// the cohesion models, whose contact area is that of the two spheres (or sphere and plane).
 struct PairQuantities {
   double r_eff = 0.0;            // R* [m]
   double m_eff = 0.0;            // m* [kg]
   double rolling_inertia = 0.0;  // I_r [kg m²], read only by rolling epsd
+  double radius_i = 0.0;         // R_i [m]
+  double radius_j = 0.0;         // R_j [m]; 0 for a wall
+  bool wall = false;             // j is a wall
 };
 
 // R* [m] of two spheres.
@@ -30,13 +34,17 @@ inline double wall_rolling_inertia(double r_i, double m_i) noexcept {
 
 // Sphere i [radius m, mass kg] against sphere j.
 inline PairQuantities pair_quantities(double r_i, double m_i, double r_j, double m_j) noexcept {
-  return {effective_radius(r_i, r_j), effective_mass(m_i, m_j),
-          rolling_inertia(r_i, m_i, r_j, m_j)};
+  return {effective_radius(r_i, r_j),
+          effective_mass(m_i, m_j),
+          rolling_inertia(r_i, m_i, r_j, m_j),
+          r_i,
+          r_j,
+          false};
 }
 
 // Sphere i against a wall: no curvature, the wall is infinitely heavy.
 inline PairQuantities wall_quantities(double r_i, double m_i) noexcept {
-  return {r_i, m_i, wall_rolling_inertia(r_i, m_i)};
+  return {r_i, m_i, wall_rolling_inertia(r_i, m_i), r_i, 0.0, true};
 }
 
 // Lever arm c = R − δ/2 [m] from a centre to the contact point; walls use it too (LIGGGHTS),

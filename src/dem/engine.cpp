@@ -33,12 +33,12 @@ double scene_time_step(const Scene& scene) {
 
 namespace {
 
-template <class Normal, class Tangential, class Rolling>
+template <class Normal, class Tangential, class Rolling, class Cohesion>
 std::unique_ptr<Engine> instantiate(const Scene& scene, const EngineState* state) {
-  using Model = contact::ContactModel<Normal, Tangential, Rolling>;
-  typename Model::Params params{scene.contact.params.of<Normal>(),
-                                scene.contact.params.of<Tangential>(),
-                                scene.contact.params.of<Rolling>()};
+  using Model = contact::ContactModel<Normal, Tangential, Rolling, Cohesion>;
+  typename Model::Params params{
+      scene.contact.params.of<Normal>(), scene.contact.params.of<Tangential>(),
+      scene.contact.params.of<Rolling>(), scene.contact.params.of<Cohesion>()};
   Model::check(params, "contact model");
   if (state) return std::make_unique<Simulation<Model>>(scene, params, *state);
   return std::make_unique<Simulation<Model>>(scene, params);
@@ -53,7 +53,9 @@ std::unique_ptr<Engine> dispatch(const Scene& scene, const EngineState* state) {
       return contact::RollingModels::visit(
           m.rolling, [&]<class Rolling>() -> std::unique_ptr<Engine> {
             if constexpr (contact::combines<Tangential, Rolling>()) {
-              return instantiate<Normal, Tangential, Rolling>(scene, state);
+              return contact::CohesionModels::visit(m.cohesion, [&]<class Cohesion>() {
+                return instantiate<Normal, Tangential, Rolling, Cohesion>(scene, state);
+              });
             } else {
               throw drumix::Error("contact model",
                                   "rolling model '" + std::string(Rolling::kName) +

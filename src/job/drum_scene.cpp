@@ -70,13 +70,15 @@ DrumSetup prepare_drum(const study::DrumJob& job) {
   scene.wall_materials = {job.drum.wall_material};
   const auto& c = job.contact;
   const contact::PairCoefficients bead_bead{c.restitution, c.friction_bead_bead, c.rolling_friction,
-                                            c.rolling_viscous_damping};
+                                            c.rolling_viscous_damping, c.cohesion_bead_bead};
   const contact::PairCoefficients bead_wall{c.restitution, c.friction_bead_wall, c.rolling_friction,
-                                            c.rolling_viscous_damping};
+                                            c.rolling_viscous_damping, c.cohesion_bead_wall};
   scene.particle_pairs = {{bead_bead, bead_bead}, {bead_bead, bead_bead}};
   scene.wall_pairs = {{bead_wall}, {bead_wall}};
   scene.contact.models =
       contact::parse_model_selection(c.normal, c.tangential, c.rolling, job.file + ": /contact");
+  scene.contact.models.cohesion =
+      contact::parse_cohesion_model(c.cohesion, job.file + ": /contact/cohesion");
   scene.contact.params.of<contact::NormalHooke>().characteristic_velocity =
       c.characteristic_velocity;
   scene.time_step = job.time_step;

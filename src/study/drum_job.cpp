@@ -310,6 +310,24 @@ class DrumJobReader {
       c.friction_bead_wall = j["friction"].value("bead_wall", c.friction_bead_wall);
     }
     c.characteristic_velocity = j.value("characteristic_velocity", c.characteristic_velocity);
+    c.cohesion = j.value("cohesion", c.cohesion);
+    try {
+      contact::parse_cohesion_model(c.cohesion);
+    } catch (const drumix::Error& e) {
+      fail("/contact/cohesion", e.message());
+    }
+    if (j.contains("cohesion_energy_density")) {
+      const json& k = j["cohesion_energy_density"];
+      c.cohesion_bead_bead = k.value("bead_bead", 0.0);
+      c.cohesion_bead_wall = k.value("bead_wall", 0.0);
+    }
+    const bool cohesive = c.cohesion_bead_bead > 0.0 || c.cohesion_bead_wall > 0.0;
+    if (cohesive && c.cohesion == "off") {
+      fail("/contact/cohesion_energy_density", "no cohesion model uses it: set contact.cohesion");
+    }
+    // With no energy density every cohesion model is no cohesion: resolve to off, so the k = 0
+    // case of a sensitivity block is the same job, with the same id, as a run without cohesion.
+    if (!cohesive) c.cohesion = "off";
   }
 
   void read_protocol(DrumJob& job) {
@@ -451,7 +469,7 @@ class DrumJobReader {
     }
     const auto& b = job.bed;
     const auto& c = job.contact;
-    return {
+    json spec = {
         {"kind", "drum"},
         {"drum",
          {{"diameter", job.drum.diameter},
@@ -499,6 +517,13 @@ class DrumJobReader {
           {"middle_fraction", job.sampling.middle_fraction}}},
         {"snapshots", {{"every", job.snapshots.every}, {"pictures", job.snapshots.pictures}}},
         {"seed", job.seed}};
+    // Only a cohesive job says so: every job without cohesion keeps its id.
+    if (c.cohesion != "off") {
+      spec["contact"]["cohesion"] = c.cohesion;
+      spec["contact"]["cohesion_energy_density"] = {{"bead_bead", c.cohesion_bead_bead},
+                                                    {"bead_wall", c.cohesion_bead_wall}};
+    }
+    return spec;
   }
 
   const JsonDocument& doc_;

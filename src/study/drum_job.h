@@ -61,6 +61,9 @@ struct ContactSpec {
   double friction_bead_bead = 0.95;
   double friction_bead_wall = 0.8;
   double characteristic_velocity = 2.0;  // [m/s], hooke stiffness
+  std::string cohesion = "off";          // resolved: "off" whenever both energy densities are 0
+  double cohesion_bead_bead = 0.0;       // cohesion energy density [J/m³]
+  double cohesion_bead_wall = 0.0;       // [J/m³]
 };
 
 enum class Splitter { kSideBySide, kAxial, kNone };

@@ -116,6 +116,8 @@ class SceneReader {
     settings.models =
         contact::parse_model_selection(c.value("normal", "hooke"), c.value("tangential", "history"),
                                        c.value("rolling", "none"), doc_.path + ": /contact");
+    settings.models.cohesion = contact::parse_cohesion_model(c.value("cohesion", "off"),
+                                                             doc_.path + ": /contact/cohesion");
     // Each model's settings by the keys it declares (kParamKeys); absent keys keep the defaults.
     settings.params.for_each_key([&](std::string_view key, auto& value) {
       const std::string name(key);
@@ -225,7 +227,7 @@ class SceneReader {
     const std::size_t n = scene.species.size();
     const std::size_t w = scene.wall_materials.size();
     // -1 marks a coefficient nobody gave.
-    const contact::PairCoefficients unset{-1.0, -1.0, -1.0, -1.0};
+    const contact::PairCoefficients unset{-1.0, -1.0, -1.0, -1.0, -1.0};
     auto merge = [](contact::PairCoefficients base, const json& c) {
       if (c.contains("restitution")) base.restitution = c["restitution"].get<double>();
       if (c.contains("friction")) base.friction = c["friction"].get<double>();
@@ -233,6 +235,9 @@ class SceneReader {
         base.rolling_friction = c["rolling_friction"].get<double>();
       if (c.contains("rolling_viscous_damping")) {
         base.rolling_viscous_damping = c["rolling_viscous_damping"].get<double>();
+      }
+      if (c.contains("cohesion_energy_density")) {
+        base.cohesion_energy_density = c["cohesion_energy_density"].get<double>();
       }
       return base;
     };
@@ -268,8 +273,15 @@ class SceneReader {
         fail("/interactions",
              "no restitution for " + what + ": give interactions.default or a pair");
       }
-      for (double* v : {&c.friction, &c.rolling_friction, &c.rolling_viscous_damping}) {
+      for (double* v : {&c.friction, &c.rolling_friction, &c.rolling_viscous_damping,
+                        &c.cohesion_energy_density}) {
         if (*v < 0.0) *v = 0.0;
+      }
+      // An energy density with no cohesion model would be silently ignored.
+      if (c.cohesion_energy_density > 0.0 &&
+          scene.contact.models.cohesion == contact::CohesionModel::kOff) {
+        fail("/interactions", "a cohesion_energy_density for " + what +
+                                  " but no cohesion model: set contact.cohesion");
       }
     };
     for (std::size_t s = 0; s < n; ++s) {

@@ -281,6 +281,20 @@ TEST(DrumJobResolution, NoRollingFrictionResolvesToNoRollingModel) {
   EXPECT_EQ(resolve(some).resolved["contact"]["rolling_model"], "epsd2");
 }
 
+TEST(DrumJobResolution, NoCohesionKeepsTheJobAndItsId) {
+  const json base = {{"kind", "drum"}, {"drum", "ordinary"}};
+  const auto plain = resolve(base);
+  EXPECT_EQ(plain.contact.cohesion, "off");
+  // The hashed text of a job without cohesion has no cohesion keys, so ids made before cohesion
+  // existed stay.
+  EXPECT_FALSE(plain.resolved["contact"].contains("cohesion"));
+  EXPECT_FALSE(plain.resolved["contact"].contains("cohesion_energy_density"));
+  json off = base;
+  off["contact"] = {{"cohesion", "off"},
+                    {"cohesion_energy_density", {{"bead_bead", 0.0}, {"bead_wall", 0.0}}}};
+  EXPECT_EQ(resolve(off).resolved, plain.resolved);
+}
+
 TEST(DrumJobResolution, ScaledNamedDrumScalesEveryLength) {
   const auto job = resolve({{"kind", "drum"}, {"drum", {{"like", "C"}, {"scale", 0.5}}}});
   EXPECT_EQ(job.drum.name, "C");
@@ -423,6 +437,14 @@ json with(const std::string& pointer, const json& value) {
   json j = {{"kind", "drum"}, {"drum", "ordinary"}};
   j[json::json_pointer(pointer)] = value;
   return j;
+}
+
+TEST(DrumJobErrors, CohesionEnergyDensity) {
+  expect_error_at(with("/contact/cohesion_energy_density", {{"bead_bead", -1e5}}),
+                  "/contact/cohesion_energy_density/bead_bead");
+  expect_error_at(with("/contact/cohesion_energy_density", {{"bead_wall", 1e5}}),
+                  "/contact/cohesion_energy_density", "no cohesion model uses it");
+  expect_error_at(with("/contact/cohesion", "jkr"), "/contact/cohesion");
 }
 
 TEST(DrumJobErrors, UnknownDrumName) {

@@ -41,6 +41,7 @@ TEST(ContactSchema, SceneEnumsEqualTheModelTable) {
   EXPECT_EQ(schema_enum(scene_contact(), "normal"), table_names<contact::NormalModels>());
   EXPECT_EQ(schema_enum(scene_contact(), "tangential"), table_names<contact::TangentialModels>());
   EXPECT_EQ(schema_enum(scene_contact(), "rolling"), table_names<contact::RollingModels>());
+  EXPECT_EQ(schema_enum(scene_contact(), "cohesion"), table_names<contact::CohesionModels>());
 }
 
 TEST(ContactSchema, DrumJobEnumsEqualTheModelTable) {
@@ -53,6 +54,7 @@ TEST(ContactSchema, DrumJobEnumsEqualTheModelTable) {
   EXPECT_FALSE(rolling.contains("none"));
   rolling.insert("none");
   EXPECT_EQ(rolling, table_names<contact::RollingModels>());
+  EXPECT_EQ(schema_enum(job_contact(), "cohesion"), table_names<contact::CohesionModels>());
 }
 
 TEST(ContactSchema, SceneContactHasEveryModelSettingWithItsType) {

@@ -67,6 +67,8 @@ TEST(SceneSpec, ResolvesEveryPart) {
   EXPECT_EQ(job.scene.wall_pairs[1][0].restitution, 0.9);
   EXPECT_EQ(job.scene.wall_pairs[0][0].restitution, 0.67);
   EXPECT_EQ(job.scene.rayleigh_fraction, 0.2);
+  EXPECT_EQ(job.scene.contact.models.cohesion, contact::CohesionModel::kOff);  // the default
+  EXPECT_EQ(job.scene.particle_pairs[0][1].cohesion_energy_density, 0.0);
   EXPECT_EQ(job.recording.trajectory_ids, std::vector<std::uint32_t>{1});
   // The lattice is reproducible from the seed.
   EXPECT_EQ(load_scene_job(write("ok2.json", base_scene().dump())).scene.particles[5].position,
@@ -178,6 +180,17 @@ TEST(SceneSpec, MalformedScenesNameTheJsonPathAndTheProblem) {
          j["particles"][1]["lattice"]["box"] = {{"lower", {0, 0, 0}}, {"upper", {300, 300, 300}}};
        },
        "/particles/1/lattice", "is it in metres?"},
+      {"unknown-cohesion-model",
+       [](json& j) {
+         j["contact"] = {{"cohesion", "jkr"}};
+       },
+       "/contact/cohesion", ""},
+      {"negative-cohesion-energy-density",
+       [](json& j) { j["interactions"]["default"]["cohesion_energy_density"] = -1e5; },
+       "/interactions/default/cohesion_energy_density", ""},
+      {"cohesion-energy-density-without-cohesion-model",
+       [](json& j) { j["interactions"]["pairs"][0]["cohesion_energy_density"] = 1e5; },
+       "/interactions", "cohesion_energy_density for the pair a-b but no cohesion model"},
       {"epsd-without-history",
        [](json& j) {
          j["contact"] = {{"tangential", "no_history"}, {"rolling", "epsd"}};
