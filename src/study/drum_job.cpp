@@ -10,6 +10,7 @@
 #include <iterator>
 #include <numbers>
 
+#include "contact/model_names.h"
 #include "contact/rayleigh_time.h"
 #include "core/error.h"
 #include "study/embedded_schemas.h"
