@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "contact/cohesion_off.h"
+#include "contact/cohesion_sjkr.h"
 #include "contact/normal_hertz.h"
 #include "contact/normal_hooke.h"
 #include "contact/rolling_cdt.h"
@@ -96,9 +97,10 @@ using RollingModels =
                Row<RollingModel::kNone, RollingNone>, Row<RollingModel::kCdt, RollingCdt>,
                Row<RollingModel::kEpsd, RollingEpsd>, Row<RollingModel::kEpsd2, RollingEpsd2>>;
 
-enum class CohesionModel { kOff };
-using CohesionModels = ModelTable<CohesionModel,  //
-                                  Row<CohesionModel::kOff, CohesionOff>>;
+enum class CohesionModel { kOff, kSjkr };
+using CohesionModels =
+    ModelTable<CohesionModel,  //
+               Row<CohesionModel::kOff, CohesionOff>, Row<CohesionModel::kSjkr, CohesionSjkr>>;
 
 static_assert(NormalModels::in_enum_order() && TangentialModels::in_enum_order() &&
               RollingModels::in_enum_order() && CohesionModels::in_enum_order());

@@ -8,6 +8,7 @@
 #include <random>
 #include <string>
 
+#include "contact/cohesion_sjkr.h"
 #include "contact/contact_model.h"
 #include "contact/kinematics.h"
 #include "contact/normal_hertz.h"
@@ -112,10 +113,12 @@ void expect_lanes_equal_scalar(const typename Model::Params& params, const std::
   const Material glass{2500.0, 6.4e7, 0.2};
   const Material steel{7800.0, 2e8, 0.3};
   std::vector<typename Model::Coefficients> tables;
-  for (const auto& [a, b, e, mu, mu_r] :
-       {std::tuple{glass, glass, 0.67, 0.5, 0.01}, std::tuple{glass, steel, 0.9, 0.2, 0.0},
-        std::tuple{glass, glass, 0.3, 0.0, 0.025}}) {
-    const PairMaterial m = make_pair_material(a, b, PairCoefficients{e, mu, mu_r, 0.0});
+  // The cohesion energy densities (read by cohesion models only) make the cohesive force from
+  // nothing to beyond the elastic one.
+  for (const auto& [a, b, e, mu, mu_r, k] : {std::tuple{glass, glass, 0.67, 0.5, 0.01, 3e5},
+                                             std::tuple{glass, steel, 0.9, 0.2, 0.0, 0.0},
+                                             std::tuple{glass, glass, 0.3, 0.0, 0.025, 3e6}}) {
+    const PairMaterial m = make_pair_material(a, b, PairCoefficients{e, mu, mu_r, 0.0, k});
     for (const auto& [ri, rj] : {std::pair{0.005, 0.0025}, std::pair{0.005, 0.005}}) {
       const double mi = sphere_mass(a.density, ri);
       const double mj = sphere_mass(b.density, rj);
@@ -181,10 +184,14 @@ void expect_lanes_equal_scalar(const typename Model::Params& params, const std::
   }
 }
 
-template <class Normal, class Rolling>
-void expect_model(const std::string& name, bool limit_force, bool torsion_torque) {
-  using Model = ContactModel<Normal, TangentialHistory, Rolling>;
+template <class Normal, class Rolling, class Cohesion = CohesionOff>
+void expect_model(const std::string& name, bool limit_force, bool torsion_torque,
+                  bool tangential_reduce = false) {
+  using Model = ContactModel<Normal, TangentialHistory, Rolling, Cohesion>;
   typename Model::Params params;
+  if constexpr (requires { params.cohesion.tangential_reduce; }) {
+    params.cohesion.tangential_reduce = tangential_reduce;
+  }
   params.normal.limit_force = limit_force;
   if constexpr (requires { params.normal.characteristic_velocity; }) {
     params.normal.characteristic_velocity = 2.0;
@@ -209,6 +216,10 @@ TEST(ContactLanes, EveryModelsLaneFormGivesTheScalarBits) {
   expect_model<NormalHertz, RollingNone>("hertz", false, false);
   expect_model<NormalHertz, RollingCdt>("hertz + cdt", false, false);
   expect_model<NormalHertz, RollingCdt>("hertz + cdt, limit_force, torsion", true, true);
+  expect_model<NormalHertz, RollingNone, CohesionSjkr>("hertz + sjkr", false, false);
+  expect_model<NormalHertz, RollingCdt, CohesionSjkr>("hertz + cdt + sjkr, tangential_reduce",
+                                                      false, false, true);
+  expect_model<NormalHooke, RollingNone, CohesionSjkr>("hooke + sjkr, limit_force", true, false);
 #endif
 }
 

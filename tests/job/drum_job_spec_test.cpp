@@ -293,6 +293,19 @@ TEST(DrumJobResolution, NoCohesionKeepsTheJobAndItsId) {
   off["contact"] = {{"cohesion", "off"},
                     {"cohesion_energy_density", {{"bead_bead", 0.0}, {"bead_wall", 0.0}}}};
   EXPECT_EQ(resolve(off).resolved, plain.resolved);
+  // sjkr with no energy density is no cohesion: the same job.
+  json zero = base;
+  zero["contact"] = {{"cohesion", "sjkr"}};
+  EXPECT_EQ(resolve(zero).contact.cohesion, "off");
+  EXPECT_EQ(resolve(zero).resolved, plain.resolved);
+  json sticky = base;
+  sticky["contact"] = {{"cohesion", "sjkr"}, {"cohesion_energy_density", {{"bead_bead", 2e5}}}};
+  const auto cohesive = resolve(sticky);
+  EXPECT_EQ(cohesive.contact.cohesion, "sjkr");
+  EXPECT_EQ(cohesive.resolved["contact"]["cohesion"], "sjkr");
+  EXPECT_EQ(cohesive.resolved["contact"]["cohesion_energy_density"]["bead_bead"], 2e5);
+  EXPECT_EQ(cohesive.resolved["contact"]["cohesion_energy_density"]["bead_wall"], 0.0);
+  EXPECT_NE(cohesive.resolved, plain.resolved);
 }
 
 TEST(DrumJobResolution, ScaledNamedDrumScalesEveryLength) {

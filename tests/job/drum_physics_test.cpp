@@ -155,6 +155,45 @@ TEST(DrumPhysics, ReposeAngleIsInTheRollingRangeAt8RpmAndSteeperAt40Rpm) {
   RecordProperty("repose_40rpm", std::to_string(angle_fast));
 }
 
+TEST(DrumPhysics, CohesionSjkrSteepensTheReposeAngle) {
+  // The reduced drum at 16 rpm under hertz (LIGGGHTS: sjkr was derived for Hertz) with cohesion
+  // sjkr, bead-bead and bead-wall alike, at 0, 3e4 and 6e4 J/m³. The largest net pull of a hertz
+  // contact, 2π R* k δ*/3 at δ* = (4/9) δ_eq, is at 6e4 J/m³ ~1e-3 N for a pair and ~8e-3 N on the
+  // wall (R* twice, δ_eq four times as large), against a bead's weight of 1.4e-2 N. Medians of the
+  // robust surface fits (repose_angle_robust) from 1.5 s to 6 s, every 0.25 s: 19 samples each;
+  // ~20 s of wall time together. Measured 41.0, 43.8 and 45.2 degrees. (From ~1e5 J/m³ on, beads
+  // coat the wall of this drum and the bed turns in clumps: most fits find no free surface, so the
+  // test stays below.)
+  std::vector<double> angles;
+  for (const double k : {0.0, 3e4, 6e4}) {
+    json spec = reduced_job(16.0, 6.0);
+    spec["sampling"]["every"] = 0.25;
+    spec["contact"] = {{"normal", "hertz"}};
+    if (k > 0.0) {
+      spec["contact"]["cohesion"] = "sjkr";
+      spec["contact"]["cohesion_energy_density"] = {{"bead_bead", k}, {"bead_wall", k}};
+    }
+    jobtest::MemorySink sink;
+    job::run_drum_job(resolve(spec), sink);
+    std::vector<double> late;
+    for (const auto& [t, value] : sink.series("repose_angle_robust")) {
+      if (t >= 1.5 - 1e-9) late.push_back(value);
+    }
+    EXPECT_GE(late.size(), 15u) << "k = " << k;
+    angles.push_back(median(late));
+    RecordProperty("repose_k_" + std::to_string(static_cast<int>(k)),
+                   std::to_string(angles.back()));
+  }
+  // Each step by more than 1 degree and the whole rise by more than 3 (the spread of such medians
+  // is ~1-2 degrees between neighbouring windows, DrumPhysics.ReposeAngle...): a flat dependence
+  // on k, or cohesion that does not act, fails.
+  const std::string all = std::to_string(angles[0]) + ", " + std::to_string(angles[1]) + ", " +
+                          std::to_string(angles[2]);
+  EXPECT_GT(angles[1], angles[0] + 1.0) << all;
+  EXPECT_GT(angles[2], angles[1] + 1.0) << all;
+  EXPECT_GT(angles[2], angles[0] + 3.0) << all;
+}
+
 // The unwrapped angle of each bead about +y, positive the way the drum turns (+z toward +x), at
 // every frame from `from` to `to` relative to its angle at `from`: a bead must move less than
 // half a turn between frames.

@@ -35,8 +35,8 @@ json tiny_job(const json& contact) {
   return job;
 }
 
-// The default models (hooke, history, no rolling resistance) and one change each: every normal,
-// tangential and rolling model once.
+// The default models (hooke, history, no rolling resistance, no cohesion) and one change each:
+// every normal, tangential, rolling and cohesion model once (sjkr with hertz, as LIGGGHTS advises).
 const std::vector<std::pair<std::string, json>>& models() {
   static const std::vector<std::pair<std::string, json>> list = {
       {"hooke/history/none", json::object()},
@@ -45,6 +45,10 @@ const std::vector<std::pair<std::string, json>>& models() {
       {"hooke/history/cdt", {{"rolling_model", "cdt"}, {"rolling_friction", 0.01}}},
       {"hooke/history/epsd", {{"rolling_model", "epsd"}, {"rolling_friction", 0.01}}},
       {"hooke/history/epsd2", {{"rolling_model", "epsd2"}, {"rolling_friction", 0.01}}},
+      {"hertz/history/none/sjkr",
+       {{"normal", "hertz"},
+        {"cohesion", "sjkr"},
+        {"cohesion_energy_density", {{"bead_bead", 1e5}, {"bead_wall", 1e5}}}}},
   };
   return list;
 }
