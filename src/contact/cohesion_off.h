@@ -12,7 +12,8 @@
 namespace contact {
 
 // No cohesion (LIGGGHTS' default: no `cohesion` keyword). kActs is false, so ContactModel compiles
-// the very code it had before cohesion models existed: no term is added, not even a zero.
+// the force code of the other three parts alone: no term is added, not even a zero, and a run
+// without cohesion keeps its bits and its speed.
 struct CohesionOff {
   static constexpr std::string_view kName = "off";
   static constexpr bool kActs = false;
