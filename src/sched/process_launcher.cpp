@@ -16,7 +16,6 @@
 #include <iostream>
 
 #include "core/error.h"
-#include "sched/protocol.h"
 #include "sched/study_database.h"
 #include "sched/worker.h"
 #include "sched/worker_exit.h"
@@ -32,14 +31,6 @@ void move_descriptor(int fd, int target) {
   } else {
     ::dup2(fd, target);
   }
-}
-
-// In the forked child, when exec failed: a Failed line the coordinator records, then exit.
-[[noreturn]] void exec_failed(int protocol_fd, const std::string& program) {
-  const std::string line = protocol::format(protocol::Failed{
-      fmt::format("cannot start the worker {}: {}", program, std::strerror(errno))});
-  [[maybe_unused]] const ssize_t n = ::write(protocol_fd, line.data(), line.size());
-  _exit(kWorkerFailed);
 }
 
 }  // namespace
@@ -113,7 +104,8 @@ WorkerId ProcessLauncher::start(const study::StudyJob& job, std::size_t pool, in
       run_worker(job, folder, protocol_fd, grant_fd, checkpoint_every_, runner_, threads);
     }
     ::execvp(args[0], args.data());
-    exec_failed(protocol_fd, argv.front());
+    fail_worker(protocol_fd,
+                fmt::format("cannot start the worker {}: {}", argv.front(), std::strerror(errno)));
   }
   ::close(fds[1]);
   if (grant_fds[0] >= 0) ::close(grant_fds[0]);

@@ -109,6 +109,11 @@ int run_job_streaming(const study::StudyJob& job, const std::string& folder,
   }
 }
 
+void fail_worker(int fd, const std::string& message) {
+  write_line(fd, protocol::format(protocol::Failed{message}));
+  _exit(kWorkerFailed);
+}
+
 void run_worker(const study::StudyJob& job, const std::string& folder, int fd, int grant_fd,
                 double checkpoint_every, const JobRunner& runner, int threads) {
   struct sigaction action {};

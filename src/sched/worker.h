@@ -21,6 +21,10 @@ namespace sched {
                              int grant_fd, double checkpoint_every, const JobRunner& runner,
                              int threads);
 
+// A worker that cannot run its job at all (its program did not start, its study no longer holds
+// it): the protocol's Failed line with `message` on `fd`, then exit status kWorkerFailed.
+[[noreturn]] void fail_worker(int fd, const std::string& message);
+
 // The drum job, in this process (an MPI rank, or run_worker's child): returns the exit status
 // (0 done, 3 failed, 4 stopped). The channel's `write` receives each protocol line; `stop` and
 // `threads` are polled between chunks of steps.

@@ -8,10 +8,8 @@
 #include <filesystem>
 
 #include "core/error.h"
-#include "sched/protocol.h"
 #include "sched/study_database.h"
 #include "sched/worker.h"
-#include "sched/worker_exit.h"
 
 namespace sched {
 
@@ -64,9 +62,7 @@ void run_worker_command(const std::string& study_file, const std::string& job_id
     }
     run_worker(*job, job_folder(study, *job), protocol_fd, grant_fd, checkpoint_every, {}, threads);
   } catch (const std::exception& e) {
-    const std::string line = protocol::format(protocol::Failed{e.what()});
-    [[maybe_unused]] const ssize_t n = ::write(protocol_fd, line.data(), line.size());
-    _exit(kWorkerFailed);
+    fail_worker(protocol_fd, e.what());
   }
 }
 
