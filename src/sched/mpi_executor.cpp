@@ -152,7 +152,7 @@ int run_worker_rank(const study::Study& study, const RunOptions& options) {
 // CPUs are whose?) each rank is a pool of one core.
 class MpiLauncher final : public Launcher {
  public:
-  MpiLauncher(const study::Study& study, const std::vector<RankPlace>& places) : study_(study) {
+  MpiLauncher(const study::Study& study, const std::vector<RankPlace>& places) {
     for (std::size_t k = 0; k < study.jobs.size(); ++k) index_of_[&study.jobs[k]] = k;
     const int ranks = static_cast<int>(places.size());
     rank_.resize(static_cast<std::size_t>(ranks));
@@ -316,7 +316,6 @@ class MpiLauncher final : public Launcher {
     }
   }
 
-  const study::Study& study_;
   std::map<const study::StudyJob*, std::size_t> index_of_;
   std::vector<RankState> rank_;  // by rank; rank 0 (the coordinator) unused
   std::vector<int> pool_cores_;
