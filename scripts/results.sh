@@ -5,7 +5,7 @@
 # every invocation adds a line to results/<study>/report/runs.tsv (start, end, commit, machine,
 # jobs done before and after), from which results/README.md is rewritten.
 #
-# Usage: scripts/results.sh [STUDY...]   (default: paper-scaled paper-full-mono; names of jobs/*.json)
+# Usage: scripts/results.sh [STUDY...]   (default: paper-scaled paper; names of jobs/*.json)
 #        scripts/results.sh --readme        (only rewrite results/README.md)
 # Builds nothing: run scripts/setup.sh first. Extra arguments for `drumix run` go in
 # DRUMIX_RUN_ARGS (e.g. DRUMIX_RUN_ARGS="--jobs 1").
@@ -20,7 +20,7 @@ if [[ "${1:-}" == "--readme" ]]; then
   shift
 fi
 studies=("$@")
-((${#studies[@]})) || studies=(paper-scaled paper-full-mono)
+((${#studies[@]})) || studies=(paper-scaled paper)
 $readme_only && studies=()
 
 commit=$(git rev-parse --short HEAD 2>/dev/null || echo unknown)

@@ -9,6 +9,15 @@ results=$2
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 checked=0
+# Every committed report comes with the database it was written from, or nobody can query it.
+if git -C "$results" rev-parse --git-dir >/dev/null 2>&1; then
+  for report in $(git -C "$results" ls-files -- '*/report/*' | cut -d/ -f1 | sort -u); do
+    if ! git -C "$results" ls-files --error-unmatch "$report/study.sqlite" >/dev/null 2>&1; then
+      echo "FAIL: results/$report/report is committed without its database results/$report/study.sqlite"
+      exit 1
+    fi
+  done
+fi
 for db in "$results"/*/study.sqlite; do
   [[ -f $db ]] || continue
   folder=$(dirname "$db")
