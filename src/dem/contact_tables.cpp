@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <vector>
 
 #include "contact/model_table.h"
 #include "core/error.h"
@@ -66,11 +67,14 @@ ContactTables::ContactTables(const Scene& scene, Particles& particles) {
     throw drumix::Error("scene", "more than " + std::to_string(kMaxClasses) +
                                      " distinct (species, radius) combinations");
   }
+  // Each class's species and radius, by class index: what its masses and coefficients come from.
+  std::vector<std::uint8_t> class_species;
+  std::vector<double> class_radius;
   std::uint16_t next = 0;
   for (auto& [key, index] : classes) {
     index = next++;
-    class_species_.push_back(key.first);
-    class_radius_.push_back(key.second);
+    class_species.push_back(key.first);
+    class_radius.push_back(key.second);
   }
   class_count_ = classes.size();
   wall_material_count_ = scene.wall_materials.size();
@@ -80,21 +84,20 @@ ContactTables::ContactTables(const Scene& scene, Particles& particles) {
   }
 
   const auto mass_of = [&](std::size_t c) {
-    return contact::sphere_mass(scene.species[class_species_[c]].material.density,
-                                class_radius_[c]);
+    return contact::sphere_mass(scene.species[class_species[c]].material.density, class_radius[c]);
   };
   shortest_contact_time_ = std::numeric_limits<double>::infinity();
   pairs_.resize(class_count_ * class_count_);
   for (std::size_t a = 0; a < class_count_; ++a) {
     for (std::size_t b = 0; b < class_count_; ++b) {
-      const auto sa = class_species_[a];
-      const auto sb = class_species_[b];
+      const auto sa = class_species[a];
+      const auto sb = class_species[b];
       const std::string where = "pair " + scene.species[sa].name + "-" + scene.species[sb].name;
       const auto material = contact::make_pair_material(
           scene.species[sa].material, scene.species[sb].material, scene.particle_pairs[sa][sb],
           scene.contact.material_checks, where);
       const auto quantities =
-          contact::pair_quantities(class_radius_[a], mass_of(a), class_radius_[b], mass_of(b));
+          contact::pair_quantities(class_radius[a], mass_of(a), class_radius[b], mass_of(b));
       pairs_[a * class_count_ + b] = make_coefficients(scene, material, quantities);
       shortest_contact_time_ =
           std::min(shortest_contact_time_, pairs_[a * class_count_ + b].contact_time);
@@ -103,12 +106,12 @@ ContactTables::ContactTables(const Scene& scene, Particles& particles) {
   walls_.resize(class_count_ * wall_material_count_);
   for (std::size_t a = 0; a < class_count_; ++a) {
     for (std::size_t w = 0; w < wall_material_count_; ++w) {
-      const auto sa = class_species_[a];
+      const auto sa = class_species[a];
       const std::string where = "wall material " + std::to_string(w) + "-" + scene.species[sa].name;
       const auto material = contact::make_pair_material(
           scene.species[sa].material, scene.wall_materials[w], scene.wall_pairs[sa][w],
           scene.contact.material_checks, where);
-      const auto quantities = contact::wall_quantities(class_radius_[a], mass_of(a));
+      const auto quantities = contact::wall_quantities(class_radius[a], mass_of(a));
       walls_[a * wall_material_count_ + w] = make_coefficients(scene, material, quantities);
     }
   }

@@ -47,8 +47,6 @@ class ContactTables {
  private:
   std::size_t class_count_ = 0;
   std::size_t wall_material_count_ = 0;
-  std::vector<double> class_radius_;
-  std::vector<std::uint8_t> class_species_;
   std::vector<ContactCoefficients> pairs_;
   std::vector<ContactCoefficients> walls_;
   double shortest_contact_time_ = 0.0;

@@ -93,8 +93,9 @@ struct Scene {
   NeighbourSettings neighbours;
   std::vector<ParticleInit> particles;
   std::vector<Wall> walls;
-  // The engine's random generator's seed, kept in its state and checkpoints; the engine draws
-  // nothing from it today (insertion draws from the fillers' own generators, job/).
+  // The seed the scene's beads were placed with: the job layer's insertion (a drum job's filler,
+  // a scene file's lattices) draws from generators seeded by it, so one seed gives one run. The
+  // engine's force loop and integrator draw nothing.
   std::uint64_t seed = 0;
   // Pair forces four contacts at a time, and the integration four beads at a time, on CPUs with
   // AVX2, with the same bits as one at a time; false runs both one at a time (tests and
