@@ -65,6 +65,8 @@ done
 ((${#cases[@]})) || cases=(mono_plain bi_C)
 [[ -z $rotate || $rotate =~ ^[0-9]*\.?[0-9]+$ ]] || die 2 "--rotate wants seconds, got '$rotate'"
 export OMP_NUM_THREADS=1
+# The job files are written under $work: their drums and materials come from the shipped library.
+export DRUMIX_LIBRARY_PATH=$REPO/jobs
 load() { cut -d' ' -f1-3 /proc/loadavg; }
 say() { echo "== $*" >&2; }
 wall_of() { # elapsed seconds from a /usr/bin/time -v report

@@ -31,5 +31,9 @@ function(drumix_test name)
   if(NOT ARG_LABELS)
     set(ARG_LABELS unit)
   endif()
-  gtest_discover_tests(${name} PROPERTIES LABELS "${ARG_LABELS}" DISCOVERY_TIMEOUT 60)
+  # Job files the tests write outside jobs/ find the shipped drums and materials through the
+  # library path, as a user's would (docs/formats.md).
+  gtest_discover_tests(${name} PROPERTIES LABELS "${ARG_LABELS}"
+                                          ENVIRONMENT "DRUMIX_LIBRARY_PATH=${PROJECT_SOURCE_DIR}/jobs"
+                       DISCOVERY_TIMEOUT 60)
 endfunction()

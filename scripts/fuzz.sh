@@ -18,6 +18,8 @@ if ! command -v clang++-14 >/dev/null; then
 fi
 # Leaks inside HDF5 itself on damaged files are known and not ours (fuzz/lsan.supp).
 export LSAN_OPTIONS="suppressions=$PWD/fuzz/lsan.supp:${LSAN_OPTIONS:-}"
+# The inputs are written to a scratch folder: named drums and materials come from jobs/.
+export DRUMIX_LIBRARY_PATH=$PWD/jobs
 cmake --preset fuzz >/dev/null
 cmake --build --preset fuzz
 

@@ -11,7 +11,7 @@ foreach(schema scene job drum material study packing)
 endforeach()
 
 drumix_module(study
-  SOURCES json_document.cpp scene_spec.cpp design_expansion.cpp job_id.cpp drum_job.cpp packing_table.cpp safe_name.cpp study_spec.cpp published_findings.cpp makespan.cpp core_sharing.cpp rate_estimate.cpp ${schema_sources}
+  SOURCES json_document.cpp scene_spec.cpp design_expansion.cpp job_id.cpp drum_job.cpp library_folders.cpp packing_table.cpp safe_name.cpp study_spec.cpp published_findings.cpp makespan.cpp core_sharing.cpp rate_estimate.cpp ${schema_sources}
   DEPENDS drumix_core drumix_dem drumix_geometry nlohmann_json::nlohmann_json valijson fmt::fmt
           OpenSSL::Crypto)
 
@@ -20,6 +20,3 @@ drumix_module(study
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   set_source_files_properties(json_document.cpp PROPERTIES COMPILE_OPTIONS -Wno-restrict)
 endif()
-
-# Named drums and materials are also looked up in the source tree's jobs/ folder.
-target_compile_definitions(drumix_study PRIVATE DRUMIX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

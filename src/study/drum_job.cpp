@@ -16,6 +16,7 @@
 #include "study/embedded_schemas.h"
 #include "study/job_id.h"
 #include "study/job_limits.h"
+#include "study/library_folders.h"
 #include "study/packing_table.h"
 #include "study/safe_name.h"
 
@@ -553,16 +554,6 @@ std::uint64_t DrumJob::total_steps() const {
 
 std::uint64_t DrumJob::sample_times() const {
   return static_cast<std::uint64_t>(std::floor(rotation.duration / sampling.every + 1e-9)) + 1;
-}
-
-std::vector<std::string> library_folders(const std::string& file) {
-  const fs::path here = fs::absolute(fs::path(file)).parent_path();
-  std::vector<std::string> folders{here.string(), here.parent_path().string()};
-  const std::string source_jobs = (fs::path(DRUMIX_SOURCE_DIR) / "jobs").string();
-  if (std::find(folders.begin(), folders.end(), source_jobs) == folders.end()) {
-    folders.push_back(source_jobs);
-  }
-  return folders;
 }
 
 double drum_volume(const DrumSpec& drum) {

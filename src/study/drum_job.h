@@ -140,10 +140,6 @@ struct DrumJob {
   std::vector<std::string> mixing_index_names() const;
 };
 
-// Where named drums and materials are looked up: `drums/` and `materials/` beside the file, then
-// beside its parent folder, then the jobs/ folder of the source tree drumix was built from.
-std::vector<std::string> library_folders(const std::string& file);
-
 // Validates (schema, then meaning) and resolves a drum job given as `document.root`, found at
 // `pointer` of its file ("" for a job file, "/base_job" inside a study). Errors name the file and
 // the JSON pointer: "jobs/x.json: /bed/fill_fraction: ...". Throws drumix::Error.

@@ -11,9 +11,9 @@
 
 #include "core/error.h"
 #include "core/safe_file.h"
-#include "study/drum_job.h"
 #include "study/embedded_schemas.h"
 #include "study/json_document.h"
+#include "study/library_folders.h"
 
 namespace study {
 

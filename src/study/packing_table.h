@@ -38,7 +38,7 @@ struct PackingTable {
 };
 
 // The table drum jobs of `job_file` use: calibration/packing.json in the first of
-// library_folders(job_file) that has one; nullopt when none does.
+// library_folders(job_file) (study/library_folders.h) that has one; nullopt when none does.
 std::optional<std::string> find_packing_table(const std::string& job_file);
 
 // Reads and validates a table. Throws drumix::Error naming the file and JSON pointer.

@@ -9,16 +9,19 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <limits>
 #include <map>
+#include <optional>
 #include <regex>
 #include <string>
 
 #include "core/error.h"
 #include "job_test_support.h"
 #include "study/drum_job.h"
+#include "study/library_folders.h"
 #include "study/packing_table.h"
 
 namespace {
@@ -385,17 +388,62 @@ TEST(DrumJobResolution, ADrumFilesStlListIsReadAndHashedByContents) {
   }
 }
 
-TEST(DrumJobResolution, LibraryFoldersEndWithTheSourceTreesJobs) {
+// Sets DRUMIX_LIBRARY_PATH for one test and puts back what the test run had (CTest gives every
+// test the source tree's jobs/, DrumixModule.cmake).
+class LibraryPath {
+ public:
+  explicit LibraryPath(const char* value) {
+    if (const char* before = std::getenv(study::kLibraryPathVariable)) saved_ = before;
+    if (value != nullptr) {
+      ::setenv(study::kLibraryPathVariable, value, 1);
+    } else {
+      ::unsetenv(study::kLibraryPathVariable);
+    }
+  }
+  ~LibraryPath() {
+    if (saved_) {
+      ::setenv(study::kLibraryPathVariable, saved_->c_str(), 1);
+    } else {
+      ::unsetenv(study::kLibraryPathVariable);
+    }
+  }
+  LibraryPath(const LibraryPath&) = delete;
+  LibraryPath& operator=(const LibraryPath&) = delete;
+
+ private:
+  std::optional<std::string> saved_;
+};
+
+TEST(DrumJobResolution, LibraryFoldersAreBesideTheFileThenTheLibraryPath) {
+  const std::string jobs = (fs::path(DRUMIX_SOURCE_DIR) / "jobs").string();
+  const LibraryPath path(("/first/library::" + jobs + ":/first/library").c_str());
   const auto folders = study::library_folders("/nowhere/at/all/job.json");
-  ASSERT_GE(folders.size(), 3u);
-  EXPECT_EQ(folders[0], "/nowhere/at/all");
-  EXPECT_EQ(folders[1], "/nowhere/at");
-  EXPECT_EQ(fs::path(folders.back()), fs::path(DRUMIX_SOURCE_DIR) / "jobs");
-  // A job anywhere finds the shipped drums.
+  EXPECT_EQ(folders,
+            (std::vector<std::string>{"/nowhere/at/all", "/nowhere/at", "/first/library", jobs}));
+  // A job anywhere finds the library the path names.
   const json j = {{"kind", "drum"}, {"drum", "A"}};
   EXPECT_EQ(study::resolve_drum_job(study::JsonDocument{"/nowhere/at/all/job.json", j}, j)
                 .drum.paddles.size(),
             2u);
+}
+
+TEST(DrumJobResolution, WithoutALibraryPathOnlyTheFilesFoldersAreSearched) {
+  const LibraryPath none(nullptr);
+  EXPECT_EQ(study::library_folders("/nowhere/at/all/job.json"),
+            (std::vector<std::string>{"/nowhere/at/all", "/nowhere/at"}));
+  const json j = {{"kind", "drum"}, {"drum", "A"}};
+  try {
+    study::resolve_drum_job(study::JsonDocument{"/nowhere/at/all/job.json", j}, j);
+    ADD_FAILURE() << "a drum found with no library";
+  } catch (const drumix::Error& e) {
+    EXPECT_EQ(e.where(), "/nowhere/at/all/job.json: /drum");
+    EXPECT_EQ(e.message(),
+              "no drum named 'A' (looked in /nowhere/at/all/drums, /nowhere/at/drums)");
+  }
+  // A job in the shipped jobs/ needs no path.
+  EXPECT_EQ(study::load_drum_job(std::string(DRUMIX_SOURCE_DIR) + "/jobs/demo-job.json")
+                .drum.paddles.size(),
+            8u);
 }
 
 TEST(DrumJobResolution, ShippedDrumsAreTheFourConfigurations) {

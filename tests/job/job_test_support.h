@@ -33,7 +33,8 @@ using nlohmann::json;
 constexpr double kPi = std::numbers::pi;
 
 // Inline jobs are resolved as if read from this (non-existent) file: named drums and materials
-// are then found in the source tree's jobs/ (library_folders' last entry), and messages name it.
+// are then found in the source tree's jobs/ (DRUMIX_LIBRARY_PATH, which CTest sets for every
+// test), and messages name it.
 inline std::string inline_path() {
   return std::string(DRUMIX_SOURCE_DIR) + "/tests/job/inline.json";
 }

@@ -22,6 +22,8 @@ keep=1  # until the end: on a failure the logs stay for a look
 
 "$source_dir/scripts/slurm/local-cluster.sh" up "$cluster"
 export SLURM_CONF=$cluster/etc/slurm.conf
+# The study file is written outside jobs/: its drum's materials come from the shipped library.
+export DRUMIX_LIBRARY_PATH=$source_dir/jobs
 
 mkdir -p "$work/$name" "$work/reference"
 cat >"$work/study.json" <<JSON
