@@ -13,11 +13,11 @@
 #include "job/drum_job_output.h"
 #include "job/drum_run.h"
 #include "job/drum_scene.h"
+#include "job/scene_job.h"
 #include "job/scene_run.h"
 #include "study/drum_job.h"
 #include "study/json_document.h"
 #include "study/makespan.h"
-#include "study/scene_spec.h"
 
 namespace cli {
 
@@ -111,7 +111,7 @@ void run_simulate(const SimulateOptions& options) {
     run_drum(options);
     return;
   }
-  const study::SceneJob job = study::load_scene_job(options.file);
+  const job::SceneJob job = job::load_scene_job(options.file);
   const job::SceneJobSteps steps = job::scene_job_steps(job);
   std::cout << fmt::format("{}: {} particles, {} walls, time step {:.4g} s, {} steps for {} s\n",
                            job.name, job.scene.particles.size(), job.scene.walls.size(),

@@ -1,10 +1,9 @@
 #include "job/drum_scene.h"
 
-#include <numbers>
-
 #include "core/error.h"
 #include "geometry/stl.h"
 #include "geometry/triangle_mesh.h"
+#include "job/rotation_speed.h"
 
 namespace job {
 
@@ -35,7 +34,7 @@ dem::DrumShape drum_shape(const study::DrumJob& job) {
   drum.material = 0;
   drum.spin.start_time = job.rotation_start();
   drum.spin.ramp_time = job.rotation.ramp_time;
-  drum.spin.omega = job.rotation.rpm * 2.0 * std::numbers::pi / 60.0;
+  drum.spin.omega = angular_speed_of_rpm(job.rotation.rpm);
   drum.shaft_radius = job.drum.shaft_radius;
   for (const auto& p : job.drum.paddles)
     drum.paddles.push_back({p.angle_deg, p.length, p.thickness, p.span});

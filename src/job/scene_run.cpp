@@ -22,7 +22,7 @@ std::uint64_t steps_per(double interval, double duration, double dt) {
 
 }  // namespace
 
-std::unique_ptr<dem::Engine> build_engine(const study::SceneJob& job) {
+std::unique_ptr<dem::Engine> build_engine(const SceneJob& job) {
   try {
     return dem::make_engine(job.scene);
   } catch (const drumix::Error& e) {
@@ -30,7 +30,7 @@ std::unique_ptr<dem::Engine> build_engine(const study::SceneJob& job) {
   }
 }
 
-SceneJobSteps scene_job_steps(const study::SceneJob& job) {
+SceneJobSteps scene_job_steps(const SceneJob& job) {
   try {
     const double dt = dem::scene_time_step(job.scene);
     return {dt, steps_in(job.duration, dt)};
@@ -39,11 +39,11 @@ SceneJobSteps scene_job_steps(const study::SceneJob& job) {
   }
 }
 
-std::vector<std::string> check_scene_job(const study::SceneJob& job) {
+std::vector<std::string> check_scene_job(const SceneJob& job) {
   return build_engine(job)->warnings();
 }
 
-SceneRunSummary run_scene(const study::SceneJob& job, SceneSink& sink, const RunControl& control,
+SceneRunSummary run_scene(const SceneJob& job, SceneSink& sink, const RunControl& control,
                           const std::function<void(double)>& progress) {
   if (control.resume || control.checkpoint_every > 0.0) {
     throw drumix::Error(job.file, "a scene run neither checkpoints nor resumes");

@@ -8,7 +8,7 @@
 
 #include "dem/engine.h"
 #include "job/run_control.h"
-#include "study/scene_spec.h"
+#include "job/scene_job.h"
 
 namespace job {
 
@@ -34,7 +34,7 @@ struct SceneRunSummary {
 
 // The engine of a scene job; errors that only the engine finds (materials out of LIGGGHTS' range,
 // too many bead classes, ...) are reported against the file. Throws drumix::Error.
-std::unique_ptr<dem::Engine> build_engine(const study::SceneJob& job);
+std::unique_ptr<dem::Engine> build_engine(const SceneJob& job);
 
 // The time step of a scene job and the steps its duration takes, as run_scene steps it, without
 // building the engine. Errors are reported against the file.
@@ -42,19 +42,18 @@ struct SceneJobSteps {
   double time_step = 0.0;  // [s]
   std::uint64_t steps = 0;
 };
-SceneJobSteps scene_job_steps(const study::SceneJob& job);
+SceneJobSteps scene_job_steps(const SceneJob& job);
 
 // Builds the scene job's engine, which runs every check the run would (materials, classes,
 // contact setup; drumix simulate --dry-run), and returns its warnings. Throws drumix::Error.
-std::vector<std::string> check_scene_job(const study::SceneJob& job);
+std::vector<std::string> check_scene_job(const SceneJob& job);
 
 // Runs the scene for its duration on control.threads threads, recording at the requested
 // cadence (at t = 0 and every interval after). A scene neither checkpoints nor resumes: a
 // control asking for either is an error. Errors of the scene that only the engine finds are
 // reported against the file; a run that goes unstable (non-finite positions) throws
 // drumix::Error.
-SceneRunSummary run_scene(const study::SceneJob& job, SceneSink& sink,
-                          const RunControl& control = {},
+SceneRunSummary run_scene(const SceneJob& job, SceneSink& sink, const RunControl& control = {},
                           const std::function<void(double time)>& progress = {});
 
 }  // namespace job

@@ -12,7 +12,7 @@ endforeach()
 
 drumix_module(study
   SOURCES json_document.cpp scene_spec.cpp design_expansion.cpp job_id.cpp drum_job.cpp library_folders.cpp packing_table.cpp safe_name.cpp study_spec.cpp published_findings.cpp makespan.cpp core_sharing.cpp rate_estimate.cpp ${schema_sources}
-  DEPENDS drumix_core drumix_dem drumix_geometry nlohmann_json::nlohmann_json valijson fmt::fmt
+  DEPENDS drumix_core drumix_contact nlohmann_json::nlohmann_json valijson fmt::fmt
           OpenSSL::Crypto)
 
 # GCC 12 reports a false -Wrestrict inside libstdc++'s string copy as instantiated by valijson

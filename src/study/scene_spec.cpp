@@ -2,21 +2,14 @@
 
 #include <fmt/format.h>
 
-#include <algorithm>
-#include <cmath>
-#include <filesystem>
 #include <map>
-#include <numbers>
 #include <set>
 #include <string_view>
 #include <type_traits>
 
 #include "contact/materials.h"
+#include "contact/model_table.h"
 #include "core/error.h"
-#include "core/random.h"
-#include "dem/insertion.h"
-#include "geometry/stl.h"
-#include "geometry/triangle_mesh.h"
 #include "study/embedded_schemas.h"
 #include "study/json_document.h"
 
@@ -36,14 +29,13 @@ class SceneReader {
  public:
   explicit SceneReader(JsonDocument document) : doc_(std::move(document)) {}
 
-  SceneJob read() {
+  SceneSpec read() {
     const json& root = doc_.root;
-    SceneJob job;
-    job.file = doc_.path;
-    job.name = root["name"].get<std::string>();
-    job.duration = root["duration"].get<double>();
-    dem::Scene& scene = job.scene;
-    scene.seed = root.value("seed", 0ull);
+    SceneSpec spec;
+    spec.file = doc_.path;
+    spec.name = root["name"].get<std::string>();
+    spec.duration = root["duration"].get<double>();
+    spec.seed = root.value("seed", 0ull);
 
     for (const auto& [name, m] : root["materials"].items()) {
       materials_[name] = {m["density"].get<double>(), m["youngs_modulus"].get<double>(),
@@ -61,36 +53,37 @@ class SceneReader {
         fail(json_pointer({"species", std::to_string(s), "name"}),
              "species '" + name + "' is defined twice");
       }
-      scene.species.push_back({name, materials_.at(material)});
+      spec.species.push_back({name, materials_.at(material)});
     }
 
-    read_contact(root.value("contact", json::object()), scene);
+    read_contact(root.value("contact", json::object()), spec.contact);
     for (const auto& [name, material] : materials_) {
       try {
-        contact::check_material(material, scene.contact.material_checks);
+        contact::check_material(material, spec.contact.material_checks);
       } catch (const drumix::Error& e) {
         fail(json_pointer({"materials", name}), e.message());
       }
     }
-    if (root.contains("gravity")) scene.gravity = vec3(root["gravity"]);
+    if (root.contains("gravity")) spec.gravity = vec3(root["gravity"]);
     if (root.contains("time_step")) {
       const json& dt = root["time_step"];
       if (dt.contains("value") && dt.contains("rayleigh_fraction")) {
         fail("/time_step", "give either value or rayleigh_fraction, not both");
       }
-      scene.time_step = dt.value("value", 0.0);
-      scene.rayleigh_fraction = dt.value("rayleigh_fraction", 0.2);
+      spec.time_step = dt.value("value", 0.0);
+      spec.rayleigh_fraction = dt.value("rayleigh_fraction", 0.2);
     }
     if (root.contains("neighbour")) {
-      scene.neighbours.skin = root["neighbour"].value("skin", scene.neighbours.skin);
-      scene.neighbours.reorder = root["neighbour"].value("reorder", true);
+      const json& n = root["neighbour"];
+      if (n.contains("skin")) spec.skin = n["skin"].get<double>();
+      spec.reorder = n.value("reorder", true);
     }
 
-    if (root.contains("walls")) read_walls(root["walls"], scene);
-    read_interactions(root.value("interactions", json::object()), scene);
-    read_particles(root["particles"], scene);
-    read_recording(root.value("record", json::object()), job);
-    return job;
+    if (root.contains("walls")) read_walls(root["walls"], spec);
+    read_interactions(root.value("interactions", json::object()), spec);
+    read_particles(root["particles"], spec);
+    read_recording(root.value("record", json::object()), spec);
+    return spec;
   }
 
  private:
@@ -111,27 +104,27 @@ class SceneReader {
     return v.normalized();
   }
 
-  void read_contact(const json& c, dem::Scene& scene) {
-    auto& settings = scene.contact;
+  void read_contact(const json& c, SceneContact& settings) {
     settings.models =
         contact::parse_model_selection(c.value("normal", "hooke"), c.value("tangential", "history"),
                                        c.value("rolling", "none"), doc_.path + ": /contact");
     settings.models.cohesion = contact::parse_cohesion_model(c.value("cohesion", "off"),
                                                              doc_.path + ": /contact/cohesion");
-    // Each model's settings by the keys it declares (kParamKeys); absent keys keep the defaults.
-    settings.params.for_each_key([&](std::string_view key, auto& value) {
+    // Each model's settings by the keys it declares (kParamKeys), read as the type the model
+    // keeps them in.
+    contact::ModelParams types;
+    types.for_each_key([&](std::string_view key, auto& value) {
       const std::string name(key);
-      if (c.contains(name)) value = c[name].get<std::remove_reference_t<decltype(value)>>();
+      if (c.contains(name)) {
+        settings.params[name] = c[name].get<std::remove_reference_t<decltype(value)>>();
+      }
     });
     settings.material_checks.soft_particles = c.value("soft_particles", false);
     settings.material_checks.hard_particles = c.value("hard_particles", false);
-    scene.neighbours.separated_history = c.value("separated_history", "clear") == "clear"
-                                             ? dem::SeparatedHistory::kClear
-                                             : dem::SeparatedHistory::kKeepUntilRebuild;
+    settings.keep_separated_history = c.value("separated_history", "clear") != "clear";
   }
 
-  std::size_t wall_material(const std::string& name, const std::string& pointer,
-                            dem::Scene& scene) {
+  std::size_t wall_material(const std::string& name, const std::string& pointer, SceneSpec& scene) {
     if (!materials_.count(name))
       fail(pointer, "unknown material '" + name + "'" + known(materials_));
     const auto it = wall_material_index_.find(name);
@@ -141,13 +134,13 @@ class SceneReader {
     return scene.wall_materials.size() - 1;
   }
 
-  void read_walls(const json& walls, dem::Scene& scene) {
+  void read_walls(const json& walls, SceneSpec& scene) {
     const std::set<std::string> shapes{"plane", "disk", "cylinder", "box", "stl"};
     std::set<std::string> names;
     for (std::size_t w = 0; w < walls.size(); ++w) {
       const json& j = walls[w];
       const std::string at = json_pointer({"walls", std::to_string(w)});
-      dem::Wall wall;
+      SceneWall wall;
       wall.name = j["name"].get<std::string>();
       if (!names.insert(wall.name).second) {
         fail(at + "/name", "wall '" + wall.name + "' is defined twice");
@@ -164,56 +157,36 @@ class SceneReader {
       const std::string shape = given[0];
       const json& s = j[shape];
       const std::string sp = at + "/" + shape;
+      wall.shape_pointer = sp;
       if (shape == "plane") {
-        wall.elements = {geometry::Plane{vec3(s["point"]), direction(s["normal"], sp + "/normal")}};
+        wall.shape = PlaneShape{vec3(s["point"]), direction(s["normal"], sp + "/normal")};
       } else if (shape == "disk") {
-        wall.elements = {geometry::Disk{vec3(s["center"]), direction(s["normal"], sp + "/normal"),
-                                        s["radius"].get<double>()}};
+        wall.shape = DiskShape{vec3(s["center"]), direction(s["normal"], sp + "/normal"),
+                               s["radius"].get<double>()};
       } else if (shape == "cylinder") {
-        wall.elements = {
-            geometry::InnerCylinder{vec3(s["origin"]), direction(s["axis"], sp + "/axis"),
-                                    s["radius"].get<double>(), 0.0, s["length"].get<double>()}};
+        wall.shape = CylinderShape{vec3(s["origin"]), direction(s["axis"], sp + "/axis"),
+                                   s["radius"].get<double>(), s["length"].get<double>()};
       } else if (shape == "box") {
         const Vec3 half = vec3(s["half_extents"]);
         if (!(half.array() > 0.0).all()) fail(sp + "/half_extents", "must be positive");
         const Vec3 deg = s.contains("rotation_deg") ? vec3(s["rotation_deg"]) : Vec3::Zero();
-        const Vec3 rad = deg * std::numbers::pi / 180.0;
-        const Eigen::Matrix3d axes =
-            (Eigen::AngleAxisd(rad.z(), Vec3::UnitZ()) * Eigen::AngleAxisd(rad.y(), Vec3::UnitY()) *
-             Eigen::AngleAxisd(rad.x(), Vec3::UnitX()))
-                .toRotationMatrix();
-        wall.elements = {geometry::OrientedBox{vec3(s["center"]), half, axes}};
+        wall.shape = BoxShape{vec3(s["center"]), half, deg};
       } else {
-        read_stl_wall(s, sp, wall);
+        wall.shape = StlShape{s["file"].get<std::string>(), s.value("scale", 1.0)};
       }
       if (j.contains("rotation")) {
         const json& r = j["rotation"];
-        wall.motion.origin = r.contains("origin") ? vec3(r["origin"]) : Vec3::Zero();
-        wall.motion.axis = direction(r["axis"], at + "/rotation/axis");
-        wall.motion.spin.omega = r["rpm"].get<double>() * 2.0 * std::numbers::pi / 60.0;
-        wall.motion.spin.start_time = r.value("start_time", 0.0);
-        wall.motion.spin.ramp_time = r.value("ramp_time", 0.0);
+        WallRotation rotation;
+        rotation.origin = r.contains("origin") ? vec3(r["origin"]) : Vec3::Zero();
+        rotation.axis = direction(r["axis"], at + "/rotation/axis");
+        rotation.rpm = r["rpm"].get<double>();
+        rotation.start_time = r.value("start_time", 0.0);
+        rotation.ramp_time = r.value("ramp_time", 0.0);
+        wall.rotation = rotation;
       }
       if (j.contains("removal_time")) wall.removal_time = j["removal_time"].get<double>();
       scene.walls.push_back(std::move(wall));
     }
-  }
-
-  void read_stl_wall(const json& s, const std::string& pointer, dem::Wall& wall) const {
-    std::filesystem::path file = s["file"].get<std::string>();
-    if (file.is_relative()) file = std::filesystem::path(doc_.path).parent_path() / file;
-    geometry::StlMesh mesh;
-    try {
-      mesh = geometry::read_stl(file.string(), s.value("scale", 1.0));
-    } catch (const drumix::Error& e) {
-      fail(pointer + "/file", e.what());
-    }
-    const auto triangles = geometry::build_mesh(mesh.triangles);
-    if (triangles.empty()) fail(pointer + "/file", "the mesh has no triangle of non-zero area");
-    // Triangles of one flat face share a contact history, so a bead sliding across a flat
-    // triangulated wall keeps its tangential spring (LIGGGHTS copies it between coplanar faces).
-    wall.history_groups = geometry::flat_face_groups(triangles);
-    wall.elements.assign(triangles.begin(), triangles.end());
   }
 
   std::uint8_t species_of(const std::string& name, const std::string& pointer) const {
@@ -223,7 +196,7 @@ class SceneReader {
     return static_cast<std::uint8_t>(it->second);
   }
 
-  void read_interactions(const json& j, dem::Scene& scene) {
+  void read_interactions(const json& j, SceneSpec& scene) {
     const std::size_t n = scene.species.size();
     const std::size_t w = scene.wall_materials.size();
     // -1 marks a coefficient nobody gave.
@@ -306,85 +279,84 @@ class SceneReader {
     }
   }
 
-  void read_particles(const json& blocks, dem::Scene& scene) {
-    drumix::Random random(scene.seed);
+  void read_particles(const json& blocks, SceneSpec& scene) {
     for (std::size_t b = 0; b < blocks.size(); ++b) {
       const std::string at = json_pointer({"particles", std::to_string(b)});
       if (blocks[b].contains("explicit")) {
         const json& list = blocks[b]["explicit"];
+        std::vector<SceneParticle> beads;
         for (std::size_t k = 0; k < list.size(); ++k) {
           const json& p = list[k];
           const std::string pk = at + "/explicit/" + std::to_string(k);
-          dem::ParticleInit init;
-          init.species = species_of(p["species"].get<std::string>(), pk + "/species");
-          init.radius = p["radius"].get<double>();
-          init.position = vec3(p["position"]);
-          check_coordinates(init.position, pk + "/position");
-          if (p.contains("velocity")) init.velocity = vec3(p["velocity"]);
-          if (p.contains("angular_velocity")) init.angular_velocity = vec3(p["angular_velocity"]);
-          scene.particles.push_back(init);
+          SceneParticle bead;
+          bead.species = species_of(p["species"].get<std::string>(), pk + "/species");
+          bead.radius = p["radius"].get<double>();
+          bead.position = vec3(p["position"]);
+          check_coordinates(bead.position, pk + "/position");
+          if (p.contains("velocity")) bead.velocity = vec3(p["velocity"]);
+          if (p.contains("angular_velocity")) bead.angular_velocity = vec3(p["angular_velocity"]);
+          beads.push_back(bead);
         }
+        particle_count_ += beads.size();
+        scene.particles.emplace_back(std::move(beads));
         continue;
       }
       const json& l = blocks[b]["lattice"];
-      const std::string pl = at + "/lattice";
-      const double radius = l["radius"].get<double>();
-      const Vec3 lower = vec3(l["box"]["lower"]);
-      const Vec3 upper = vec3(l["box"]["upper"]);
-      check_coordinates(lower, pl + "/box/lower");
-      check_coordinates(upper, pl + "/box/upper");
-      if (!(lower.array() < upper.array()).all()) fail(pl + "/box", "needs lower < upper");
-      const auto inside = [&](const Vec3& x) {
-        return (x.array() >= (lower.array() + radius)).all() &&
-               (x.array() <= (upper.array() - radius)).all();
-      };
-      std::vector<dem::ParticleInit> beads;
+      SceneLattice lattice;
+      lattice.pointer = at + "/lattice";
+      const std::string& pl = lattice.pointer;
+      lattice.radius = l["radius"].get<double>();
+      lattice.lower = vec3(l["box"]["lower"]);
+      lattice.upper = vec3(l["box"]["upper"]);
+      check_coordinates(lattice.lower, pl + "/box/lower");
+      check_coordinates(lattice.upper, pl + "/box/upper");
+      if (!(lattice.lower.array() < lattice.upper.array()).all()) {
+        fail(pl + "/box", "needs lower < upper");
+      }
+      lattice.count = l["count"].get<std::size_t>();
+      // An unknown species of a lattice is reported at the lattice, as its other problems are.
       try {
-        beads = dem::lattice_fill(l["count"].get<std::size_t>(), radius,
-                                  species_of(l["species"].get<std::string>(), pl + "/species"),
-                                  lower, upper, inside, random, l.value("spacing_factor", 1.05),
-                                  l.value("jitter", 0.9),
-                                  l.contains("velocity") ? vec3(l["velocity"]) : Vec3::Zero());
+        lattice.species = species_of(l["species"].get<std::string>(), pl + "/species");
       } catch (const drumix::Error& e) {
         fail(pl, e.message());
       }
-      const double spread = l.value("velocity_spread", 0.0);
-      for (auto& bead : beads) {
-        if (spread > 0.0) {
-          bead.velocity += spread * Vec3(random.normal(), random.normal(), random.normal());
-        }
-        scene.particles.push_back(bead);
-      }
+      lattice.spacing_factor = l.value("spacing_factor", 1.05);
+      lattice.jitter = l.value("jitter", 0.9);
+      if (l.contains("velocity")) lattice.velocity = vec3(l["velocity"]);
+      lattice.velocity_spread = l.value("velocity_spread", 0.0);
+      particle_count_ += lattice.count;
+      scene.particles.emplace_back(std::move(lattice));
     }
   }
 
-  void read_recording(const json& r, SceneJob& job) {
+  void read_recording(const json& r, SceneSpec& spec) {
     if (r.contains("trajectories")) {
       const json& t = r["trajectories"];
       for (std::size_t k = 0; k < t["ids"].size(); ++k) {
         const auto id = t["ids"][k].get<std::uint64_t>();
-        if (id >= job.scene.particles.size()) {
+        if (id >= particle_count_) {
           fail(json_pointer({"record", "trajectories", "ids", std::to_string(k)}),
                "no particle " + std::to_string(id) + " (the scene has " +
-                   std::to_string(job.scene.particles.size()) + ", ids from 0)");
+                   std::to_string(particle_count_) + ", ids from 0)");
         }
-        job.recording.trajectory_ids.push_back(static_cast<std::uint32_t>(id));
+        spec.recording.trajectory_ids.push_back(static_cast<std::uint32_t>(id));
       }
-      job.recording.trajectory_every = t.value("every", 0.0);
+      spec.recording.trajectory_every = t.value("every", 0.0);
     }
-    if (r.contains("energy")) job.recording.energy_every = r["energy"].value("every", 0.0);
-    job.recording.final_state = r.value("final_state", true);
+    if (r.contains("energy")) spec.recording.energy_every = r["energy"].value("every", 0.0);
+    spec.recording.final_state = r.value("final_state", true);
   }
 
   JsonDocument doc_;
   std::map<std::string, contact::Material> materials_;
   std::map<std::string, std::size_t> species_index_;
   std::map<std::string, std::size_t> wall_material_index_;
+  std::size_t particle_count_ = 0;  // beads of every block, explicit and lattice
 };
 
 }  // namespace
 
-SceneJob load_scene_job(const std::string& path) {
+SceneSpec load_scene_spec(const std::string& path) {
   JsonDocument document = read_json_file(path);
   validate(document, scene_schema_text());
   return SceneReader(std::move(document)).read();

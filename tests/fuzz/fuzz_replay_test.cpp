@@ -11,10 +11,10 @@
 #include <string>
 
 #include "core/error.h"
+#include "job/scene_job.h"
 #include "mixing/particle_file.h"
 #include "store/checkpoint_file.h"
 #include "study/drum_job.h"
-#include "study/scene_spec.h"
 #include "study/study_spec.h"
 
 namespace {
@@ -43,7 +43,7 @@ const std::map<std::string, Reader>& readers() {
   static const std::map<std::string, Reader> all = {
       {"study_loader", {"study.json", [](const std::string& p) { study::load_study(p); }}},
       {"job_loader", {"job.json", [](const std::string& p) { study::load_drum_job(p); }}},
-      {"scene_loader", {"scene.json", [](const std::string& p) { study::load_scene_job(p); }}},
+      {"scene_loader", {"scene.json", [](const std::string& p) { job::load_scene_job(p); }}},
       {"drum_loader", {"drums/fuzzed.json", [](const std::string& p) { load_drum_file(p); }}},
       {"particle_csv",
        {"bed.csv",

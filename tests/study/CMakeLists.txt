@@ -1,1 +1,1 @@
-drumix_test(study_tests SOURCES scene_spec_test.cpp design_expansion_test.cpp job_id_test.cpp paper_study_test.cpp packing_table_test.cpp published_findings_test.cpp makespan_test.cpp core_sharing_test.cpp rate_estimate_test.cpp contact_schema_test.cpp DEPENDS drumix_study)
+drumix_test(study_tests SOURCES design_expansion_test.cpp job_id_test.cpp paper_study_test.cpp packing_table_test.cpp published_findings_test.cpp makespan_test.cpp core_sharing_test.cpp rate_estimate_test.cpp contact_schema_test.cpp DEPENDS drumix_study)

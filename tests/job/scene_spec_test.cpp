@@ -1,5 +1,5 @@
 // Scene files: what a valid one resolves to, and a clear, located error for every malformed one.
-#include "study/scene_spec.h"
+#include "job/scene_job.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -12,7 +12,7 @@
 
 #include "core/error.h"
 
-namespace study {
+namespace job {
 namespace {
 
 using nlohmann::json;
@@ -261,4 +261,4 @@ TEST(SceneSpec, SyntaxErrorsGiveLineAndColumn) {
 }
 
 }  // namespace
-}  // namespace study
+}  // namespace job
