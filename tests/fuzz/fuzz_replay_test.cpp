@@ -79,7 +79,7 @@ int replay(const char* kind) {
       try {
         reader.read(copy.string());
       } catch (const drumix::Error&) {
-        // the documented refusal
+        // bad input's documented answer, exit code 2 for the user
       } catch (const std::exception& e) {
         ADD_FAILURE() << target << ": " << entry.path() << ": not a drumix::Error: " << e.what();
       }
@@ -101,7 +101,7 @@ int files_in(const char* kind) {
 }
 
 TEST(FuzzReplay, EveryFoundInputIsReadOrRefusedCleanly) {
-  // At least the one input found so far (fuzz/regressions/checkpoint_reader/).
+  // fuzz/regressions/checkpoint_reader/ holds one: a replay that finds no input is broken.
   const int files = files_in("regressions");
   EXPECT_GE(files, 1);
   EXPECT_EQ(replay("regressions"), files) << "every regression input is replayed";
