@@ -11,9 +11,10 @@ inline constexpr const char* kLibraryPathVariable = "DRUMIX_LIBRARY_PATH";
 
 // The folders a job or study file's named drums (drums/NAME.json), materials (materials/NAME.json)
 // and packing table (calibration/packing.json) are looked up in, first to last: the file's own
-// folder, the folder above it, then each folder of DRUMIX_LIBRARY_PATH. A file in jobs/ or in a
-// folder of jobs/ finds the shipped library beside it; a file elsewhere names one by the variable
-// (docs/formats.md). Absolute paths, each once.
+// folder, the folder above it, each folder of DRUMIX_LIBRARY_PATH, then the library shipped with
+// the running program (the checkout's jobs/ beside the build/ folder holding it), where it exists.
+// So a file anywhere finds the shipped drums, and the variable puts a library of one's own ahead
+// of them (docs/formats.md). Absolute paths, each once.
 std::vector<std::string> library_folders(const std::string& file);
 
 }  // namespace study

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <thread>
 
 #include <filesystem>
@@ -491,6 +492,27 @@ TEST(StudyCommands, ValidateOnAJobFileSaysToUseSimulateDryRun) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("/kind: this is a drum job file, not a study"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("drumix simulate --dry-run"), std::string::npos) << r.err;
+}
+
+// A user's first study of their own, copied out of jobs/, still finds the shipped drums and
+// materials with no setting: the program finds the library of the checkout it sits in.
+TEST(StudyCommands, AStudyOutsideJobsFindsTheShippedLibraryWithNoSetting) {
+  namespace fs = std::filesystem;
+  const fs::path folder = scratch_dir() / "my-own";
+  fs::create_directories(folder);
+  fs::copy_file(fs::path(DRUMIX_SOURCE_DIR) / "jobs" / "demo.json", folder / "my-study.json",
+                fs::copy_options::overwrite_existing);
+  const std::string study = (folder / "my-study.json").string();
+  // CTest names the source tree's jobs/ in DRUMIX_LIBRARY_PATH for every test; not for this one.
+  const std::string given =
+      std::getenv("DRUMIX_LIBRARY_PATH") ? std::getenv("DRUMIX_LIBRARY_PATH") : "";
+  ::unsetenv("DRUMIX_LIBRARY_PATH");
+  const auto v = run_drumix("validate " + study);
+  const auto r = run_drumix("plan " + study);
+  if (!given.empty()) ::setenv("DRUMIX_LIBRARY_PATH", given.c_str(), 1);
+  EXPECT_EQ(v.exit_code, 0) << v.err;
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("4 jobs"), std::string::npos) << r.out;
 }
 
 }  // namespace

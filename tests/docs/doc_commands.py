@@ -38,6 +38,15 @@ def blocks(path):
             yield number, line.strip()
 
 
+def open_quote(command):
+    """True while a command's quoted text (an SQL statement over several lines) is not closed."""
+    try:
+        shlex.split(command)
+        return False
+    except ValueError:
+        return True
+
+
 def commands(path):
     current = None
     for number, line in blocks(path):
@@ -47,7 +56,8 @@ def commands(path):
             if current:
                 yield current
             current = [number, text]
-        elif current and text and not re.match(r"^[a-z][\w./-]*(\s|$)", text):
+        elif current and text and (open_quote(current[1])
+                                   or not re.match(r"^[a-z][\w./-]*(\s|$)", text)):
             current[1] += " " + text
         else:
             if current:
