@@ -33,4 +33,11 @@ void Particles::permute(const std::vector<std::uint32_t>& order) {
   }
 }
 
+std::size_t Particles::memory_bytes() const {
+  const auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
+  return bytes(id) + bytes(species) + bytes(particle_class) + bytes(radius) + bytes(mass) +
+         bytes(inverse_mass) + bytes(inverse_inertia) + bytes(position) + bytes(velocity) +
+         bytes(angular_velocity) + bytes(force) + bytes(torque) + bytes(position_at_build);
+}
+
 }  // namespace dem

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -18,6 +19,8 @@ struct Particles : ParticleArrays {
 
   // Reorders every array: new slot k takes old slot order[k].
   void permute(const std::vector<std::uint32_t>& order);
+  // Bytes held by every array.
+  std::size_t memory_bytes() const;
 };
 
 }  // namespace dem
