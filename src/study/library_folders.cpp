@@ -42,7 +42,9 @@ std::vector<std::string> library_folders(const std::string& file) {
     if (entry.empty()) continue;
     add(fs::absolute(fs::path(entry)).lexically_normal());
   }
-  if (const auto shipped = shipped_library()) add(*shipped);
+  // The program does not move while it runs: one look for every file it resolves.
+  static const std::optional<fs::path> shipped = shipped_library();
+  if (shipped) add(*shipped);
   return folders;
 }
 
