@@ -39,6 +39,10 @@ class ProgressPrinter : public job::DrumJobOutput {
     std::cerr << fmt::format("drumix: {} t = {:.2f} / {:.2f} s, {:.3g} particle-steps/s\n", p.phase,
                              p.time, p.end_time, p.particle_steps_per_second);
   }
+  void settling_prolonged(const study::DrumJob& as_run, const std::string& remark) override {
+    DrumJobOutput::settling_prolonged(as_run, remark);
+    std::cerr << "drumix: " << remark << "\n";
+  }
 
  private:
   int calls_ = 0;
@@ -97,11 +101,11 @@ void run_drum(const SimulateOptions& options) {
   const auto files = output.commit();
   std::cout << fmt::format(
       "done: {} steps in {:.2f} s of stepping ({:.3g} particle-steps/s), indices {:.2f} s, "
-      "snapshots {:.2f} s; at rest before rotation: {:.3g} J/kg; largest initial overlap {:.3g} "
-      "of a radius\n",
+      "snapshots {:.2f} s; at rest before rotation (after {:g} s of settling): {:.3g} J/kg; "
+      "largest initial overlap {:.3g} of a radius\n",
       summary.steps, summary.step_seconds, summary.particle_steps_per_second(),
-      summary.sample_seconds, summary.snapshot_seconds, summary.rest_energy_at_rotation,
-      summary.max_initial_overlap);
+      summary.sample_seconds, summary.snapshot_seconds, summary.settle_time,
+      summary.rest_energy_at_rotation, summary.max_initial_overlap);
   for (const auto& file : files) std::cout << "wrote " << file.string() << "\n";
 }
 

@@ -65,7 +65,8 @@ void write_section_picture(const study::DrumJob& job, const dem::Engine& engine,
 
 DrumJobOutput::DrumJobOutput(const study::DrumJob& job, fs::path folder,
                              const JobResumeState* resume)
-    : job_(job), folder_(std::move(folder)) {
+    : job_(settled_longer(job, resume ? resume->settle_extensions : 0)),
+      folder_(std::move(folder)) {
   std::error_code error;
   fs::create_directories(folder_, error);
   if (error) throw drumix::Error(folder_.string(), "cannot create the folder: " + error.message());
@@ -104,6 +105,12 @@ DrumJobOutput::DrumJobOutput(const study::DrumJob& job, fs::path folder,
       wall_meshes_.push_back(std::move(mesh));
     }
   }
+}
+
+void DrumJobOutput::settling_prolonged(const study::DrumJob& as_run, const std::string&) {
+  job_ = as_run;
+  wall_motions_.clear();
+  for (const auto& wall : drum_job_walls(job_)) wall_motions_.push_back(wall.motion);
 }
 
 void DrumJobOutput::samples(double, const std::vector<Sample>& samples) {

@@ -34,6 +34,7 @@ class DrumJobOutput : public DrumJobSink {
 
   void samples(double rotation_time, const std::vector<Sample>& samples) override;
   void snapshot(double rotation_time, const dem::Engine& engine) override;
+  void settling_prolonged(const study::DrumJob& as_run, const std::string& remark) override;
 
   // Flushes and renames samples.csv into place; returns the files written.
   std::vector<std::filesystem::path> commit();
@@ -41,7 +42,7 @@ class DrumJobOutput : public DrumJobSink {
   const std::vector<Sample>& all_samples() const { return all_; }
 
  private:
-  const study::DrumJob& job_;
+  study::DrumJob job_;  // as it runs: the drawn walls turn when its drum does (settled_longer)
   std::filesystem::path folder_;
   std::ofstream csv_;
   std::optional<store::SnapshotSeries> series_;

@@ -4,6 +4,8 @@
 #include <chrono>
 #include <cmath>
 
+#include <fmt/format.h>
+
 #include "core/error.h"
 #include "job/bed_overlap.h"
 #include "job/drum_scene.h"
@@ -51,6 +53,13 @@ double kinetic_energy_per_mass(const dem::Engine& engine) {
 
 }  // namespace
 
+study::DrumJob settled_longer(const study::DrumJob& job, int extensions) {
+  study::DrumJob longer = job;
+  longer.protocol.settle_time =
+      job.protocol.settle_time * (1.0 + kSettleExtensionShare * extensions);
+  return longer;
+}
+
 double DrumJobSummary::particle_steps_per_second() const {
   return step_seconds > 0.0 ? static_cast<double>(counts[0] + counts[1]) *
                                   static_cast<double>(steps) / step_seconds
@@ -66,10 +75,13 @@ DrumJobSummary run_drum_job(const study::DrumJob& job, DrumJobSink& sink,
                             const RunControl& control) {
   DrumJobSummary summary;
   summary.counts = job.bed.counts;
-  DrumSetup setup = prepare_drum(job);
+  const JobResumeState* resume = control.resume;
+  // The job as it runs: with its settling prolonged when the bed was not yet at rest.
+  int settle_extensions = resume ? resume->settle_extensions : 0;
+  study::DrumJob as_run = settled_longer(job, settle_extensions);
+  DrumSetup setup = prepare_drum(as_run);
   const dem::Scene& scene = setup.scene;
   std::unique_ptr<dem::Engine> engine;
-  const JobResumeState* resume = control.resume;
   try {
     engine = resume ? dem::restore_engine(scene, resume->engine) : dem::make_engine(scene);
     engine->set_threads(control.threads);
@@ -89,16 +101,15 @@ DrumJobSummary run_drum_job(const study::DrumJob& job, DrumJobSink& sink,
   summary.warnings = engine->warnings();
   summary.max_initial_overlap = resume ? resume->max_initial_overlap : largest_overlap(*engine);
 
-  const BedSampler sampler(job);
+  const BedSampler sampler(as_run);
   const double dt = engine->time_step();
-  const double start = job.rotation_start();
   // Every event is pinned to a step number, so the series does not depend on how the stepping is
   // split into chunks.
   const auto step_at = [dt](double t) { return static_cast<std::uint64_t>(std::llround(t / dt)); };
-  const std::uint64_t rotation_step = step_at(start);
+  std::uint64_t rotation_step = step_at(as_run.rotation_start());
   // The end pinned like every sample (rotation start + whole steps of rotation), so the last sample
   // at t = duration always falls inside the run.
-  const std::uint64_t end_step = rotation_step + step_at(job.rotation.duration);
+  std::uint64_t end_step = rotation_step + step_at(job.rotation.duration);
   const std::uint64_t sample_count = job.sample_times() - 1;  // the index of the last one
   const auto snapshot_count = job.snapshots.every > 0.0
                                   ? static_cast<std::uint64_t>(std::floor(
@@ -122,6 +133,10 @@ DrumJobSummary run_drum_job(const study::DrumJob& job, DrumJobSink& sink,
     return step_at(wave_fractions[k] * job.protocol.fill_time);
   };
 
+  // The bed is checked for rest one step before the drum starts: that step's forces are still
+  // those of a drum at rest, so when settling is prolonged from there the run goes on exactly as
+  // the job asking for the longer settling time from the start would.
+  const auto rest_check_step = [&] { return rotation_step > 0 ? rotation_step - 1 : 0; };
   bool checked_rest = false;
   // Checkpoints at multiples of a whole number of steps.
   const std::uint64_t checkpoint_steps =
@@ -149,6 +164,7 @@ DrumJobSummary run_drum_job(const study::DrumJob& job, DrumJobSink& sink,
     s.placed = filler.placed();
     s.filler_waves = filler.waves();
     s.checked_rest = checked_rest;
+    s.settle_extensions = settle_extensions;
     s.rest_energy_at_rotation = summary.rest_energy_at_rotation;
     s.max_initial_overlap = summary.max_initial_overlap;
     s.step_seconds = summary.step_seconds;
@@ -180,16 +196,41 @@ DrumJobSummary run_drum_job(const study::DrumJob& job, DrumJobSink& sink,
                               " beads) before rotation: lower the fill, or use beads smaller "
                               "against the drum");
     }
-    if (now >= rotation_step && !checked_rest) {
-      checked_rest = true;
+    if (now >= rest_check_step() && !checked_rest) {
       summary.rest_energy_at_rotation = kinetic_energy_per_mass(*engine);
       if (summary.rest_energy_at_rotation > job.protocol.rest_energy) {
-        throw drumix::Error(job.file + ": /protocol/settle_time",
-                            "the bed is not at rest when rotation should start: kinetic energy " +
-                                std::to_string(summary.rest_energy_at_rotation) +
-                                " J/kg > rest_energy " + std::to_string(job.protocol.rest_energy) +
-                                " J/kg; settle longer");
+        if (settle_extensions == kMaxSettleExtensions) {
+          throw drumix::Error(
+              job.file + ": /protocol/settle_time",
+              fmt::format("the bed is not at rest when rotation should start, even after {:g} s "
+                          "of settling (settle_time {:g} s, prolonged {} times by a quarter): "
+                          "kinetic energy {:.3g} J/kg > rest_energy {:.3g} J/kg; settle longer",
+                          as_run.protocol.settle_time, job.protocol.settle_time,
+                          kMaxSettleExtensions, summary.rest_energy_at_rotation,
+                          job.protocol.rest_energy));
+        }
+        // Settle on: the drum starts a quarter of settle_time later. The engine goes on from its
+        // state exactly (as on resume) in the scene whose drum starts turning then.
+        as_run = settled_longer(job, ++settle_extensions);
+        try {
+          const int threads = engine->threads();
+          engine = dem::restore_engine(prepare_drum(as_run).scene, engine->state());
+          engine->set_threads(threads);
+        } catch (const drumix::Error& e) {
+          throw drumix::Error(job.file, e.message());
+        }
+        const std::uint64_t later = step_at(as_run.rotation_start());
+        end_step += later - rotation_step;
+        rotation_step = later;
+        sink.settling_prolonged(
+            as_run, fmt::format("not at rest after {:g} s of settling ({:.3g} J/kg > rest_energy "
+                                "{:.3g} J/kg): settling on to {:g} s",
+                                settled_longer(job, settle_extensions - 1).protocol.settle_time,
+                                summary.rest_energy_at_rotation, job.protocol.rest_energy,
+                                as_run.protocol.settle_time));
+        continue;
       }
+      checked_rest = true;
       // A bed can be still and yet hold beads pressed deep into each other, wedged between
       // paddles; rotation would start by releasing that stored energy, which no poured bed has.
       const double overlap = largest_overlap(*engine);
@@ -223,6 +264,7 @@ DrumJobSummary run_drum_job(const study::DrumJob& job, DrumJobSink& sink,
 
     std::uint64_t target = std::min(end_step, now + kChunkSteps);
     if (now < rotation_step) target = std::min(target, rotation_step);
+    if (!checked_rest && now < rest_check_step()) target = std::min(target, rest_check_step());
     if (next_wave < wave_count) target = std::min(target, wave_step(next_wave));
     if (next_sample <= sample_count) target = std::min(target, sample_step(next_sample));
     if (next_snapshot <= snapshot_count) target = std::min(target, snapshot_step(next_snapshot));
@@ -249,9 +291,11 @@ DrumJobSummary run_drum_job(const study::DrumJob& job, DrumJobSink& sink,
       check_contained(job, *engine);
       JobProgress progress;
       const double t = engine->time();
-      progress.phase = t < job.protocol.fill_time ? "fill" : t < start ? "settle" : "rotate";
+      progress.phase = t < job.protocol.fill_time    ? "fill"
+                       : t < as_run.rotation_start() ? "settle"
+                                                     : "rotate";
       progress.time = t;
-      progress.end_time = job.end_time();
+      progress.end_time = as_run.end_time();
       progress.steps = engine->step_count();
       progress.particle_steps_per_second = summary.particle_steps_per_second();
       sink.progress(progress);
@@ -259,6 +303,7 @@ DrumJobSummary run_drum_job(const study::DrumJob& job, DrumJobSink& sink,
   }
   check_contained(job, *engine);
   sink.checkpoint(state());
+  summary.settle_time = as_run.protocol.settle_time;
   summary.steps = engine->step_count();
   summary.neighbour_builds = engine->neighbour_builds();
   summary.engine_bytes = engine->memory_bytes();

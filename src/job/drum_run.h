@@ -30,6 +30,7 @@ struct JobResumeState {
   std::array<std::size_t, 2> placed{0, 0};
   int filler_waves = 0;
   bool checked_rest = false;
+  int settle_extensions = 0;  // how often settling was prolonged (settled_longer)
   double rest_energy_at_rotation = 0.0;
   double max_initial_overlap = 0.0;
   double step_seconds = 0.0;  // timings so far (not part of the results)
@@ -58,7 +59,24 @@ class DrumJobSink {
   virtual bool stop_requested() { return false; }
   // The job's state every RunControl::checkpoint_every, when stopped, and at its end.
   virtual void checkpoint(const JobResumeState&) {}
+  // The bed was not at rest at the end of settle_time, so it settles on and the drum starts
+  // later: `as_run` is the job with the settling time it now runs with (settled_longer), for
+  // whatever depends on when rotation starts (the drawn walls' poses); `remark` says why, for the
+  // job's log.
+  virtual void settling_prolonged(const study::DrumJob& /*as_run*/, const std::string& /*remark*/) {
+  }
 };
+
+// A bed still moving at the end of protocol.settle_time settles on, a quarter of settle_time at a
+// time, up to kMaxSettleExtensions times (four times settle_time in all), before rotation starts;
+// a bed that comes to rest in time never sees this. Some paddled beds take longer to come to rest
+// than the drum without internals: at full size, configuration A's mono-disperse bed with one of
+// the study's seeds still moves at 1.08e-4 J/kg after 1 s of settling, 3.5e-5 J/kg after 1.25 s.
+constexpr double kSettleExtensionShare = 0.25;
+constexpr int kMaxSettleExtensions = 12;
+
+// `job` with its settling prolonged `extensions` times: settle_time x (1 + extensions / 4).
+study::DrumJob settled_longer(const study::DrumJob& job, int extensions);
 
 // What a drum job's engine makes of it before anything runs (drumix simulate --dry-run): the
 // contact time the time step must resolve, and the engine's remarks.
@@ -80,6 +98,7 @@ struct DrumJobSummary {
   double contact_time = 0.0;             // shortest contact duration [s]
   double max_initial_overlap = 0.0;      // largest bead-bead or bead-wall overlap at insertion / r
   double rest_energy_at_rotation = 0.0;  // kinetic energy per unit mass when rotation starts [J/kg]
+  double settle_time = 0.0;              // [s] settled for: settle_time or longer, prolonged
   double step_seconds = 0.0;             // wall time of the stepping
   double sample_seconds = 0.0;           // of computing the indices
   double snapshot_seconds = 0.0;         // of the sink's snapshots
@@ -94,7 +113,7 @@ struct DrumJobSummary {
 // every snapshots.every seconds of rotation (both at rotation time 0 too). Throws drumix::Error,
 // naming the job's file, when the time step is unstable for the contact stiffness (fewer than 5
 // steps per contact), a bead leaves the drum, a position becomes NaN, or the bed is not at rest
-// when rotation should start.
+// when rotation should start, even after settling longer (kSettleExtensionShare).
 DrumJobSummary run_drum_job(const study::DrumJob& job, DrumJobSink& sink,
                             const RunControl& control = {});
 

@@ -16,7 +16,14 @@ namespace {
 using drumix::Vec3;
 
 constexpr double kWallClearance = 0.02;  // of the bead's radius, to walls and other beads
-constexpr int kTopUpBatches = 5;
+// Top-ups at the pour's rate, up to 0.88 of the fill time. A crowded batch stops at its first
+// bead that finds no room in kAttemptsPerBead tries, so near the end of a nearly full drum each
+// batch places only part of what is due, and the number of top-ups a bed needs varies from seed
+// to seed: the 75 % fill of configuration C (its paddles keep the bed looser, so it reaches
+// higher) needed six of them with 4 of 5 seeds tried. The last top-up
+// leaves 0.12 of the fill time for its beads to fall the few centimetres from the inlet onto the
+// heap before the splitter is lifted; a bed that is complete earlier never sees the later ones.
+constexpr int kTopUpBatches = 10;
 constexpr int kAttemptsPerBead = 400;
 constexpr double kDownwardSpeed = 0.3;  // [m/s], as the LIGGGHTS anchor deck's insertion
 constexpr double kSpeedJitter = 0.05;   // [m/s] per component

@@ -15,10 +15,11 @@ namespace job {
 // each component ±0.05 m/s), in kPourBatches equal batches over the first kPourShare of the fill
 // time — a steady rate — and fall under gravity; the rest of the fill time lets the last of them
 // land before the splitter is lifted. A batch that cannot place all its beads (its inlet still
-// crowded by the last one's) carries the rest over to the next, and a few top-up batches follow
-// the last; a bed still incomplete after them is an error, never a silently smaller bed. The
-// random sequential placement at a few per cent solid fraction never saturates the way a
-// one-shot insertion does, so every batch normally goes in whole.
+// crowded by the last one's) carries the rest over to the next, and up to ten top-up batches
+// follow the last, at the same rate; a bed still incomplete after them is an error, never a
+// silently smaller bed. The random sequential placement at a few per cent solid fraction never
+// saturates the way a one-shot insertion does, so every batch normally goes in whole, until the
+// last few batches of a nearly full drum.
 //
 // In a drum with internals, the space of each side that an internal shadows from the inlets (the
 // way straight up from it to the inlets' floor crosses a paddle or the shaft) is an inlet as well:

@@ -22,6 +22,7 @@ store::Checkpoint to_checkpoint(const study::StudyJob& job, const job::JobResume
   c.counters["placed_1"] = static_cast<std::int64_t>(state.placed[1]);
   c.counters["filler_waves"] = state.filler_waves;
   c.counters["checked_rest"] = state.checked_rest ? 1 : 0;
+  c.counters["settle_extensions"] = state.settle_extensions;
   c.values["rest_energy_at_rotation"] = state.rest_energy_at_rotation;
   c.values["max_initial_overlap"] = state.max_initial_overlap;
   c.values["step_seconds"] = state.step_seconds;
@@ -52,6 +53,7 @@ job::JobResumeState from_cursor(const std::map<std::string, std::int64_t>& count
               static_cast<std::size_t>(counter("placed_1"))};
   s.filler_waves = static_cast<int>(counter("filler_waves"));
   s.checked_rest = counter("checked_rest") != 0;
+  s.settle_extensions = static_cast<int>(counter("settle_extensions"));
   s.rest_energy_at_rotation = value("rest_energy_at_rotation");
   s.max_initial_overlap = value("max_initial_overlap");
   s.step_seconds = value("step_seconds");

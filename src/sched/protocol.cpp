@@ -136,7 +136,9 @@ struct Formatter {
   std::string operator()(const Resumed& m) const {
     return fmt::format("R {:.17g}\n", checked_time(m.t, "resume time"));
   }
-  std::string operator()(const Remark& m) const { return "W " + one_line(m.text) + "\n"; }
+  std::string operator()(const Remark& m) const {
+    return "W " + checked_name(m.event, "event name") + " " + one_line(m.text) + "\n";
+  }
   std::string operator()(const Checkpointed& m) const {
     return fmt::format("C {:.17g}\n", checked_time(m.seconds, "checkpoint time"));
   }
@@ -167,8 +169,12 @@ Message parse(std::string_view line) {
       return Failed{text_after_tag(line)};
     case 'R':
       return Resumed{Fields(line, 1).real(0, true)};
-    case 'W':
-      return Remark{text_after_tag(line)};
+    case 'W': {
+      const std::string rest = text_after_tag(line);
+      const auto space = rest.find(' ');
+      if (space == 0 || space == std::string::npos) malformed(line, "no event name and text");
+      return Remark{rest.substr(0, space), rest.substr(space + 1)};
+    }
     case 'C':
       return Checkpointed{Fields(line, 1).real(0, true)};
     default:

@@ -16,7 +16,7 @@ namespace sched::protocol {
 //   D <particles> <steps> <time_step> <wall_seconds> done
 //   E <message>                                      failed (then exit status 3)
 //   R <t>                                            (re)started: samples from t on are new
-//   W <text>                                         a remark for the job's log
+//   W <event> <text>                                 a remark for the job's log, as that event
 //   C <seconds>                                      a checkpoint was written, taking that long
 // Index and region names are single tokens; texts run to the end of the line (format() turns
 // their line breaks and other control characters into spaces).
@@ -54,6 +54,7 @@ struct Resumed {
   friend bool operator==(const Resumed&, const Resumed&) = default;
 };
 struct Remark {
+  std::string event;  // job_events.event: checkpoint_refused, settling_prolonged
   std::string text;
   friend bool operator==(const Remark&, const Remark&) = default;
 };

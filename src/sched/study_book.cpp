@@ -250,7 +250,7 @@ void StudyBook::handle(const study::StudyJob& job, Live& live, const protocol::M
       log(fmt::format("resumed {} from its checkpoint at t = {} s", job.expanded.label, t));
   } else if (const auto* remark = std::get_if<p::Remark>(&message)) {
     store::ResultsDatabase::Transaction transaction(database_);
-    database_.log_event(job.id(), "checkpoint_refused", remark->text);
+    database_.log_event(job.id(), remark->event, remark->text);
     transaction.commit();
     log(fmt::format("{}: {}", job.expanded.label, remark->text));
   } else if (const auto* checkpointed = std::get_if<p::Checkpointed>(&message)) {

@@ -65,6 +65,10 @@ class StreamingOutput final : public job::DrumJobOutput {
     write_(protocol::format(protocol::Progress{p.time, p.end_time, p.particle_steps_per_second}));
   }
   bool stop_requested() override { return stop_(); }
+  void settling_prolonged(const study::DrumJob& as_run, const std::string& remark) override {
+    DrumJobOutput::settling_prolonged(as_run, remark);
+    write_(protocol::format(protocol::Remark{"settling_prolonged", remark}));
+  }
   void checkpoint(const job::JobResumeState& state) override {
     const auto start = std::chrono::steady_clock::now();
     store::write_checkpoint(folder_, to_checkpoint(study_job_, state));
@@ -86,7 +90,8 @@ int run_job_streaming(const study::StudyJob& job, const std::string& folder,
   const auto& write = channel.write;
   try {
     const ResumePoint resume = find_resume_point(job, folder);
-    for (const auto& problem : resume.problems) write(protocol::format(protocol::Remark{problem}));
+    for (const auto& problem : resume.problems)
+      write(protocol::format(protocol::Remark{"checkpoint_refused", problem}));
     job::RunControl control;
     control.checkpoint_every = checkpoint_every;
     control.threads = channel.threads ? std::max(1, channel.threads()) : 1;

@@ -1,5 +1,5 @@
-drumix_test(job_tests SOURCES drum_job_spec_test.cpp drum_fill_test.cpp drum_sink_test.cpp
-            fill_measure_test.cpp golden_contact_test.cpp scene_spec_test.cpp
+drumix_test(job_tests SOURCES drum_job_spec_test.cpp drum_fill_test.cpp drum_settle_test.cpp
+            drum_sink_test.cpp fill_measure_test.cpp golden_contact_test.cpp scene_spec_test.cpp
             DEPENDS drumix_job)
 # The long drum runs: the sanitized build (DRUMIX_LONG_TESTS off) does not run them, so it does
 # not build them either.

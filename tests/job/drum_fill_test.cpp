@@ -514,24 +514,4 @@ TEST(DrumRunErrors, TimeStepUnstableForTheContactStiffnessIsAnErrorBeforeSteppin
   EXPECT_EQ(sink.polls, 0);  // refused before the first chunk of steps
 }
 
-TEST(DrumRunErrors, BedNotAtRestWhenRotationShouldStartIsAnError) {
-  // 50 ms of fill and 50 ms of settling: the bed (one wave, 60 + 60 beads of 6 mm in a 100 x 30
-  // mm drum) is still falling.
-  const json j = {{"kind", "drum"},
-                  {"drum", {{"diameter", 0.1}, {"width", 0.03}}},
-                  {"bed", {{"diameters", {0.006, 0.006}}, {"counts", {60, 60}}}},
-                  {"protocol", {{"fill_time", 0.05}, {"settle_time", 0.05}}},
-                  {"rotation", {{"duration", 0.1}}},
-                  {"sampling", {{"every", 0.1}}}};
-  jobtest::MemorySink sink;
-  try {
-    job::run_drum_job(resolve(j), sink);
-    ADD_FAILURE() << "a falling bed was rotated";
-  } catch (const drumix::Error& e) {
-    EXPECT_EQ(e.where(), jobtest::inline_path() + ": /protocol/settle_time") << e.what();
-    EXPECT_THAT(e.what(), ::testing::HasSubstr("not at rest")) << e.what();
-  }
-  EXPECT_TRUE(sink.all.empty());  // no sample of a bed that never came to rest
-}
-
 }  // namespace

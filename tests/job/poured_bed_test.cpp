@@ -17,6 +17,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <map>
 #include <string>
 
@@ -37,18 +38,8 @@ std::string name_of(const Bed& bed) {
   return std::string(bed.drum) + "_" + bed.dispersity + (bed.drum_scale < 1.0 ? "_half" : "_full");
 }
 
-// The values at rotation time 0 (the run stops after that sample).
-std::map<std::string, double> settled_fill(const Bed& bed) {
-  json drum =
-      bed.drum_scale < 1.0 ? json{{"like", bed.drum}, {"scale", bed.drum_scale}} : json(bed.drum);
-  const json spec = {{"kind", "drum"},
-                     {"drum", drum},
-                     {"bed",
-                      {{"dispersity", bed.dispersity},
-                       {"diameter_scale", bed.drum_scale < 1.0 ? 0.8 : 1.0},
-                       {"fill_fraction", 0.7}}},
-                     {"rotation", {{"rpm", 8}, {"duration", 0.5}}},
-                     {"snapshots", {{"every", 0}}}};
+// The values at rotation time 0 of the drum job `spec` (the run stops after that sample).
+std::map<std::string, double> at_rotation_start(const json& spec) {
   const auto job = jobtest::resolve(spec);
   jobtest::MemorySink sink;
   sink.stop_after_samples = 1;
@@ -62,6 +53,20 @@ std::map<std::string, double> settled_fill(const Bed& bed) {
     if (s.t == 0.0 && s.region == "all") values[s.index] = s.value;
   }
   return values;
+}
+
+std::map<std::string, double> settled_fill(const Bed& bed) {
+  json drum =
+      bed.drum_scale < 1.0 ? json{{"like", bed.drum}, {"scale", bed.drum_scale}} : json(bed.drum);
+  const json spec = {{"kind", "drum"},
+                     {"drum", drum},
+                     {"bed",
+                      {{"dispersity", bed.dispersity},
+                       {"diameter_scale", bed.drum_scale < 1.0 ? 0.8 : 1.0},
+                       {"fill_fraction", 0.7}}},
+                     {"rotation", {{"rpm", 8}, {"duration", 0.5}}},
+                     {"snapshots", {{"every", 0}}}};
+  return at_rotation_start(spec);
 }
 
 class PouredBed : public ::testing::TestWithParam<Bed> {};
@@ -102,6 +107,29 @@ INSTANTIATE_TEST_SUITE_P(FullSize, PouredBed,
 INSTANTIATE_TEST_SUITE_P(HalfSizeRest, PouredBed,
                          ::testing::Values(Bed{"A", "bi", 0.5}, Bed{"B", "bi", 0.5}), bed_name);
 #else
+// The full-size configuration C poured to 75 %, the fill the reference study also states: its
+// paddles keep the bed looser, so it reaches higher than the flat surface the inlets are placed
+// over, and the last batches find their inlet crowded. With these seeds (the first is replicate 2
+// of jobs/paper-setup.json's "C, fill 75 %") the bed took six top-up batches to go in whole; it
+// must go in whole and at rest, never fail the job or leave beads out. ~10 s each.
+class PouredBedTopUp : public ::testing::TestWithParam<std::uint64_t> {};
+
+TEST_P(PouredBedTopUp, TheFullSizeCBedAt75PercentGoesInWholeAndAtRest) {
+  const json spec = {{"kind", "drum"},
+                     {"drum", "C"},
+                     {"bed", {{"dispersity", "mono"}, {"fill_fraction", 0.75}}},
+                     {"rotation", {{"rpm", 8}, {"duration", 0.5}}},
+                     {"seed", GetParam()},
+                     {"snapshots", {{"every", 0}}}};
+  const auto values = at_rotation_start(spec);
+  ASSERT_TRUE(values.count("fill_fraction")) << "the bed was not completed";
+  EXPECT_NEAR(values.at("fill_fraction"), 0.75, 0.04);
+  EXPECT_LT(values.at("fill_max_overlap"), 0.1);
+}
+
+INSTANTIATE_TEST_SUITE_P(Seeds, PouredBedTopUp,
+                         ::testing::Values(std::uint64_t{2865243701271745}, std::uint64_t{3}));
+
 // The scaled study's drum, 140 x 70 mm: ~1 700 (mono) to ~7 500 (bi) beads, 10-60 s each.
 INSTANTIATE_TEST_SUITE_P(HalfSize, PouredBed,
                          ::testing::Values(Bed{"ordinary", "mono", 0.5}, Bed{"A", "mono", 0.5},

@@ -39,7 +39,9 @@ TEST(Protocol, EveryMessageRoundTrips) {
       Failed{"the bed does not fit: 12 % short"},
       Resumed{0.0},
       Resumed{35.5},
-      Remark{"checkpoint.h5: truncated (read 10 of 20 bytes); used checkpoint.prev.h5"},
+      Remark{"checkpoint_refused",
+             "checkpoint.h5: truncated (read 10 of 20 bytes); used checkpoint.prev.h5"},
+      Remark{"settling_prolonged", "not at rest after 1 s of settling: settling on to 1.25 s"},
       Checkpointed{0.0123},
   };
   for (const auto& m : messages) {
@@ -62,7 +64,7 @@ TEST(Protocol, DoublesCrossBitForBit) {
 TEST(Protocol, TextsBecomeOneLine) {
   const auto failed = std::get<Failed>(round_trip(Failed{"first line\nsecond\tline\r"}));
   EXPECT_EQ(failed.message, "first line second line ");
-  EXPECT_EQ(std::get<Remark>(round_trip(Remark{"a\nb"})).text, "a b");
+  EXPECT_EQ(std::get<Remark>(round_trip(Remark{"checkpoint_refused", "a\nb"})).text, "a b");
 }
 
 TEST(Protocol, WhatTheProtocolCannotCarryIsRefusedWhenWritten) {
@@ -70,6 +72,7 @@ TEST(Protocol, WhatTheProtocolCannotCarryIsRefusedWhenWritten) {
   EXPECT_THROW(format(Sample{0.0, "nn", "", 1.0}), drumix::Error);
   EXPECT_THROW(format(Sample{0.0, "nn", "all", std::nan("")}), drumix::Error);
   EXPECT_THROW(format(SampleTimeDone{std::numeric_limits<double>::infinity()}), drumix::Error);
+  EXPECT_THROW(format(Remark{"two words", "text"}), drumix::Error);
 }
 
 TEST(Protocol, MalformedLinesAreErrorsQuotingThem) {
@@ -95,6 +98,7 @@ TEST(Protocol, MalformedLinesAreErrorsQuotingThem) {
       {"R x", "field 1 is not a number"},
       {"C 1 2", "2 fields, 1 expected"},
       {"E", "no text"},
+      {"W checkpoint_refused", "no event name and text"},
       {"Sx 0.5 nn all 0.1", "no fields after the tag"},
   };
   for (const auto& [line, why] : cases) {
