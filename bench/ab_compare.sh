@@ -22,8 +22,13 @@
 #
 # Every run also prints its state_hash: the script says whether the two builds ended in the same
 # state in every round (bit-identical stepping), which a pure speed change must keep.
-# Needs two cores and the LIGGGHTS fill of CASE (bench/liggghts/run_reference.sh CASE, as
-# drum_vs_liggghts.sh does).
+# Needs two cores. The bed is the LIGGGHTS fill of CASE when there is one
+# (bench/liggghts/run_reference.sh CASE, as drum_vs_liggghts.sh does), else drumix's own: the
+# study's job of that drum and bed (bench/jobs/full_bi_C.json, full_bi_fill.json for bi_plain,
+# and the mono_ ones likewise) filled and settled once by build/bench/thread_scaling_bench
+# (THREAD_SCALING_BENCH to use another) and kept under build/bench-work/drumix/CASE/; for a *_C
+# case its meshes are made from jobs/drums/C.json by bench/liggghts/decks/make_geometry.py, the
+# very paddles of the jobs.
 set -euo pipefail
 (($# >= 2)) || { sed -n '4,7p' "$0" >&2; exit 2; }
 for b in "$1" "$2"; do [[ -x $b ]] || { echo "ab_compare: no binary $b" >&2; exit 2; }; done
@@ -37,13 +42,36 @@ cd "$(dirname "$0")/.."
 work=${DRUMIX_BENCH_WORK:-build/bench-work}
 (($(nproc) >= 2)) || { echo "ab_compare: needs two cores" >&2; exit 2; }
 ((rounds >= 2 && rounds % 2 == 0)) || { echo "ab_compare: ROUNDS must be even" >&2; exit 2; }
-dump=$work/liggghts/$case/settled_$case.dump
+bed_dir=$work/liggghts/$case
+dump=$bed_dir/settled_$case.dump
+bed="LIGGGHTS' fill"
 if [[ ! -f $dump ]]; then
-  echo "ab_compare: no fill $dump (bench/liggghts/run_reference.sh)" >&2
-  exit 2
+  bed_dir=$work/drumix/$case
+  dump=$bed_dir/settled.dump
+  bed="drumix's own fill"
+  case $case in
+    bi_C) job=bench/jobs/full_bi_C.json ;;
+    bi_plain) job=bench/jobs/full_bi_fill.json ;;
+    mono_C) job=bench/jobs/full_mono_C.json ;;
+    mono_plain) job=bench/jobs/full_mono_fill.json ;;
+    *) echo "ab_compare: no case $case" >&2; exit 2 ;;
+  esac
+  if [[ ! -f $dump ]]; then
+    filler=${THREAD_SCALING_BENCH:-build/bench/thread_scaling_bench}
+    [[ -x $filler ]] || { echo "ab_compare: no $filler to fill the bed" >&2; exit 2; }
+    mkdir -p "$bed_dir"
+    if [[ $case == *_C ]]; then
+      (cd "$bed_dir" && python3 "$OLDPWD/bench/liggghts/decks/make_geometry.py" 0.0065 \
+        "$OLDPWD/jobs/drums/C.json" >/dev/null)
+    fi
+    echo "ab_compare: filling and settling $job once (a minute or two)" >&2
+    "$filler" "$job" --threads 1 --rotate 0 --write-dump "$dump.partial" >/dev/null
+    mv "$dump.partial" "$dump"
+  fi
 fi
 args=("$case" --steps "$steps" --from-dump "$dump")
-[[ $case == *_C ]] && args+=(--meshes "$work/liggghts/$case")
+[[ $case == *_C ]] && args+=(--meshes "$bed_dir")
+echo "ab_compare: $case from $bed ($dump)" >&2
 
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT

@@ -34,6 +34,8 @@
 #include <vector>
 
 #include <filesystem>
+
+#include "bed_dump.h"
 #include "dem/drum.h"
 #include "dem/engine.h"
 #include "dem/insertion.h"
@@ -161,21 +163,6 @@ std::uint64_t state_hash(const dem::Particles& p) {
   return h.value();
 }
 
-// The bed in the LIGGGHTS dump layout that --from-dump reads (id type x y z radius).
-void write_dump(const std::string& file, const dem::Particles& p) {
-  std::FILE* out = std::fopen(file.c_str(), "w");
-  if (!out) throw std::runtime_error("cannot write " + file);
-  std::fprintf(out, "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n%zu\n", p.size());
-  std::fprintf(out, "ITEM: BOX BOUNDS ff ff ff\n-0.15 0.15\n-0.01 0.15\n-0.15 0.15\n");
-  std::fprintf(out, "ITEM: ATOMS id type x y z radius\n");
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    std::fprintf(out, "%zu %d %.17g %.17g %.17g %.17g\n", static_cast<std::size_t>(p.id[i]) + 1,
-                 p.species[i] + 1, p.position[i].x(), p.position[i].y(), p.position[i].z(),
-                 p.radius[i]);
-  }
-  std::fclose(out);
-}
-
 void run_case(const Case& c, std::uint64_t steps, double settle, const std::string& dump,
               const std::string& meshes, const std::string& write_to) {
   dem::Scene scene = drum_scene(c, dump, meshes);
@@ -192,7 +179,7 @@ void run_case(const Case& c, std::uint64_t steps, double settle, const std::stri
                                settled.angular_velocity[i], settled.radius[i], settled.species[i]});
   }
   const double kinetic = settling->energy().translational;
-  if (!write_to.empty()) write_dump(write_to, settled);
+  if (!write_to.empty()) bench::write_bed_dump(write_to, settled);
   settling.reset();
   for (auto& wall : scene.walls) wall.motion.spin = {0.0, 0.0, 8.0 * 2.0 * std::numbers::pi / 60.0};
   auto engine = dem::make_engine(scene);

@@ -3,8 +3,10 @@
 // timed in wall and CPU seconds, and its final state hashed (FNV-1a over every particle array and
 // contact history of the final checkpoint): the engine promises the same bits on any count.
 //
-// usage: thread_scaling_bench JOB.json [--threads 1,2,3] [--rotate SECONDS]
+// usage: thread_scaling_bench JOB.json [--threads 1,2,3] [--rotate SECONDS] [--write-dump FILE]
 //   bench/jobs/full_bi_C.json: the study's largest bed (full size, configuration C, bi-disperse)
+//   --write-dump FILE: also write the bed at the start of rotation in the layout of LIGGGHTS'
+//   settled dumps, for engine_drum_bench --from-dump (bench/ab_compare.sh does)
 //
 // Prints one line per thread count:
 //   threads=T particles=N steps=S wall_s=W cpu_s=C particle_steps_per_s=R speedup=X
@@ -22,6 +24,7 @@
 #include <string>
 #include <vector>
 
+#include "bed_dump.h"
 #include "core/parallel.h"
 #include "job/drum_run.h"
 #include "peak_memory.h"
@@ -51,6 +54,7 @@ int main(int argc, char** argv) {
   std::string file;
   std::vector<int> counts{1, 2, 3};
   double rotate = 0.5;
+  std::string dump;
   for (int a = 1; a < argc; ++a) {
     if (!std::strcmp(argv[a], "--threads") && a + 1 < argc) {
       counts.clear();
@@ -59,6 +63,8 @@ int main(int argc, char** argv) {
       while (std::getline(list, item, ',')) counts.push_back(std::stoi(item));
     } else if (!std::strcmp(argv[a], "--rotate") && a + 1 < argc) {
       rotate = std::stod(argv[++a]);
+    } else if (!std::strcmp(argv[a], "--write-dump") && a + 1 < argc) {
+      dump = argv[++a];
     } else if (file.empty() && argv[a][0] != '-') {
       file = argv[a];
     } else {
@@ -67,7 +73,8 @@ int main(int argc, char** argv) {
     }
   }
   if (file.empty() || counts.empty()) {
-    std::cerr << "usage: thread_scaling_bench JOB.json [--threads 1,2,3] [--rotate SECONDS]\n";
+    std::cerr << "usage: thread_scaling_bench JOB.json [--threads 1,2,3] [--rotate SECONDS] "
+                 "[--write-dump FILE]\n";
     return 2;
   }
   try {
@@ -85,6 +92,7 @@ int main(int argc, char** argv) {
     if (!settled.last) throw std::runtime_error("the job gave no state at the start of rotation");
     const job::JobResumeState start = *settled.last;
     std::cerr << "thread_scaling_bench: filled and settled " << file << "\n";
+    if (!dump.empty()) bench::write_bed_dump(dump, start.engine);
 
     double base_wall = 0.0;
     std::optional<std::uint64_t> first_hash;
