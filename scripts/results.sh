@@ -33,10 +33,11 @@ machine="$(nproc) cores, ${cpu:-unknown CPU}, ${memory_gib} GiB"
 done_jobs() {
   local db=results/$1/study.sqlite
   [[ -f $db ]] || { echo 0; return; }
-  # A database of an older drumix is brought to this one's schema first (as `drumix run` would),
-  # since `drumix query` refuses an old schema; an up-to-date one is left as it is.
-  $drumix upgrade --db "$db" >&2
-  $drumix query --csv --db "$db" "SELECT COUNT(*) FROM study_jobs sj JOIN jobs j ON j.id = sj.job WHERE sj.study = '$1' AND j.state = 'done'" | tail -1
+  local sql="SELECT COUNT(*) FROM study_jobs sj JOIN jobs j ON j.id = sj.job WHERE sj.study = '$1' AND j.state = 'done'"
+  # `drumix query` refuses a database of an older drumix: that one is brought to this one's schema
+  # first, as `drumix run` would; an up-to-date one is only read.
+  if ! $drumix query --csv --db "$db" "$sql" >/dev/null 2>&1; then $drumix upgrade --db "$db" >&2; fi
+  $drumix query --csv --db "$db" "$sql" | tail -1
 }
 
 for study in "${studies[@]}"; do
