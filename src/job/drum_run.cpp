@@ -176,6 +176,9 @@ DrumJobSummary run_drum_job(const study::DrumJob& job, DrumJobSink& sink,
   Clock::time_point last_progress = Clock::now();
   while (true) {
     const std::uint64_t now = engine->step_count();
+    // A job checkpointed by a drumix whose filler had fewer waves resumes past the waves it
+    // never had (its bed was complete): those lie behind it and are skipped, never waited for.
+    while (next_wave < wave_count && wave_step(next_wave) < now) ++next_wave;
     if (next_wave < wave_count && now == wave_step(next_wave)) {
       if (!filler.complete()) {
         try {

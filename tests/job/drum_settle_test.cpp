@@ -123,6 +123,35 @@ TEST(DrumSettling, AJobResumesExactlyFromBeforeAndAfterItsSettlingWasProlonged) 
   EXPECT_EQ(exact(all), exact(straight.all));
 }
 
+TEST(DrumResume, ACheckpointOfAFillerWithFewerWavesResumesPastTheWavesItNeverHad) {
+  // A checkpoint written after the fill by a drumix whose poured filler had five fewer top-up
+  // waves holds a next wave that this filler still lists, at a step long past: the job must go
+  // on (it once waited for that step forever) and give the series of an unbroken run.
+  json spec = falling_bed(0.225);
+  spec["protocol"]["fill"] = "poured";
+  const auto job = resolve(spec);
+  SettleSink straight;
+  job::run_drum_job(job, straight);
+
+  SettleSink first;
+  first.stop = [](const SettleSink& s) { return s.batches >= 1; };
+  try {
+    job::run_drum_job(job, first);
+  } catch (const job::JobStopped&) {
+  }
+  ASSERT_TRUE(first.last);
+  job::JobResumeState older = *first.last;
+  ASSERT_GE(older.next_wave, 6u);
+  older.next_wave -= 5;
+  SettleSink rest;
+  job::RunControl control;
+  control.resume = &older;
+  job::run_drum_job(job, rest, control);
+  std::vector<job::Sample> all = first.all;
+  all.insert(all.end(), rest.all.begin(), rest.all.end());
+  EXPECT_EQ(exact(all), exact(straight.all));
+}
+
 TEST(DrumSettling, ABedNeverAtRestAfterFourTimesItsSettlingTimeIsAnError) {
   // 50 ms of settling, prolonged to 0.2 s: the bed still moves at 2.7e-4 J/kg.
   SettleSink sink;
