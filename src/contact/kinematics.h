@@ -117,7 +117,12 @@ wall_kinematics_along(const ParticleState& i, const drumix::Vec3& n, double delt
   k.v_n = v.dot(k.n);
   k.c_i = lever_arm(i.radius, k.delta);
   k.c_j = 0.0;
-  k.v_tr = v - k.v_n * k.n + k.c_i * k.n.cross(i.angular_velocity);
+  // (Subexpressions evaluated one by one, so that GCC inlines Eigen's products and cross into
+  // the wall loops: the same arithmetic, element by element.)
+  const drumix::Vec3 v_normal = k.v_n * k.n;
+  const drumix::Vec3 spin = k.n.cross(i.angular_velocity);
+  const drumix::Vec3 v_sliding = v - v_normal;
+  k.v_tr = v_sliding + k.c_i * spin;
   const double r = i.radius - delta;
   k.omega_r = (r > 0.0 ? k.c_i / r : 1.0) * i.angular_velocity;
   return k;
