@@ -47,6 +47,11 @@ add_compile_options(-ffp-contract=off)
 # Warnings and sanitizers apply to drumix's own targets only, through this interface library.
 add_library(drumix_build_flags INTERFACE)
 target_compile_options(drumix_build_flags INTERFACE -Wall -Wextra -Wpedantic)
+# The contact formulas are templates over their number type without a target attribute, and the
+# lane arithmetic they call passes AVX vectors by value (src/core/lanes.h, DRUMIX_LANE_MATH). GCC
+# notes that such a function, emitted out of line in baseline code, would pass them in memory;
+# all of them are always inlined into AVX2 code, so the note is never true of drumix.
+target_compile_options(drumix_build_flags INTERFACE -Wno-psabi)
 # sqrt of a negative number never happens in drumix; without errno, GCC emits sqrtsd inline
 # instead of a libm call guard. Results are unchanged (IEEE sqrt either way).
 target_compile_options(drumix_build_flags INTERFACE -fno-math-errno)

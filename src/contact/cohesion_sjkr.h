@@ -10,7 +10,7 @@
 #include "contact/pair_quantities.h"
 #include "contact/param_key.h"
 #include "core/inline.h"
-#include "core/lanes.h"
+#include "core/lane_math.h"
 
 namespace contact {
 
@@ -54,50 +54,55 @@ struct CohesionSjkr {
   // −π/4, as LIGGGHTS' `- M_PI/4` (negation and division by 4 are exact).
   static constexpr double kMinusQuarterPi = -std::numbers::pi / 4.0;
 
-  // A [m²] at overlap δ [m]. In contact (0 < δ <= (R_i + R_j)/2) r = (R_i + R_j) − δ is the very
-  // centre distance the engine took δ from, bit for bit (both subtractions are exact).
+  // A [m²] of a pair of spheres of radii R_i, R_j [m] at overlap δ [m], of one contact
+  // (Real = double) or of four in lanes. In contact (0 < δ <= (R_i + R_j)/2) r = (R_i + R_j) − δ
+  // is the very centre distance the engine took δ from, bit for bit (both subtractions are exact).
+  template <class Real>
+  DRUMIX_ALWAYS_INLINE static Real pair_area(Real ri, Real rj, Real delta) noexcept {
+    const Real r = ri + rj - delta;
+    return drumix::lanes::splat_to<Real>(kMinusQuarterPi) *
+           ((r - ri - rj) * (r + ri - rj) * (r - ri + rj) * (r + ri + rj)) / (r * r);
+  }
+
+  // A [m²] at overlap δ [m] (a wall: a sphere of infinite radius).
   DRUMIX_ALWAYS_INLINE static double contact_area(const Coefficients& c, double delta) noexcept {
     const double ri = c.radius_i;
     if (c.wall) {
       const double r = ri - delta;
       return (ri * ri - r * r) * std::numbers::pi;
     }
-    const double rj = c.radius_j;
-    const double r = ri + rj - delta;
-    return kMinusQuarterPi * ((r - ri - rj) * (r + ri - rj) * (r - ri + rj) * (r + ri + rj)) /
-           (r * r);
+    return pair_area(ri, c.radius_j, delta);
   }
 
-  // F_coh [N] along n on i (<= 0: attractive).
+  // F_coh [N] along n on i (<= 0: attractive) from k [J/m³] and A [m²].
+  template <class Real>
+  DRUMIX_ALWAYS_INLINE static Real force_of(Real energy_density, Real area) noexcept {
+    return -energy_density * area;
+  }
+
   DRUMIX_ALWAYS_INLINE static double force(const Params&, const Coefficients& c,
                                            const PairKinematics& k) noexcept {
-    return -c.energy_density * contact_area(c, k.delta);
+    return force_of(c.energy_density, contact_area(c, k.delta));
   }
 
-  // The normal force the tangential and rolling models see [N].
-  DRUMIX_ALWAYS_INLINE static double seen_normal_force(const Params& params, double fn,
-                                                       double fn_coh) noexcept {
-    return params.tangential_reduce ? fn + fn_coh : fn;
+  // The normal force the tangential and rolling models see [N], of one contact or of four.
+  template <class Real>
+  DRUMIX_ALWAYS_INLINE static Real seen_normal_force(const Params& params, Real fn,
+                                                     Real fn_coh) noexcept {
+    return params.tangential_reduce ? Real(fn + fn_coh) : fn;
   }
 
 #if DRUMIX_HAVE_LANES
   // force() of four pair contacts (lane l with coefficients *c[l], never a wall: the engine's
-  // lanes compute pairs only), bit for bit.
+  // lanes compute pairs only).
   static constexpr bool kHasLanes = true;
-  DRUMIX_LANES static drumix::lanes::Real force_lanes(const Params&, const Coefficients* const* c,
-                                                      const LanePairKinematics& k) noexcept {
-    using namespace drumix::lanes;
-    const Real ri = gather(c, &Coefficients::radius_i);
-    const Real rj = gather(c, &Coefficients::radius_j);
-    const Real r = ri + rj - k.delta;
-    const Real area = splat(kMinusQuarterPi) *
-                      ((r - ri - rj) * (r + ri - rj) * (r - ri + rj) * (r + ri + rj)) / (r * r);
-    return -gather(c, &Coefficients::energy_density) * area;
-  }
-  DRUMIX_LANES static drumix::lanes::Real seen_normal_force(const Params& params,
-                                                            drumix::lanes::Real fn,
-                                                            drumix::lanes::Real fn_coh) noexcept {
-    return params.tangential_reduce ? fn + fn_coh : fn;
+  DRUMIX_LANE_MATH static drumix::lanes::Real force_lanes(const Params&,
+                                                          const Coefficients* const* c,
+                                                          const LanePairKinematics& k) noexcept {
+    using drumix::lanes::gather;
+    return force_of(
+        gather(c, &Coefficients::energy_density),
+        pair_area(gather(c, &Coefficients::radius_i), gather(c, &Coefficients::radius_j), k.delta));
   }
 #endif
 };

@@ -9,18 +9,21 @@
 #include "contact/pair_quantities.h"
 #include "contact/tangential_force.h"
 #include "core/inline.h"
+#include "core/lane_math.h"
 #include "core/vec3.h"
 
 namespace contact {
 
-// Forces and torques of one contact. i gets force_i and torque_i; j gets −force_i and torque_j
-// (a wall contact updates only i).
-struct ContactForces {
-  drumix::Vec3 force_i = drumix::Vec3::Zero();   // Fn n + F_t [N]
-  drumix::Vec3 torque_i = drumix::Vec3::Zero();  // −c_i n × F_t − T_roll [N m]
-  drumix::Vec3 torque_j = drumix::Vec3::Zero();  // −c_j n × F_t + T_roll [N m]
-  double fn = 0.0;                               // scalar normal force [N]
+// Forces and torques of one contact (Real = double, ContactForces) or of four in lanes. i gets
+// force_i and torque_i; j gets −force_i and torque_j (a wall contact updates only i).
+template <class Real>
+struct ContactForcesOf {
+  drumix::lanes::Vec3Of<Real> force_i = drumix::lanes::zero_of<Real>();  // Fn n + F_t [N]
+  drumix::lanes::Vec3Of<Real> torque_i = drumix::lanes::zero_of<Real>();  // −c_i n × F_t − T_roll
+  drumix::lanes::Vec3Of<Real> torque_j = drumix::lanes::zero_of<Real>();  // −c_j n × F_t + T_roll
+  Real fn{};                                                              // normal force [N]
 };
+using ContactForces = ContactForcesOf<double>;
 
 // One contact model: a normal, a tangential, a rolling and a cohesion model (the rows of
 // contact/model_table.h), evaluated in LIGGGHTS' order normal → cohesion → tangential → rolling;
@@ -71,36 +74,50 @@ struct ContactModel {
             Cohesion::coefficients(params.cohesion, material, pair)};
   }
 
-  // `dt` [s]; `update_history` false in a setup force pass. No allocation, no exceptions.
-  DRUMIX_ALWAYS_INLINE static ContactForces force(const Params& params, const Coefficients& c,
-                                                  const PairKinematics& k, double dt,
-                                                  bool update_history, History& history) noexcept {
-    const NormalForce normal = Normal::force(params.normal, c.normal, k.delta, k.v_n);
-    ContactForces f;
+  // The forces of one contact (Real = double: c its Coefficients, history its History) or of
+  // four in lanes (lane l's Coefficients at c[l], history a LaneHistory). `dt` [s];
+  // `update_history` false in a setup force pass.
+  template <class Real, class C, class H>
+  DRUMIX_ALWAYS_INLINE static ContactForcesOf<Real> forces_of(const Params& params, const C& c,
+                                                              const PairKinematicsOf<Real>& k,
+                                                              double dt, bool update_history,
+                                                              H& history) noexcept {
+    const auto& material = drumix::lanes::member(c, &Coefficients::material);
+    const auto& quantities = drumix::lanes::member(c, &Coefficients::quantities);
+    const NormalForceOf<Real> normal =
+        normal_of<Real>(params, drumix::lanes::member(c, &Coefficients::normal), k);
+    ContactForcesOf<Real> f;
     if constexpr (Cohesion::kActs) {
-      const double fn_coh = Cohesion::force(params.cohesion, c.cohesion, k);
-      NormalForce seen = normal;
+      const Real fn_coh =
+          cohesion_of<Real>(params, drumix::lanes::member(c, &Coefficients::cohesion), k);
+      NormalForceOf<Real> seen = normal;
       seen.fn = Cohesion::seen_normal_force(params.cohesion, normal.fn, fn_coh);
-      const TangentialForce tangential = Tangential::force(params.tangential, c.material, seen, k,
-                                                           dt, update_history, history.tangential);
-      const drumix::Vec3 rolling = Rolling::torque(params.rolling, c.material, c.quantities, seen,
-                                                   k, dt, update_history, history.rolling);
+      const TangentialForceOf<Real> tangential =
+          tangential_of<Real>(params, material, seen, k, dt, update_history, history.tangential);
+      const drumix::lanes::Vec3Of<Real> rolling = rolling_of<Real>(
+          params, material, quantities, seen, k, dt, update_history, history.rolling);
       f.fn = normal.fn + fn_coh;
       // In LIGGGHTS' order of adding to the force: normal, cohesion, tangential.
       f.force_i = normal.fn * k.n + fn_coh * k.n + tangential.force;
       f.torque_i = tangential.torque_i - rolling;
       f.torque_j = tangential.torque_j + rolling;
     } else {
-      const TangentialForce tangential = Tangential::force(params.tangential, c.material, normal, k,
-                                                           dt, update_history, history.tangential);
-      const drumix::Vec3 rolling = Rolling::torque(params.rolling, c.material, c.quantities, normal,
-                                                   k, dt, update_history, history.rolling);
+      const TangentialForceOf<Real> tangential =
+          tangential_of<Real>(params, material, normal, k, dt, update_history, history.tangential);
+      const drumix::lanes::Vec3Of<Real> rolling = rolling_of<Real>(
+          params, material, quantities, normal, k, dt, update_history, history.rolling);
       f.fn = normal.fn;
       f.force_i = normal.fn * k.n + tangential.force;
       f.torque_i = tangential.torque_i - rolling;
       f.torque_j = tangential.torque_j + rolling;
     }
     return f;
+  }
+
+  DRUMIX_ALWAYS_INLINE static ContactForces force(const Params& params, const Coefficients& c,
+                                                  const PairKinematics& k, double dt,
+                                                  bool update_history, History& history) noexcept {
+    return forces_of<double>(params, c, k, dt, update_history, history);
   }
 
   static ContactForces force(const Params& params, const PairMaterial& material,
@@ -117,9 +134,7 @@ struct ContactModel {
         Cohesion::kHasLanes;
   };
 
-  struct LaneForces {
-    drumix::lanes::Vec3 force_i, torque_i, torque_j;
-  };
+  using LaneForces = ContactForcesOf<drumix::lanes::Real>;
   struct LaneHistory {
     typename Tangential::LaneHistory tangential;
     typename Rolling::LaneHistory rolling;
@@ -148,46 +163,56 @@ struct ContactModel {
 
   // force() with update_history of four contacts (lane l: coefficients *c[l], the lanes of k and
   // history), bit for bit; `history` is updated.
-  DRUMIX_LANES static LaneForces force_lanes(const Params& params, const Coefficients* const* c,
-                                             const LanePairKinematics& k, double dt,
-                                             LaneHistory& history) noexcept {
-    const PairMaterial* material[drumix::lanes::kWidth];
-    const PairQuantities* quantities[drumix::lanes::kWidth];
-    const typename Normal::Coefficients* normal_coefficients[drumix::lanes::kWidth];
-    for (int l = 0; l < drumix::lanes::kWidth; ++l) {
-      material[l] = &c[l]->material;
-      quantities[l] = &c[l]->quantities;
-      normal_coefficients[l] = &c[l]->normal;
-    }
-    const LaneNormalForce normal =
-        Normal::force_lanes(params.normal, normal_coefficients, k.delta, k.v_n);
-    LaneForces f;
-    if constexpr (Cohesion::kActs) {
-      const typename Cohesion::Coefficients* cohesion_coefficients[drumix::lanes::kWidth];
-      for (int l = 0; l < drumix::lanes::kWidth; ++l) cohesion_coefficients[l] = &c[l]->cohesion;
-      const drumix::lanes::Real fn_coh =
-          Cohesion::force_lanes(params.cohesion, cohesion_coefficients, k);
-      LaneNormalForce seen = normal;
-      seen.fn = Cohesion::seen_normal_force(params.cohesion, normal.fn, fn_coh);
-      const LaneTangentialForce tangential =
-          Tangential::force_lanes(params.tangential, material, seen, k, dt, history.tangential);
-      const drumix::lanes::Vec3 rolling =
-          Rolling::torque_lanes(params.rolling, material, quantities, seen, k, dt, history.rolling);
-      f.force_i = normal.fn * k.n + fn_coh * k.n + tangential.force;
-      f.torque_i = tangential.torque_i - rolling;
-      f.torque_j = tangential.torque_j + rolling;
-    } else {
-      const LaneTangentialForce tangential =
-          Tangential::force_lanes(params.tangential, material, normal, k, dt, history.tangential);
-      const drumix::lanes::Vec3 rolling = Rolling::torque_lanes(
-          params.rolling, material, quantities, normal, k, dt, history.rolling);
-      f.force_i = normal.fn * k.n + tangential.force;
-      f.torque_i = tangential.torque_i - rolling;
-      f.torque_j = tangential.torque_j + rolling;
-    }
-    return f;
+  DRUMIX_LANE_MATH static LaneForces force_lanes(const Params& params, const Coefficients* const* c,
+                                                 const LanePairKinematics& k, double dt,
+                                                 LaneHistory& history) noexcept {
+    return forces_of<drumix::lanes::Real>(params, c, k, dt, /*update_history=*/true, history);
   }
 #endif
+
+  // Each part's force through its entry point for one contact or for four lanes (the parts
+  // without lanes have the first only).
+  template <class Real, class N>
+  DRUMIX_ALWAYS_INLINE static NormalForceOf<Real> normal_of(
+      const Params& params, const N& c, const PairKinematicsOf<Real>& k) noexcept {
+    if constexpr (drumix::lanes::Number<Real>::kOneLane) {
+      return Normal::force(params.normal, c, k.delta, k.v_n);
+    } else {
+      return Normal::force_lanes(params.normal, c.data(), k.delta, k.v_n);
+    }
+  }
+  template <class Real, class Q>
+  DRUMIX_ALWAYS_INLINE static Real cohesion_of(const Params& params, const Q& c,
+                                               const PairKinematicsOf<Real>& k) noexcept {
+    if constexpr (drumix::lanes::Number<Real>::kOneLane) {
+      return Cohesion::force(params.cohesion, c, k);
+    } else {
+      return Cohesion::force_lanes(params.cohesion, c.data(), k);
+    }
+  }
+  template <class Real, class M, class H>
+  DRUMIX_ALWAYS_INLINE static TangentialForceOf<Real> tangential_of(
+      const Params& params, const M& material, const NormalForceOf<Real>& normal,
+      const PairKinematicsOf<Real>& k, double dt, bool update_history, H& history) noexcept {
+    if constexpr (drumix::lanes::Number<Real>::kOneLane) {
+      return Tangential::force(params.tangential, material, normal, k, dt, update_history, history);
+    } else {
+      return Tangential::force_lanes(params.tangential, material.data(), normal, k, dt, history);
+    }
+  }
+  template <class Real, class M, class Q, class H>
+  DRUMIX_ALWAYS_INLINE static drumix::lanes::Vec3Of<Real> rolling_of(
+      const Params& params, const M& material, const Q& quantities,
+      const NormalForceOf<Real>& normal, const PairKinematicsOf<Real>& k, double dt,
+      bool update_history, H& history) noexcept {
+    if constexpr (drumix::lanes::Number<Real>::kOneLane) {
+      return Rolling::torque(params.rolling, material, quantities, normal, k, dt, update_history,
+                             history);
+    } else {
+      return Rolling::torque_lanes(params.rolling, material.data(), quantities.data(), normal, k,
+                                   dt, history);
+    }
+  }
 
   // Elastic energy stored in one contact [J]: the normal and the tangential spring's (cohesion
   // adds none).

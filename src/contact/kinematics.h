@@ -5,7 +5,7 @@
 
 #include "contact/pair_quantities.h"
 #include "core/inline.h"
-#include "core/lanes.h"
+#include "core/lane_math.h"
 #include "core/vec3.h"
 
 namespace contact {
@@ -36,27 +36,6 @@ struct PairKinematics {
   drumix::Vec3 omega_r = drumix::Vec3::Zero();  // relative angular velocity [rad/s]
 };
 
-// Kinematics of the pair (i, j) from their centre difference d = x_i − x_j and r² = |d|², for
-// an engine that has already tested the overlap (0 < r² < (R_i + R_j)²).
-DRUMIX_ALWAYS_INLINE PairKinematics pair_kinematics_at(const drumix::Vec3& d, double r_sq,
-                                                       const ParticleState& i,
-                                                       const ParticleState& j) noexcept {
-  const double r = std::sqrt(r_sq);
-  PairKinematics k;
-  k.n = d * (1.0 / r);
-  k.delta = i.radius + j.radius - r;
-  const drumix::Vec3 v = i.velocity - j.velocity;
-  k.v_n = v.dot(k.n);
-  k.c_i = lever_arm(i.radius, k.delta);
-  k.c_j = lever_arm(j.radius, k.delta);
-  // The lever-arm sum is evaluated first: Eigen's cross() of an unevaluated expression is not
-  // inlined by GCC, which cost 7 % of the drum benchmark.
-  const drumix::Vec3 surface_spin = k.c_i * i.angular_velocity + k.c_j * j.angular_velocity;
-  k.v_tr = v - k.v_n * k.n + k.n.cross(surface_spin);
-  k.omega_r = i.angular_velocity - j.angular_velocity;
-  return k;
-}
-
 #if DRUMIX_HAVE_LANES
 // PairKinematics of four pairs, one per lane.
 struct LanePairKinematics {
@@ -68,27 +47,66 @@ struct LanePairKinematics {
   drumix::lanes::Real c_j;
   drumix::lanes::Vec3 omega_r;
 };
+#endif
 
-// pair_kinematics_at on four pairs, operation for operation (lane l equals the scalar result bit
-// for bit). Each lane's pair must overlap.
-DRUMIX_LANES LanePairKinematics pair_kinematics_lanes(
+// PairKinematics of one contact (Real = double) or LanePairKinematics of four.
+template <class Real>
+struct PairKinematicsFor {
+  using type = PairKinematics;
+};
+#if DRUMIX_HAVE_LANES
+template <>
+struct PairKinematicsFor<drumix::lanes::Real> {
+  using type = LanePairKinematics;
+};
+#endif
+template <class Real>
+using PairKinematicsOf = typename PairKinematicsFor<Real>::type;
+
+// Kinematics of the pair (i, j) from their centre difference d = x_i − x_j, r² = |d|², their radii,
+// velocities and angular velocities, for an engine that has already tested the overlap
+// (0 < r² < (R_i + R_j)²): of one pair (Real = double) or of four in lanes.
+template <class Real>
+DRUMIX_ALWAYS_INLINE PairKinematicsOf<Real> pair_kinematics_of(
+    const drumix::lanes::Vec3Of<Real>& d, Real r_sq, Real radius_i, Real radius_j,
+    const drumix::lanes::Vec3Of<Real>& velocity_i, const drumix::lanes::Vec3Of<Real>& velocity_j,
+    const drumix::lanes::Vec3Of<Real>& omega_i,
+    const drumix::lanes::Vec3Of<Real>& omega_j) noexcept {
+  namespace lanes = drumix::lanes;
+  using Vec = lanes::Vec3Of<Real>;
+  const Real r = lanes::sqrt(r_sq);
+  PairKinematicsOf<Real> k;
+  k.n = d * Real(1.0 / r);
+  k.delta = radius_i + radius_j - r;
+  const Vec v = velocity_i - velocity_j;
+  k.v_n = lanes::dot(v, k.n);
+  k.c_i = lever_arm(radius_i, k.delta);
+  k.c_j = lever_arm(radius_j, k.delta);
+  // The lever-arm sum is evaluated first: Eigen's cross() of an unevaluated expression is not
+  // inlined by GCC, which cost 7 % of the drum benchmark.
+  const Vec surface_spin = k.c_i * omega_i + k.c_j * omega_j;
+  k.v_tr = v - k.v_n * k.n + lanes::cross(k.n, surface_spin);
+  k.omega_r = omega_i - omega_j;
+  return k;
+}
+
+// Kinematics of the pair (i, j) from their centre difference d = x_i − x_j and r² = |d|².
+DRUMIX_ALWAYS_INLINE PairKinematics pair_kinematics_at(const drumix::Vec3& d, double r_sq,
+                                                       const ParticleState& i,
+                                                       const ParticleState& j) noexcept {
+  return pair_kinematics_of(d, r_sq, i.radius, j.radius, i.velocity, j.velocity, i.angular_velocity,
+                            j.angular_velocity);
+}
+
+#if DRUMIX_HAVE_LANES
+// pair_kinematics_at on four pairs (lane l equals the scalar result bit for bit). Each lane's
+// pair must overlap.
+DRUMIX_LANE_MATH LanePairKinematics pair_kinematics_lanes(
     const drumix::lanes::Vec3& d, drumix::lanes::Real r_sq, drumix::lanes::Real radius_i,
     drumix::lanes::Real radius_j, const drumix::lanes::Vec3& velocity_i,
     const drumix::lanes::Vec3& velocity_j, const drumix::lanes::Vec3& omega_i,
     const drumix::lanes::Vec3& omega_j) noexcept {
-  using namespace drumix::lanes;
-  const Real r = drumix::lanes::sqrt(r_sq);
-  LanePairKinematics k;
-  k.n = d * (1.0 / r);
-  k.delta = radius_i + radius_j - r;
-  const Vec3 v = velocity_i - velocity_j;
-  k.v_n = dot(v, k.n);
-  k.c_i = radius_i - 0.5 * k.delta;
-  k.c_j = radius_j - 0.5 * k.delta;
-  const Vec3 surface_spin = k.c_i * omega_i + k.c_j * omega_j;
-  k.v_tr = v - k.v_n * k.n + cross(k.n, surface_spin);
-  k.omega_r = omega_i - omega_j;
-  return k;
+  return pair_kinematics_of(d, r_sq, radius_i, radius_j, velocity_i, velocity_j, omega_i, omega_j);
 }
 #endif
 

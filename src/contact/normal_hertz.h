@@ -70,21 +70,34 @@ struct NormalHertz {
     return {material.youngs_modulus, material.shear_modulus, material.beta, pair.r_eff, pair.m_eff};
   }
 
-  DRUMIX_ALWAYS_INLINE static NormalForce force(const Params& params, const Coefficients& c,
-                                                double delta, double v_n) noexcept {
+  // The force of one contact (Real = double, c a Coefficients) or of four in lanes (c the four
+  // lanes' Coefficients, lane l's at c[l]).
+  template <class Real, class C>
+  DRUMIX_ALWAYS_INLINE static NormalForceOf<Real> force_of(const Params& params, const C& c,
+                                                           Real delta, Real v_n) noexcept {
+    using drumix::lanes::gather;
     // 2√(5/6)
     constexpr double kDampingFactor = 1.8257418583505538;
-    const double s = std::sqrt(c.r_eff * delta);
-    const double sn = 2.0 * c.youngs_modulus * s;
-    const double st = 8.0 * c.shear_modulus * s;
-    NormalForce f;
-    f.kn = 4.0 / 3.0 * c.youngs_modulus * s;
+    const Real youngs_modulus = gather(c, &Coefficients::youngs_modulus);
+    const Real beta = gather(c, &Coefficients::beta);
+    const Real m_eff = gather(c, &Coefficients::m_eff);
+    const Real s = drumix::lanes::sqrt(gather(c, &Coefficients::r_eff) * delta);
+    const Real sn = 2.0 * youngs_modulus * s;
+    const Real st = 8.0 * gather(c, &Coefficients::shear_modulus) * s;
+    NormalForceOf<Real> f;
+    f.kn = 4.0 / 3.0 * youngs_modulus * s;
     f.kt = st;
-    f.gamma_n = -kDampingFactor * c.beta * std::sqrt(sn * c.m_eff);
-    f.gamma_t =
-        params.tangential_damping ? -kDampingFactor * c.beta * std::sqrt(st * c.m_eff) : 0.0;
+    f.gamma_n = -kDampingFactor * beta * drumix::lanes::sqrt(sn * m_eff);
+    f.gamma_t = params.tangential_damping
+                    ? Real(-kDampingFactor * beta * drumix::lanes::sqrt(st * m_eff))
+                    : drumix::lanes::splat_to<Real>(0.0);
     set_normal_force(f, delta, v_n, params.limit_force);
     return f;
+  }
+
+  DRUMIX_ALWAYS_INLINE static NormalForce force(const Params& params, const Coefficients& c,
+                                                double delta, double v_n) noexcept {
+    return force_of(params, c, delta, v_n);
   }
 
   DRUMIX_ALWAYS_INLINE static NormalForce force(const Params& params, const PairMaterial& material,
@@ -94,28 +107,12 @@ struct NormalHertz {
   }
 
 #if DRUMIX_HAVE_LANES
-  // force() of four contacts (lane l with coefficients *c[l]), bit for bit.
   static constexpr bool kHasLanes = true;
-  DRUMIX_LANES static LaneNormalForce force_lanes(const Params& params,
-                                                  const Coefficients* const* c,
-                                                  drumix::lanes::Real delta,
-                                                  drumix::lanes::Real v_n) noexcept {
-    using namespace drumix::lanes;
-    constexpr double kDampingFactor = 1.8257418583505538;  // as in force()
-    const Real youngs_modulus = gather(c, &Coefficients::youngs_modulus);
-    const Real beta = gather(c, &Coefficients::beta);
-    const Real m_eff = gather(c, &Coefficients::m_eff);
-    const Real s = drumix::lanes::sqrt(gather(c, &Coefficients::r_eff) * delta);
-    const Real sn = 2.0 * youngs_modulus * s;
-    const Real st = 8.0 * gather(c, &Coefficients::shear_modulus) * s;
-    LaneNormalForce f;
-    f.kn = 4.0 / 3.0 * youngs_modulus * s;
-    f.kt = st;
-    f.gamma_n = -kDampingFactor * beta * drumix::lanes::sqrt(sn * m_eff);
-    f.gamma_t = params.tangential_damping ? -kDampingFactor * beta * drumix::lanes::sqrt(st * m_eff)
-                                          : splat(0.0);
-    set_normal_force(f, delta, v_n, params.limit_force);
-    return f;
+  DRUMIX_LANE_MATH static LaneNormalForce force_lanes(const Params& params,
+                                                      const Coefficients* const* c,
+                                                      drumix::lanes::Real delta,
+                                                      drumix::lanes::Real v_n) noexcept {
+    return force_of(params, c, delta, v_n);
   }
 #endif
 

@@ -94,13 +94,25 @@ struct NormalHooke {
     return c;
   }
 
-  // Fn from cached coefficients, overlap δ [m] and normal velocity v_n [m/s].
+  // Fn from cached coefficients, overlap δ [m] and normal velocity v_n [m/s]: of one contact
+  // (Real = double, c a Coefficients) or of four in lanes (lane l's coefficients at c[l]).
+  template <class Real, class C>
+  DRUMIX_ALWAYS_INLINE static NormalForceOf<Real> force_of(const Params& params, const C& c,
+                                                           Real delta, Real v_n) noexcept {
+    using drumix::lanes::gather;
+    NormalForceOf<Real> f;
+    f.kn = gather(c, &Coefficients::kn);
+    f.kt = gather(c, &Coefficients::kt);
+    f.gamma_n = gather(c, &Coefficients::gamma_n);
+    f.gamma_t = gather(c, &Coefficients::gamma_t);
+    set_normal_force(f, delta, v_n, params.limit_force);
+    return f;
+  }
+
   DRUMIX_ALWAYS_INLINE static NormalForce force(const Params& params,
                                                 const Coefficients& coefficients, double delta,
                                                 double v_n) noexcept {
-    NormalForce f = coefficients;
-    set_normal_force(f, delta, v_n, params.limit_force);
-    return f;
+    return force_of(params, coefficients, delta, v_n);
   }
 
   static NormalForce force(const Params& params, const PairMaterial& material,
@@ -109,20 +121,12 @@ struct NormalHooke {
   }
 
 #if DRUMIX_HAVE_LANES
-  // force() of four contacts (lane l with coefficients *c[l]), bit for bit.
   static constexpr bool kHasLanes = true;
-  DRUMIX_LANES static LaneNormalForce force_lanes(const Params& params,
-                                                  const Coefficients* const* c,
-                                                  drumix::lanes::Real delta,
-                                                  drumix::lanes::Real v_n) noexcept {
-    using namespace drumix::lanes;
-    LaneNormalForce f;
-    f.kn = gather(c, &Coefficients::kn);
-    f.kt = gather(c, &Coefficients::kt);
-    f.gamma_n = gather(c, &Coefficients::gamma_n);
-    f.gamma_t = gather(c, &Coefficients::gamma_t);
-    set_normal_force(f, delta, v_n, params.limit_force);
-    return f;
+  DRUMIX_LANE_MATH static LaneNormalForce force_lanes(const Params& params,
+                                                      const Coefficients* const* c,
+                                                      drumix::lanes::Real delta,
+                                                      drumix::lanes::Real v_n) noexcept {
+    return force_of(params, c, delta, v_n);
   }
 #endif
 

@@ -1,5 +1,7 @@
 #pragma once
 
+#include "core/inline.h"
+
 namespace contact {
 
 // Reduced quantities of one contact. Pair: R* = R_iR_j/(R_i+R_j), m* = m_im_j/(m_i+m_j). Wall
@@ -48,7 +50,10 @@ inline PairQuantities wall_quantities(double r_i, double m_i) noexcept {
 }
 
 // Lever arm c = R − δ/2 [m] from a centre to the contact point; walls use it too (LIGGGHTS),
-// although the wall surface lies at R − δ.
-inline double lever_arm(double radius, double delta) noexcept { return radius - 0.5 * delta; }
+// although the wall surface lies at R − δ. Of one contact (Real = double) or of four in lanes.
+template <class Real>
+DRUMIX_ALWAYS_INLINE Real lever_arm(Real radius, Real delta) noexcept {
+  return radius - 0.5 * delta;
+}
 
 }  // namespace contact

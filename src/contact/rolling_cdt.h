@@ -32,35 +32,40 @@ struct RollingCdt {
 
   static void check(const Params&, const std::string& = "") {}
 
+  // The torque of one contact (Real = double, material and pair the contact's) or of four in
+  // lanes (lane l's at material[l] and pair[l]).
+  template <class Real, class M, class P, class K>
+  DRUMIX_ALWAYS_INLINE static drumix::lanes::Vec3Of<Real> torque_of(
+      const Params& params, const M& material, const P& pair, const NormalForceOf<Real>& normal,
+      const K& k) noexcept {
+    namespace lanes = drumix::lanes;
+    using Vec = lanes::Vec3Of<Real>;
+    const Real omega_magnitude = lanes::sqrt(lanes::squared_norm(k.omega_r));
+    // Without relative rotation the torque is zero (and the division below is by zero).
+    const auto still = omega_magnitude == 0.0;
+    if (lanes::all(still)) return lanes::zero_of<Real>();
+    const Real scale = lanes::gather(material, &PairMaterial::rolling_friction) * normal.kn *
+                       k.delta * lanes::gather(pair, &PairQuantities::r_eff) / omega_magnitude;
+    Vec t = scale * k.omega_r;
+    if (!params.torsion_torque) t = t - lanes::dot(t, k.n) * k.n;
+    return lanes::select(still, lanes::zero_of<Real>(), t);
+  }
+
   DRUMIX_ALWAYS_INLINE static drumix::Vec3 torque(
       const Params& params, const PairMaterial& material, const PairQuantities& pair,
       const NormalForce& normal, const PairKinematics& k, double, bool, History&) noexcept {
-    const double omega_magnitude = k.omega_r.norm();
-    if (omega_magnitude == 0.0) return drumix::Vec3::Zero();
-    drumix::Vec3 t =
-        (material.rolling_friction * normal.kn * k.delta * pair.r_eff / omega_magnitude) *
-        k.omega_r;
-    if (!params.torsion_torque) t -= t.dot(k.n) * k.n;
-    return t;
+    return torque_of(params, material, pair, normal, k);
   }
 
 #if DRUMIX_HAVE_LANES
-  // torque() of four contacts, bit for bit.
   static constexpr bool kHasLanes = true;
   struct LaneHistory {};
   DRUMIX_LANES static LaneHistory load_lanes(const History* const*) noexcept { return {}; }
   DRUMIX_LANES static void store_lanes(const LaneHistory&, History* const*, const bool*) noexcept {}
-  DRUMIX_LANES static drumix::lanes::Vec3 torque_lanes(
+  DRUMIX_LANE_MATH static drumix::lanes::Vec3 torque_lanes(
       const Params& params, const PairMaterial* const* material, const PairQuantities* const* pair,
       const LaneNormalForce& normal, const LanePairKinematics& k, double, LaneHistory&) noexcept {
-    using namespace drumix::lanes;
-    const Real omega_magnitude = drumix::lanes::sqrt(squared_norm(k.omega_r));
-    const Real scale = gather(material, &PairMaterial::rolling_friction) * normal.kn * k.delta *
-                       gather(pair, &PairQuantities::r_eff) / omega_magnitude;
-    Vec3 t = scale * k.omega_r;
-    if (!params.torsion_torque) t = t - dot(t, k.n) * k.n;
-    // A lane without relative rotation divided by zero above: its torque is zero.
-    return select(omega_magnitude == 0.0, zero_vec3(), t);
+    return torque_of(params, material, pair, normal, k);
   }
 #endif
 };

@@ -21,11 +21,17 @@ struct RollingNone {
 
   static void check(const Params&, const std::string& = "") {}
 
+  // The torque of one contact (Real = double) or of four in lanes: zero.
+  template <class Real>
+  DRUMIX_ALWAYS_INLINE static drumix::lanes::Vec3Of<Real> torque_of() noexcept {
+    return drumix::lanes::zero_of<Real>();
+  }
+
   DRUMIX_ALWAYS_INLINE static drumix::Vec3 torque(const Params&, const PairMaterial&,
                                                   const PairQuantities&, const NormalForce&,
                                                   const PairKinematics&, double, bool,
                                                   History&) noexcept {
-    return drumix::Vec3::Zero();
+    return torque_of<double>();
   }
 
 #if DRUMIX_HAVE_LANES
@@ -33,12 +39,10 @@ struct RollingNone {
   struct LaneHistory {};
   DRUMIX_LANES static LaneHistory load_lanes(const History* const*) noexcept { return {}; }
   DRUMIX_LANES static void store_lanes(const LaneHistory&, History* const*, const bool*) noexcept {}
-  DRUMIX_LANES static drumix::lanes::Vec3 torque_lanes(const Params&, const PairMaterial* const*,
-                                                       const PairQuantities* const*,
-                                                       const LaneNormalForce&,
-                                                       const LanePairKinematics&, double,
-                                                       LaneHistory&) noexcept {
-    return drumix::lanes::zero_vec3();
+  DRUMIX_LANE_MATH static drumix::lanes::Vec3 torque_lanes(
+      const Params&, const PairMaterial* const*, const PairQuantities* const*,
+      const LaneNormalForce&, const LanePairKinematics&, double, LaneHistory&) noexcept {
+    return torque_of<drumix::lanes::Real>();
   }
 #endif
 };

@@ -40,31 +40,47 @@ struct TangentialHistory {
     return 0.5 * kt * history.xi.squaredNorm();
   }
 
-  // `dt` [s]; `update_history` is false during a setup force pass (history read, not changed).
-  DRUMIX_ALWAYS_INLINE static TangentialForce force(const Params&, const PairMaterial& material,
-                                                    const NormalForce& normal,
-                                                    const PairKinematics& k, double dt,
-                                                    bool update_history,
-                                                    History& history) noexcept {
-    drumix::Vec3& xi = history.xi;
+  // The force of one contact (Real = double, material a PairMaterial, history a History) or of
+  // four in lanes (lane l's material at material[l], history a LaneHistory). `dt` [s];
+  // `update_history` is false during a setup force pass (history read, not changed).
+  template <class Real, class M, class K, class H>
+  DRUMIX_ALWAYS_INLINE static TangentialForceOf<Real> force_of(const M& material,
+                                                               const NormalForceOf<Real>& normal,
+                                                               const K& k, double dt,
+                                                               bool update_history,
+                                                               H& history) noexcept {
+    namespace lanes = drumix::lanes;
+    using Vec = lanes::Vec3Of<Real>;
+    Vec& xi = history.xi;
     if (update_history) {
-      xi += k.v_tr * dt;
-      xi -= xi.dot(k.n) * k.n;
+      xi = xi + k.v_tr * lanes::splat_to<Real>(dt);
+      xi = xi - lanes::dot(xi, k.n) * k.n;
     }
-    TangentialForce f;
-    const drumix::Vec3 spring = -normal.kt * xi;
-    const double coulomb = material.friction * std::abs(normal.fn);
+    TangentialForceOf<Real> f;
+    const Vec spring = -normal.kt * xi;
+    const Real coulomb = lanes::gather(material, &PairMaterial::friction) * lanes::abs(normal.fn);
     // kt|ξ| > F_C tested on squares: the square root is needed only when sliding.
-    const double spring_sq = spring.squaredNorm();
-    if (spring_sq > coulomb * coulomb) {
-      // spring_sq > 0 here, so the ratio is finite; it is 0 when the Coulomb limit is 0.
-      f.force = spring * (coulomb / std::sqrt(spring_sq));
-      if (update_history) xi = -f.force / normal.kt;
+    const Real spring_sq = lanes::squared_norm(spring);
+    const auto sliding = spring_sq > coulomb * coulomb;
+    if (lanes::any(sliding)) {
+      // spring_sq > 0 where sliding, so the ratio is finite there (0 when the Coulomb limit is 0);
+      // the sticking lanes may divide 0 by 0, and the selects drop them.
+      const Vec limited = spring * (coulomb / lanes::sqrt(spring_sq));
+      f.force = lanes::select(sliding, limited, Vec(spring - normal.gamma_t * k.v_tr));
+      if (update_history) xi = lanes::select(sliding, Vec(-limited / normal.kt), xi);
     } else {
       f.force = spring - normal.gamma_t * k.v_tr;
     }
     add_tangential_torques(k.n, k.c_i, k.c_j, f);
     return f;
+  }
+
+  DRUMIX_ALWAYS_INLINE static TangentialForce force(const Params&, const PairMaterial& material,
+                                                    const NormalForce& normal,
+                                                    const PairKinematics& k, double dt,
+                                                    bool update_history,
+                                                    History& history) noexcept {
+    return force_of(material, normal, k, dt, update_history, history);
   }
 
 #if DRUMIX_HAVE_LANES
@@ -88,32 +104,12 @@ struct TangentialHistory {
     }
   }
 
-  DRUMIX_LANES static LaneTangentialForce force_lanes(const Params&,
-                                                      const PairMaterial* const* material,
-                                                      const LaneNormalForce& normal,
-                                                      const LanePairKinematics& k, double dt,
-                                                      LaneHistory& history) noexcept {
-    using namespace drumix::lanes;
-    Vec3& xi = history.xi;
-    xi = xi + k.v_tr * splat(dt);
-    xi = xi - dot(xi, k.n) * k.n;
-    const Vec3 spring = -normal.kt * xi;
-    const Real coulomb = gather(material, &PairMaterial::friction) * drumix::lanes::abs(normal.fn);
-    const Real spring_sq = squared_norm(spring);
-    const Mask sliding = spring_sq > coulomb * coulomb;
-    LaneTangentialForce f;
-    if (any(sliding)) {
-      // Sticking lanes may divide 0 by 0 here; select drops those lanes.
-      const Vec3 limited = spring * (coulomb / drumix::lanes::sqrt(spring_sq));
-      f.force = select(sliding, limited, spring - normal.gamma_t * k.v_tr);
-      xi = select(sliding, -limited / normal.kt, xi);
-    } else {
-      f.force = spring - normal.gamma_t * k.v_tr;
-    }
-    const Vec3 n_cross_f = cross(k.n, f.force);
-    f.torque_i = -k.c_i * n_cross_f;
-    f.torque_j = -k.c_j * n_cross_f;
-    return f;
+  DRUMIX_LANE_MATH static LaneTangentialForce force_lanes(const Params&,
+                                                          const PairMaterial* const* material,
+                                                          const LaneNormalForce& normal,
+                                                          const LanePairKinematics& k, double dt,
+                                                          LaneHistory& history) noexcept {
+    return force_of(material, normal, k, dt, /*update_history=*/true, history);
   }
 #endif
 };

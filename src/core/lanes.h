@@ -4,7 +4,9 @@
 // with exactly the IEEE operations, in exactly the order, of the scalar code (drumix::Vec3 is
 // Eigen's, whose dot products sum left to right, (x0 y0 + x1 y1) + x2 y2, and whose cross product
 // is y0 z1 - y1 z0 per component). Every lane therefore gives the scalar result bit for bit, and
-// a run with lanes is the same run as one without (the determinism the engine promises).
+// a run with lanes is the same run as one without (the determinism the engine promises). The
+// contact formulas are written once, as templates over their number type (core/lane_math.h), so
+// the lane code and the scalar code are one source.
 //
 // Only AVX2 is enabled, never FMA: a fused multiply-add rounds once where the scalar code rounds
 // twice, and the bits would change (the build also passes -ffp-contract=off, so that no flag
@@ -45,6 +47,15 @@ inline bool cpu_has_lanes() {
 #define DRUMIX_LANES inline __attribute__((target("avx2"), always_inline))
 // The outermost lane function, called from baseline code after cpu_has_lanes().
 #define DRUMIX_LANES_ENTRY __attribute__((target("avx2"), noinline))
+// The lane arithmetic that a contact formula is written in (core/lane_math.h): inlined, and
+// without the target attribute, so that a formula written once as a template over its number
+// type, itself without the attribute, may call it and be inlined into lane code. These functions
+// use GCC's vector extensions and the AVX builtins themselves, not the _mm256 wrappers (those
+// carry target("avx") and cannot be inlined into a function without it); they are expanded only
+// where inlined into DRUMIX_LANES code, and a call from baseline code fails to compile. Their
+// vector arguments are what -Wno-psabi (CMakeLists.txt) is for: nothing here is ever called out
+// of line.
+#define DRUMIX_LANE_MATH inline __attribute__((always_inline))
 
 namespace drumix::lanes {
 
@@ -53,54 +64,61 @@ constexpr int kWidth = 4;
 using Real = double __attribute__((vector_size(32)));
 using Mask = std::int64_t __attribute__((vector_size(32)));  // -1 (true) or 0 per lane
 
-DRUMIX_LANES Real splat(double s) { return Real{s, s, s, s}; }
-DRUMIX_LANES Real sqrt(Real x) { return _mm256_sqrt_pd(x); }
+DRUMIX_LANE_MATH Real splat(double s) { return Real{s, s, s, s}; }
+DRUMIX_LANE_MATH Real sqrt(Real x) { return __builtin_ia32_sqrtpd256(x); }
 // |x|: the sign bit cleared, as std::abs does.
-DRUMIX_LANES Real abs(Real x) {
+DRUMIX_LANE_MATH Real abs(Real x) {
   const std::int64_t magnitude = 0x7fffffffffffffff;
   return reinterpret_cast<Real>(reinterpret_cast<Mask>(x) & magnitude);
 }
 // a where the mask is true, else b.
-DRUMIX_LANES Real select(Mask m, Real a, Real b) { return m ? a : b; }
-DRUMIX_LANES bool any(Mask m) { return _mm256_movemask_pd(reinterpret_cast<Real>(m)) != 0; }
+DRUMIX_LANE_MATH Real select(Mask m, Real a, Real b) { return m ? a : b; }
+DRUMIX_LANE_MATH bool any(Mask m) {
+  return __builtin_ia32_movmskpd256(reinterpret_cast<Real>(m)) != 0;
+}
+DRUMIX_LANE_MATH bool all(Mask m) {
+  return __builtin_ia32_movmskpd256(reinterpret_cast<Real>(m)) == 0xf;
+}
 
 // A 3-vector per lane, laid out by component.
 struct Vec3 {
   Real x, y, z;
 };
 
-DRUMIX_LANES Vec3 operator+(const Vec3& a, const Vec3& b) {
+DRUMIX_LANE_MATH Vec3 operator+(const Vec3& a, const Vec3& b) {
   return {a.x + b.x, a.y + b.y, a.z + b.z};
 }
-DRUMIX_LANES Vec3 operator-(const Vec3& a, const Vec3& b) {
+DRUMIX_LANE_MATH Vec3 operator-(const Vec3& a, const Vec3& b) {
   return {a.x - b.x, a.y - b.y, a.z - b.z};
 }
-DRUMIX_LANES Vec3 operator-(const Vec3& a) { return {-a.x, -a.y, -a.z}; }
-DRUMIX_LANES Vec3 operator*(Real s, const Vec3& a) { return {s * a.x, s * a.y, s * a.z}; }
-DRUMIX_LANES Vec3 operator*(const Vec3& a, Real s) { return {a.x * s, a.y * s, a.z * s}; }
-DRUMIX_LANES Vec3 operator/(const Vec3& a, Real s) { return {a.x / s, a.y / s, a.z / s}; }
+DRUMIX_LANE_MATH Vec3 operator-(const Vec3& a) { return {-a.x, -a.y, -a.z}; }
+DRUMIX_LANE_MATH Vec3 operator*(Real s, const Vec3& a) { return {s * a.x, s * a.y, s * a.z}; }
+DRUMIX_LANE_MATH Vec3 operator*(const Vec3& a, Real s) { return {a.x * s, a.y * s, a.z * s}; }
+DRUMIX_LANE_MATH Vec3 operator/(const Vec3& a, Real s) { return {a.x / s, a.y / s, a.z / s}; }
 // Eigen's order: (a0 b0 + a1 b1) + a2 b2.
-DRUMIX_LANES Real dot(const Vec3& a, const Vec3& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-DRUMIX_LANES Real squared_norm(const Vec3& a) { return a.x * a.x + a.y * a.y + a.z * a.z; }
-DRUMIX_LANES Vec3 cross(const Vec3& a, const Vec3& b) {
+DRUMIX_LANE_MATH Real dot(const Vec3& a, const Vec3& b) {
+  return a.x * b.x + a.y * b.y + a.z * b.z;
+}
+DRUMIX_LANE_MATH Real squared_norm(const Vec3& a) { return a.x * a.x + a.y * a.y + a.z * a.z; }
+DRUMIX_LANE_MATH Vec3 cross(const Vec3& a, const Vec3& b) {
   return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
 }
-DRUMIX_LANES Vec3 select(Mask m, const Vec3& a, const Vec3& b) {
+DRUMIX_LANE_MATH Vec3 select(Mask m, const Vec3& a, const Vec3& b) {
   return {select(m, a.x, b.x), select(m, a.y, b.y), select(m, a.z, b.z)};
 }
-DRUMIX_LANES Vec3 zero_vec3() { return {splat(0.0), splat(0.0), splat(0.0)}; }
+DRUMIX_LANE_MATH Vec3 zero_vec3() { return {splat(0.0), splat(0.0), splat(0.0)}; }
+
+// One double of each lane's record: field `member` of *records[l].
+template <class Record>
+DRUMIX_LANE_MATH Real gather(const Record* const* records, double Record::*member) {
+  return Real{records[0]->*member, records[1]->*member, records[2]->*member, records[3]->*member};
+}
 
 // Lane l of each component.
 DRUMIX_LANES void store_lane(const Vec3& v, int l, double* out) {
   out[0] = v.x[l];
   out[1] = v.y[l];
   out[2] = v.z[l];
-}
-
-// One double of each lane's record: field `member` of *records[l].
-template <class Record>
-DRUMIX_LANES Real gather(const Record* const* records, double Record::*member) {
-  return Real{records[0]->*member, records[1]->*member, records[2]->*member, records[3]->*member};
 }
 
 // The 3-vectors at p[0..3] (x, y, z at p[l][0..2]) as a lane Vec3: four masked loads and a 4x4
