@@ -4,7 +4,6 @@
 #include <cstdint>
 #include <vector>
 
-#include "core/random.h"
 #include "core/vec3.h"
 #include "dem/particle_arrays.h"
 
@@ -16,7 +15,9 @@ namespace dem {
 // build, which reproduces them exactly. store/ serialises this struct; nothing else is needed.
 // Its particle arrays (ParticleArrays) are per particle, in the engine's internal order.
 struct EngineState : ParticleArrays {
-  static constexpr int kFormatVersion = 1;
+  // Version 2 dropped the engine's random generator (version 1's `random`), which it never drew
+  // from.
+  static constexpr int kFormatVersion = 2;
 
   std::uint64_t step = 0;
   double time = 0.0;  // [s]
@@ -41,7 +42,6 @@ struct EngineState : ParticleArrays {
   std::uint64_t neighbour_builds = 0;
   double work_by_walls = 0.0;   // [J], work of moving walls on the particles
   double initial_energy = 0.0;  // [J], for the dissipation of the energy budget
-  drumix::Random::State random{};
 };
 
 }  // namespace dem

@@ -12,7 +12,6 @@
 #include "core/error.h"
 #include "core/lanes.h"
 #include "core/parallel.h"
-#include "core/random.h"
 #include "dem/block_schedule.h"
 #include "dem/cell_grid.h"
 #include "dem/contact_tables.h"
@@ -31,8 +30,7 @@ class Simulation final : public Engine {
  public:
   using Params = typename Model::Params;
 
-  Simulation(const Scene& scene, const Params& params)
-      : scene_(scene), params_(params), random_(scene.seed) {
+  Simulation(const Scene& scene, const Params& params) : scene_(scene), params_(params) {
     load_particles_from_scene();
     setup();
     rebuild();
@@ -111,7 +109,6 @@ class Simulation final : public Engine {
     s.neighbour_builds = builds_;
     s.work_by_walls = work_by_walls_;
     s.initial_energy = initial_energy_;
-    s.random = random_.state();
     return s;
   }
 
@@ -413,7 +410,6 @@ class Simulation final : public Engine {
   void restore_from_state(const EngineState& s) {
     step_ = s.step;
     time_ = s.time;
-    random_.set_state(s.random);
     work_by_walls_ = s.work_by_walls;
     initial_energy_ = s.initial_energy;
     // Rebuild exactly as at the last build: same positions, same wall poses, no reordering
@@ -448,7 +444,6 @@ class Simulation final : public Engine {
   Params params_;
   Particles p_;
   ContactTables tables_;
-  drumix::Random random_;
   double dt_ = 0.0;
   double time_ = 0.0;
   std::uint64_t step_ = 0;

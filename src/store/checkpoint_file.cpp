@@ -245,8 +245,6 @@ void write_engine(hid_t file_id, const dem::EngineState& engine, const fs::path&
   write_histories(g, "pair_history", engine.pair_histories, file);
   write_histories(g, "wall_history", engine.wall_histories, file);
 
-  write_dataset(g, "random", H5T_STD_U64LE, H5T_NATIVE_UINT64, engine.random.data(),
-                engine.random.size(), 0, file);
   if (group.close() < 0) fail(file, "cannot close group /engine");
 }
 
@@ -576,9 +574,6 @@ dem::EngineState read_engine(const Reader& reader, hid_t file_id) {
   engine.wall_histories =
       read_histories<dem::EngineState::WallHistory>(reader, g, path, "wall_history");
 
-  const auto random = reader.vector<std::uint64_t>(g, path, "random", Stored::kU64,
-                                                   H5T_NATIVE_UINT64, 0, engine.random.size());
-  std::copy(random.begin(), random.end(), engine.random.begin());
   return engine;
 }
 

@@ -36,8 +36,8 @@ struct Checkpoint {
 //                     position (N,3) [m], velocity (N,3) [m/s], angular_velocity (N,3) [rad/s],
 //                     force (N,3) [N], torque (N,3) [N m], position_at_build (N,3) [m] (f64),
 //                     pair_history_ids (M,2) u32 (id_a, id_b), pair_history_values (M,6) f64,
-//                     wall_history_ids (K,3) u32 (id, wall, group), wall_history_values (K,6) f64,
-//                     random (4) u64 (the xoshiro256** state)
+//                     wall_history_ids (K,3) u32 (id, wall, group), wall_history_values (K,6) f64;
+//                     engine state version 1 also holds random (4) u64, which is not read
 //   /cursor           counter_names (C) fixed-length strings, counter_values (C) i64,
 //                     value_names (V) fixed-length strings, value_values (V) f64
 // Every dataset is chunked with the Fletcher-32 filter, and the 1.10 format checksums all

@@ -80,7 +80,6 @@ dem::EngineState make_state(std::size_t n, std::size_t pairs, std::size_t walls,
   s.neighbour_builds = 98765;
   s.work_by_walls = 0.1 / 3.0;
   s.initial_energy = 4.2e-2;
-  s.random = {rng(), rng(), rng(), rng()};
   return s;
 }
 
@@ -146,7 +145,6 @@ void expect_bit_exact(const Checkpoint& expected, const Checkpoint& actual) {
   EXPECT_EQ(e.neighbour_builds, a.neighbour_builds);
   EXPECT_EQ(bits(e.work_by_walls), bits(a.work_by_walls));
   EXPECT_EQ(bits(e.initial_energy), bits(a.initial_energy));
-  EXPECT_EQ(e.random, a.random);
   EXPECT_EQ(expected.counters, actual.counters);
   ASSERT_EQ(expected.values.size(), actual.values.size());
   for (auto ei = expected.values.begin(), ai = actual.values.begin(); ei != expected.values.end();
@@ -254,7 +252,6 @@ TEST_F(CheckpointFileTest, RoundTripIsBitExact) {
   c.engine.species[3] = 255;
   c.engine.time = -0.0;
   c.engine.work_by_walls = 4.9406564584124654e-324;
-  c.engine.random = {0, std::numeric_limits<std::uint64_t>::max(), 0x8000000000000000ULL, 1};
   c.counters["min"] = std::numeric_limits<std::int64_t>::min();
   c.counters["max"] = std::numeric_limits<std::int64_t>::max();
   c.counters[""] = -1;
@@ -472,7 +469,29 @@ TEST_F(CheckpointFileTest, NewerEngineStateVersionIsRefused) {
   write_two();
   rewrite_i32_attribute(current(), "/engine", "engine_format_version",
                         dem::EngineState::kFormatVersion + 1);
-  expect_fell_back("engine state format version 2 is newer");
+  expect_fell_back("engine state format version " +
+                   std::to_string(dem::EngineState::kFormatVersion + 1) + " is newer");
+}
+
+// Engine state version 1 held the engine's random generator, which it never drew from: such a
+// checkpoint still reads, the generator passed over.
+TEST_F(CheckpointFileTest, EngineStateVersionOneWithItsRandomGeneratorReads) {
+  const Checkpoint c = make_checkpoint(50, 40, 10, 7);
+  write_checkpoint(dir_, c);
+  rewrite_i32_attribute(current(), "/engine", "engine_format_version", 1);
+  const hid_t file = H5Fopen(current().c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  ASSERT_GE(file, 0);
+  const hsize_t size = 4;
+  const hid_t space = H5Screate_simple(1, &size, nullptr);
+  const hid_t dataset = H5Dcreate2(file, "/engine/random", H5T_STD_U64LE, space, H5P_DEFAULT,
+                                   H5P_DEFAULT, H5P_DEFAULT);
+  ASSERT_GE(dataset, 0);
+  const std::array<std::uint64_t, 4> state = {1, 2, 3, 4};
+  EXPECT_GE(H5Dwrite(dataset, H5T_NATIVE_UINT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, state.data()), 0);
+  H5Dclose(dataset);
+  H5Sclose(space);
+  EXPECT_GE(H5Fclose(file), 0);
+  expect_bit_exact(c, read_checkpoint(current()));
 }
 
 TEST_F(CheckpointFileTest, MissingDatasetIsNamed) {
