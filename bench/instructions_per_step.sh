@@ -3,8 +3,9 @@
 # measure of a change's work that does not drift with the machine.
 #
 # usage: bench/instructions_per_step.sh BENCH [BENCH ...]
-#   BENCH: engine_drum_bench binaries. CASE (environment) picks the stored LIGGGHTS bed of a
-#   drum_vs_liggghts.sh case (default bi_C); STEPS the steps of the shorter run (default 100).
+#   BENCH: engine_drum_bench binaries. CASE (environment) picks the bed of a drum_vs_liggghts.sh
+#   case (default bi_C): LIGGGHTS' stored fill, else drumix's own that bench/ab_compare.sh
+#   fills; STEPS the steps of the shorter run (default 100).
 #
 # Why: on this project's virtual machine a core's speed drifts 20-30 % within minutes, and even
 # two builds timed side by side (bench/ab_compare.sh) resolve only a few per cent. An
@@ -27,10 +28,17 @@ case=${CASE:-bi_C}
 steps=${STEPS:-100}
 cd "$(dirname "$0")/.."
 work=${DRUMIX_BENCH_WORK:-build/bench-work}
-dump=$work/liggghts/$case/settled_$case.dump
-[[ -f $dump ]] || { echo "instructions_per_step: no fill $dump (bench/liggghts/run_reference.sh)" >&2; exit 2; }
+# The bed: LIGGGHTS' fill of CASE where there is one, else drumix's own, as ab_compare.sh keeps
+# it (run that once to make it).
+bed_dir=$work/liggghts/$case
+dump=$bed_dir/settled_$case.dump
+if [[ ! -f $dump ]]; then
+  bed_dir=$work/drumix/$case
+  dump=$bed_dir/settled.dump
+fi
+[[ -f $dump ]] || { echo "instructions_per_step: no fill of $case in $work/liggghts/$case (bench/liggghts/run_reference.sh) or $work/drumix/$case (bench/ab_compare.sh makes it)" >&2; exit 2; }
 args=("$case" --from-dump "$dump")
-[[ $case == *_C ]] && args+=(--meshes "$work/liggghts/$case")
+[[ $case == *_C ]] && args+=(--meshes "$bed_dir")
 
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT

@@ -304,8 +304,8 @@ TEST_F(CheckpointFileTest, EveryDatasetIsChunkedWithFletcher32) {
     H5Gclose(g);
   }
   H5Fclose(file);
-  // 14 engine arrays (the pair histories empty here, still present) and 4 cursor arrays.
-  EXPECT_EQ(datasets, 18);
+  // 13 engine arrays (the pair histories empty here, still present) and 4 cursor arrays.
+  EXPECT_EQ(datasets, 17);
 }
 
 TEST_F(CheckpointFileTest, SecondWriteKeepsTheFirstAsPrevious) {
