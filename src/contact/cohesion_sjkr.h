@@ -58,7 +58,7 @@ struct CohesionSjkr {
   // (Real = double) or of four in lanes. In contact (0 < δ <= (R_i + R_j)/2) r = (R_i + R_j) − δ
   // is the very centre distance the engine took δ from, bit for bit (both subtractions are exact).
   template <class Real>
-  DRUMIX_ALWAYS_INLINE static Real pair_area(Real ri, Real rj, Real delta) noexcept {
+  DRUMIX_FORMULA static Real pair_area(Real ri, Real rj, Real delta) noexcept {
     const Real r = ri + rj - delta;
     return drumix::lanes::splat_to<Real>(kMinusQuarterPi) *
            ((r - ri - rj) * (r + ri - rj) * (r - ri + rj) * (r + ri + rj)) / (r * r);
@@ -76,7 +76,7 @@ struct CohesionSjkr {
 
   // F_coh [N] along n on i (<= 0: attractive) from k [J/m³] and A [m²].
   template <class Real>
-  DRUMIX_ALWAYS_INLINE static Real force_of(Real energy_density, Real area) noexcept {
+  DRUMIX_FORMULA static Real force_of(Real energy_density, Real area) noexcept {
     return -energy_density * area;
   }
 
@@ -87,8 +87,8 @@ struct CohesionSjkr {
 
   // The normal force the tangential and rolling models see [N], of one contact or of four.
   template <class Real>
-  DRUMIX_ALWAYS_INLINE static Real seen_normal_force(const Params& params, Real fn,
-                                                     Real fn_coh) noexcept {
+  DRUMIX_FORMULA static Real seen_normal_force(const Params& params, Real fn,
+                                               Real fn_coh) noexcept {
     return params.tangential_reduce ? Real(fn + fn_coh) : fn;
   }
 

@@ -78,10 +78,9 @@ struct ContactModel {
   // four in lanes (lane l's Coefficients at c[l], history a LaneHistory). `dt` [s];
   // `update_history` false in a setup force pass.
   template <class Real, class C, class H>
-  DRUMIX_ALWAYS_INLINE static ContactForcesOf<Real> forces_of(const Params& params, const C& c,
-                                                              const PairKinematicsOf<Real>& k,
-                                                              double dt, bool update_history,
-                                                              H& history) noexcept {
+  DRUMIX_FORMULA static ContactForcesOf<Real> forces_of(const Params& params, const C& c,
+                                                        const PairKinematicsOf<Real>& k, double dt,
+                                                        bool update_history, H& history) noexcept {
     const auto& material = drumix::lanes::member(c, &Coefficients::material);
     const auto& quantities = drumix::lanes::member(c, &Coefficients::quantities);
     const NormalForceOf<Real> normal =
@@ -173,8 +172,8 @@ struct ContactModel {
   // Each part's force through its entry point for one contact or for four lanes (the parts
   // without lanes have the first only).
   template <class Real, class N>
-  DRUMIX_ALWAYS_INLINE static NormalForceOf<Real> normal_of(
-      const Params& params, const N& c, const PairKinematicsOf<Real>& k) noexcept {
+  DRUMIX_FORMULA static NormalForceOf<Real> normal_of(const Params& params, const N& c,
+                                                      const PairKinematicsOf<Real>& k) noexcept {
     if constexpr (drumix::lanes::Number<Real>::kOneLane) {
       return Normal::force(params.normal, c, k.delta, k.v_n);
     } else {
@@ -182,8 +181,8 @@ struct ContactModel {
     }
   }
   template <class Real, class Q>
-  DRUMIX_ALWAYS_INLINE static Real cohesion_of(const Params& params, const Q& c,
-                                               const PairKinematicsOf<Real>& k) noexcept {
+  DRUMIX_FORMULA static Real cohesion_of(const Params& params, const Q& c,
+                                         const PairKinematicsOf<Real>& k) noexcept {
     if constexpr (drumix::lanes::Number<Real>::kOneLane) {
       return Cohesion::force(params.cohesion, c, k);
     } else {
@@ -191,7 +190,7 @@ struct ContactModel {
     }
   }
   template <class Real, class M, class H>
-  DRUMIX_ALWAYS_INLINE static TangentialForceOf<Real> tangential_of(
+  DRUMIX_FORMULA static TangentialForceOf<Real> tangential_of(
       const Params& params, const M& material, const NormalForceOf<Real>& normal,
       const PairKinematicsOf<Real>& k, double dt, bool update_history, H& history) noexcept {
     if constexpr (drumix::lanes::Number<Real>::kOneLane) {
@@ -201,7 +200,7 @@ struct ContactModel {
     }
   }
   template <class Real, class M, class Q, class H>
-  DRUMIX_ALWAYS_INLINE static drumix::lanes::Vec3Of<Real> rolling_of(
+  DRUMIX_FORMULA static drumix::lanes::Vec3Of<Real> rolling_of(
       const Params& params, const M& material, const Q& quantities,
       const NormalForceOf<Real>& normal, const PairKinematicsOf<Real>& k, double dt,
       bool update_history, H& history) noexcept {

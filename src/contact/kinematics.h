@@ -67,7 +67,7 @@ using PairKinematicsOf = typename PairKinematicsFor<Real>::type;
 // velocities and angular velocities, for an engine that has already tested the overlap
 // (0 < r² < (R_i + R_j)²): of one pair (Real = double) or of four in lanes.
 template <class Real>
-DRUMIX_ALWAYS_INLINE PairKinematicsOf<Real> pair_kinematics_of(
+DRUMIX_FORMULA PairKinematicsOf<Real> pair_kinematics_of(
     const drumix::lanes::Vec3Of<Real>& d, Real r_sq, Real radius_i, Real radius_j,
     const drumix::lanes::Vec3Of<Real>& velocity_i, const drumix::lanes::Vec3Of<Real>& velocity_j,
     const drumix::lanes::Vec3Of<Real>& omega_i,

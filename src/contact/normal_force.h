@@ -23,8 +23,8 @@ using LaneNormalForce = NormalForceOf<drumix::lanes::Real>;
 // The last step of every normal model, once it has set kn and γn: Fn = kn δ − γn v_n, and
 // max(Fn, 0) with limit_force.
 template <class Real>
-DRUMIX_ALWAYS_INLINE void set_normal_force(NormalForceOf<Real>& f, Real delta, Real v_n,
-                                           bool limit_force) noexcept {
+DRUMIX_FORMULA void set_normal_force(NormalForceOf<Real>& f, Real delta, Real v_n,
+                                     bool limit_force) noexcept {
   f.fn = f.kn * delta - f.gamma_n * v_n;
   if (limit_force)
     f.fn = drumix::lanes::select(f.fn < 0.0, drumix::lanes::splat_to<Real>(0.0), f.fn);

@@ -73,8 +73,8 @@ struct NormalHertz {
   // The force of one contact (Real = double, c a Coefficients) or of four in lanes (c the four
   // lanes' Coefficients, lane l's at c[l]).
   template <class Real, class C>
-  DRUMIX_ALWAYS_INLINE static NormalForceOf<Real> force_of(const Params& params, const C& c,
-                                                           Real delta, Real v_n) noexcept {
+  DRUMIX_FORMULA static NormalForceOf<Real> force_of(const Params& params, const C& c, Real delta,
+                                                     Real v_n) noexcept {
     using drumix::lanes::gather;
     // 2√(5/6)
     constexpr double kDampingFactor = 1.8257418583505538;

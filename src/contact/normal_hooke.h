@@ -97,8 +97,8 @@ struct NormalHooke {
   // Fn from cached coefficients, overlap δ [m] and normal velocity v_n [m/s]: of one contact
   // (Real = double, c a Coefficients) or of four in lanes (lane l's coefficients at c[l]).
   template <class Real, class C>
-  DRUMIX_ALWAYS_INLINE static NormalForceOf<Real> force_of(const Params& params, const C& c,
-                                                           Real delta, Real v_n) noexcept {
+  DRUMIX_FORMULA static NormalForceOf<Real> force_of(const Params& params, const C& c, Real delta,
+                                                     Real v_n) noexcept {
     using drumix::lanes::gather;
     NormalForceOf<Real> f;
     f.kn = gather(c, &Coefficients::kn);

@@ -52,7 +52,7 @@ inline PairQuantities wall_quantities(double r_i, double m_i) noexcept {
 // Lever arm c = R − δ/2 [m] from a centre to the contact point; walls use it too (LIGGGHTS),
 // although the wall surface lies at R − δ. Of one contact (Real = double) or of four in lanes.
 template <class Real>
-DRUMIX_ALWAYS_INLINE Real lever_arm(Real radius, Real delta) noexcept {
+DRUMIX_FORMULA Real lever_arm(Real radius, Real delta) noexcept {
   return radius - 0.5 * delta;
 }
 

@@ -35,9 +35,10 @@ struct RollingCdt {
   // The torque of one contact (Real = double, material and pair the contact's) or of four in
   // lanes (lane l's at material[l] and pair[l]).
   template <class Real, class M, class P, class K>
-  DRUMIX_ALWAYS_INLINE static drumix::lanes::Vec3Of<Real> torque_of(
-      const Params& params, const M& material, const P& pair, const NormalForceOf<Real>& normal,
-      const K& k) noexcept {
+  DRUMIX_FORMULA static drumix::lanes::Vec3Of<Real> torque_of(const Params& params,
+                                                              const M& material, const P& pair,
+                                                              const NormalForceOf<Real>& normal,
+                                                              const K& k) noexcept {
     namespace lanes = drumix::lanes;
     using Vec = lanes::Vec3Of<Real>;
     const Real omega_magnitude = lanes::sqrt(lanes::squared_norm(k.omega_r));

@@ -23,7 +23,7 @@ struct RollingNone {
 
   // The torque of one contact (Real = double) or of four in lanes: zero.
   template <class Real>
-  DRUMIX_ALWAYS_INLINE static drumix::lanes::Vec3Of<Real> torque_of() noexcept {
+  DRUMIX_FORMULA static drumix::lanes::Vec3Of<Real> torque_of() noexcept {
     return drumix::lanes::zero_of<Real>();
   }
 

@@ -22,8 +22,8 @@ using LaneTangentialForce = TangentialForceOf<drumix::lanes::Real>;
 
 // Fills both torques of `f` from its force and the lever arms c_i, c_j [m] along the unit normal n.
 template <class Real>
-DRUMIX_ALWAYS_INLINE void add_tangential_torques(const drumix::lanes::Vec3Of<Real>& n, Real c_i,
-                                                 Real c_j, TangentialForceOf<Real>& f) noexcept {
+DRUMIX_FORMULA void add_tangential_torques(const drumix::lanes::Vec3Of<Real>& n, Real c_i, Real c_j,
+                                           TangentialForceOf<Real>& f) noexcept {
   const drumix::lanes::Vec3Of<Real> n_cross_f = drumix::lanes::cross(n, f.force);
   f.torque_i = -c_i * n_cross_f;
   f.torque_j = -c_j * n_cross_f;

@@ -44,11 +44,10 @@ struct TangentialHistory {
   // four in lanes (lane l's material at material[l], history a LaneHistory). `dt` [s];
   // `update_history` is false during a setup force pass (history read, not changed).
   template <class Real, class M, class K, class H>
-  DRUMIX_ALWAYS_INLINE static TangentialForceOf<Real> force_of(const M& material,
-                                                               const NormalForceOf<Real>& normal,
-                                                               const K& k, double dt,
-                                                               bool update_history,
-                                                               H& history) noexcept {
+  DRUMIX_FORMULA static TangentialForceOf<Real> force_of(const M& material,
+                                                         const NormalForceOf<Real>& normal,
+                                                         const K& k, double dt, bool update_history,
+                                                         H& history) noexcept {
     namespace lanes = drumix::lanes;
     using Vec = lanes::Vec3Of<Real>;
     Vec& xi = history.xi;

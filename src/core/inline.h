@@ -21,3 +21,13 @@
 #else
 #define DRUMIX_ALWAYS_INLINE_LAMBDA
 #endif
+
+// A contact formula written once as a template over its number type (core/lane_math.h): inlined
+// in every build, the sanitized one too. Its four-lane instance calls AVX builtins and may exist
+// only inlined into AVX2 code (core/lanes.h, DRUMIX_LANE_MATH); out of line, in baseline code, it
+// would not compile.
+#if defined(__GNUC__)
+#define DRUMIX_FORMULA inline __attribute__((always_inline))
+#else
+#define DRUMIX_FORMULA inline
+#endif

@@ -85,12 +85,12 @@ template <class Real>
 using Vec3Of = typename Number<Real>::Vec3;
 // s in every lane.
 template <class Real>
-DRUMIX_ALWAYS_INLINE Real splat_to(double s) noexcept {
+DRUMIX_FORMULA Real splat_to(double s) noexcept {
   return Number<Real>::splat(s);
 }
 // The zero vector of a Real.
 template <class Real>
-DRUMIX_ALWAYS_INLINE Vec3Of<Real> zero_of() noexcept {
+DRUMIX_FORMULA Vec3Of<Real> zero_of() noexcept {
   return Number<Real>::zero_vec3();
 }
 
