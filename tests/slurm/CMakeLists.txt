@@ -5,7 +5,8 @@ add_test(NAME slurm_cluster_requeue
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_cluster_test.sh $<TARGET_FILE:drumix>
                  ${PROJECT_SOURCE_DIR})
 set_tests_properties(slurm_cluster_requeue PROPERTIES LABELS integration SKIP_RETURN_CODE 77
-                                                      TIMEOUT 600 RESOURCE_LOCK local_slurm)
+                                                      TIMEOUT 600 RESOURCE_LOCK local_slurm
+                                                      COST 74)
 
 # Two throwaway clusters on one host would share its node name and munged: one at a time
 # (RESOURCE_LOCK).
@@ -15,4 +16,5 @@ add_test(NAME slurm_srun_launcher_resume
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/srun_launcher_test.sh $<TARGET_FILE:drumix>
                  ${PROJECT_SOURCE_DIR})
 set_tests_properties(slurm_srun_launcher_resume PROPERTIES LABELS integration SKIP_RETURN_CODE 77
-                                                           TIMEOUT 600 RESOURCE_LOCK local_slurm)
+                                                           TIMEOUT 600 RESOURCE_LOCK local_slurm
+                                                           COST 48)
