@@ -14,6 +14,7 @@ option(DRUMIX_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitiz
 option(DRUMIX_BUILD_TESTS "Build the test suite" ON)
 option(DRUMIX_LONG_TESTS "Build the long drum runs too (test labels physics, physics_full, integration)" ON)
 option(DRUMIX_BUILD_BENCH "Build the benchmarks under bench/" ON)
+option(DRUMIX_PCH "Precompile the tests' standard and third-party headers (GCC; cmake/DrumixModule.cmake)" ON)
 option(DRUMIX_FUZZ "Build the libFuzzer targets under fuzz/ (clang only; the fuzz preset)" OFF)
 
 # Every dependency is a Debian package (scripts/setup.sh installs them all).

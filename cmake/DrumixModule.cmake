@@ -19,12 +19,86 @@ function(drumix_module name)
                                                                 drumix_build_flags)
 endfunction()
 
+# The libraries `libraries` link, directly or through INTERFACE_LINK_LIBRARIES (not the
+# $<LINK_ONLY:...> ones, which pass on no headers or compile settings), the targets among them.
+function(drumix_link_closure out)
+  set(seen "")
+  set(queue ${ARGN})
+  while(queue)
+    list(POP_FRONT queue library)
+    if(NOT TARGET ${library} OR library IN_LIST seen)
+      continue()
+    endif()
+    list(APPEND seen ${library})
+    get_target_property(next ${library} INTERFACE_LINK_LIBRARIES)
+    if(next)
+      list(APPEND queue ${next})
+    endif()
+  endwhile()
+  set(${out} ${seen} PARENT_SCOPE)
+endfunction()
+
+# The tests' precompiled headers: GoogleTest and the standard and third-party headers that most
+# test sources read, parsed once instead of once per source (1 to 3 s of a test source's 3 to 9 s
+# in Release). None of drumix's own headers, so a PCH shows a test no module it does not link;
+# Eigen and nlohmann/json only to the tests that link them. GCC takes a PCH only where it was
+# built with the same macros (it refuses one without _OPENMP in a source built with -fopenmp, and
+# -Werror=invalid-pch makes that an error), so each combination of OpenMP, Eigen and
+# nlohmann_json among a test's libraries has its own PCH, built once by an object library and
+# reused by every test of that combination (REUSE_FROM). GCC only (clang checks a PCH's macros
+# more strictly); DRUMIX_PCH=OFF builds without, which shows a test source that uses a header it
+# does not include. (The libraries' sources gain nothing from one: their compile is their own
+# code's, and json_document.cpp took as long with nlohmann/json precompiled.)
+set(DRUMIX_TEST_PCH_HEADERS
+    <gmock/gmock.h> <gtest/gtest.h> <algorithm> <array> <chrono> <cmath> <cstdint> <cstdio>
+    <cstdlib> <cstring> <filesystem> <fstream> <functional> <limits> <map> <memory> <numbers>
+    <optional> <random> <regex> <set> <sstream> <string> <string_view> <thread> <tuple> <utility>
+    <variant> <vector>)
+
+# drumix_test_pch(TARGET LIBRARIES...): gives the test TARGET the PCH for the LIBRARIES it links.
+function(drumix_test_pch target)
+  if(NOT DRUMIX_PCH OR NOT CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    return()
+  endif()
+  drumix_link_closure(closure ${ARGN})
+  set(key test_pch)
+  set(libraries GTest::gtest GTest::gmock drumix_build_flags)
+  set(headers ${DRUMIX_TEST_PCH_HEADERS})
+  if(OpenMP::OpenMP_CXX IN_LIST closure)
+    string(APPEND key _omp)
+    list(APPEND libraries OpenMP::OpenMP_CXX)
+  endif()
+  foreach(option "Eigen3::Eigen;eigen;<Eigen/Core>"
+                 "nlohmann_json::nlohmann_json;json;<nlohmann/json.hpp>")
+    list(GET option 0 library)
+    if(library IN_LIST closure)
+      list(GET option 1 name)
+      list(GET option 2 header)
+      string(APPEND key _${name})
+      list(APPEND libraries ${library})
+      list(APPEND headers ${header})
+    endif()
+  endforeach()
+  set(donor drumix_${key})
+  if(NOT TARGET ${donor})
+    set(source ${PROJECT_BINARY_DIR}/${donor}.cpp)
+    if(NOT EXISTS ${source})
+      file(WRITE ${source} "// The object library that builds a precompiled header of the tests.\n")
+    endif()
+    add_library(${donor} OBJECT ${source})
+    target_link_libraries(${donor} PRIVATE ${libraries})
+    target_precompile_headers(${donor} PRIVATE ${headers})
+  endif()
+  target_precompile_headers(${target} REUSE_FROM ${donor})
+endfunction()
+
 # drumix_test(NAME SOURCES ... DEPENDS ... [LABELS ...])
 # One GoogleTest executable, its tests registered with CTest one by one.
 function(drumix_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPENDS;LABELS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_DEPENDS} GTest::gtest_main GTest::gmock drumix_build_flags)
+  drumix_test_pch(${name} ${ARG_DEPENDS} GTest::gtest_main GTest::gmock)
   target_compile_definitions(${name} PRIVATE DRUMIX_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
                                              DRUMIX_BINARY="$<TARGET_FILE:drumix>"
                                              DRUMIX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
