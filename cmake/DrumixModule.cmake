@@ -90,6 +90,13 @@ function(drumix_test_pch target)
     target_precompile_headers(${donor} PRIVATE ${headers})
   endif()
   target_precompile_headers(${target} REUSE_FROM ${donor})
+  # GCC 12 does not keep a header's #pragma GCC diagnostic in a PCH (GCC bug 64117, fixed in
+  # 13): libstdc++'s char_traits.h turns these three off around its own code, and through a PCH
+  # they report that code's known false positives (std::string's memcpy) in the tests.
+  if(CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+    target_compile_options(${target} PRIVATE -Wno-array-bounds -Wno-stringop-overflow
+                                             -Wno-stringop-overread)
+  endif()
 endfunction()
 
 # drumix_test(NAME SOURCES ... DEPENDS ... [LABELS ...])
