@@ -1,24 +1,26 @@
 #!/usr/bin/env bash
-# Two builds of engine_drum_bench against each other, run at the same time on two cores.
+# Two builds of engine_drum_bench against each other, time-sliced on one core.
 #
 # usage: bench/ab_compare.sh OLD_BENCH NEW_BENCH [ROUNDS] [CASE]
 #   OLD_BENCH, NEW_BENCH: two engine_drum_bench binaries (copy the old one aside before
-#   rebuilding); ROUNDS: an even number of rounds (default 6); CASE: a case of
-#   drum_vs_liggghts.sh (default bi_C). STEPS (environment) sets the steps per run (default 1000).
+#   rebuilding); ROUNDS: rounds (default 3), each giving one new/old ratio per core; CASE: a case
+#   of drum_vs_liggghts.sh (default bi_C). STEPS (environment) sets the steps per run (default
+#   1000; for mono_plain, whose step is four times shorter, give 20000).
 #
-# Why at the same time: on a shared or virtual machine the speed of one core drifts by 20-30 %
-# over minutes, so two builds timed one after the other differ by more than most changes do.
-# Run side by side, both see the same drift. The two cores are not alike either (here one ran
-# 9 to 40 % faster than the other, varying by the minute), so the builds swap cores every
-# round, and each pair of rounds gives one ratio: the geometric mean of its two new/old ratios,
-# in which the cores' difference cancels. Their mean is the figure to quote. Two copies of one
-# build gave 0.994 +- 0.010 and 1.004 +- 0.017 on this project's 2-core machine with runs of
-# 3 s or more (1000 steps of bi_C), but once 1.040, probably as the cores' difference changed
-# between the two rounds of each pair: trust only a ratio that repeats over two calls. Runs
-# under a second are far noisier. Two runs share the last-level cache, so a change in memory
-# traffic shows a little more here than in a run alone; and the faster build finishes first and
-# leaves the slower one the machine to itself for its last moments, which pulls the ratio a
-# little towards 1.
+# Why on one core: on a shared or virtual machine the speed of a core drifts by 20-30 % over
+# minutes, and the two cores drift apart by as much (here one ran 9 to 40 % faster than the
+# other, varying by the minute), so two builds timed one after the other, or side by side on two
+# cores, differ by more than most changes do (two copies of one build gave ratios from 0.78 to
+# 1.04 that way). Here, in every round, both builds run at once pinned to the same core, and the
+# kernel alternates between them every few milliseconds: both see the same core at the same
+# moments, and each one's speed is its particle-steps per second of its own CPU time. The same
+# is done at the same time on the second core, with its own pair of runs, so a round gives two
+# ratios; the figure to quote is the mean of all of them, with their standard deviation. Two
+# copies of one build gave 1.001 +- 0.002 (mono plain, 20000 steps) and 1.000 +- 0.002 (bi C,
+# 3000 steps) this way (2026-12-25). Each switch between the two runs costs both some of their
+# cache, so the rates are lower than a run alone, and a change in memory traffic shows a little
+# more here than alone. The run that finishes first leaves the other the core for its last
+# moments, which pulls a ratio a little towards 1.
 #
 # Every run also prints its state_hash: the script says whether the two builds ended in the same
 # state in every round (bit-identical stepping), which a pure speed change must keep.
@@ -35,13 +37,13 @@ for b in "$1" "$2"; do [[ -x $b ]] || { echo "ab_compare: no binary $b" >&2; exi
 # The binaries as given from the caller's folder; the fills are found from the repository's.
 old=$(realpath "$1")
 new=$(realpath "$2")
-rounds=${3:-6}
+rounds=${3:-3}
 case=${4:-bi_C}
 steps=${STEPS:-1000}
 cd "$(dirname "$0")/.."
 work=${DRUMIX_BENCH_WORK:-build/bench-work}
 (($(nproc) >= 2)) || { echo "ab_compare: needs two cores" >&2; exit 2; }
-((rounds >= 2 && rounds % 2 == 0)) || { echo "ab_compare: ROUNDS must be even" >&2; exit 2; }
+[[ $rounds =~ ^[1-9][0-9]*$ ]] || { echo "ab_compare: ROUNDS must be a positive whole number, not '$rounds'" >&2; exit 2; }
 bed_dir=$work/liggghts/$case
 dump=$bed_dir/settled_$case.dump
 bed="LIGGGHTS' fill"
@@ -78,37 +80,36 @@ trap 'rm -rf "$out"' EXIT
 field() { sed -n "s/.*$1=\([^ ]*\).*/\1/p" "$2"; }
 ratios=()
 hashes=same
-for ((r = 0; r < rounds; ++r)); do
-  old_core=$((r % 2))
-  taskset -c "$old_core" "$old" "${args[@]}" >"$out/old" 2>&1 &
-  taskset -c "$((1 - old_core))" "$new" "${args[@]}" >"$out/new" 2>&1 &
+for ((r = 1; r <= rounds; ++r)); do
+  # Both builds on core 0, and both again on core 1.
+  for core in 0 1; do
+    taskset -c "$core" "$old" "${args[@]}" >"$out/old$core" 2>&1 &
+    taskset -c "$core" "$new" "${args[@]}" >"$out/new$core" 2>&1 &
+  done
   wait
-  a=$(field particle_steps_per_cpu_s "$out/old")
-  b=$(field particle_steps_per_cpu_s "$out/new")
-  if [[ -z $a || -z $b ]]; then
-    echo "ab_compare: a run failed:" >&2
-    cat "$out/old" "$out/new" >&2
-    exit 1
-  fi
-  ha=$(field state_hash "$out/old")
-  hb=$(field state_hash "$out/new")
-  [[ $ha == "$hb" ]] || hashes=different
-  ratio=$(awk -v a="$a" -v b="$b" 'BEGIN { print b / a }')
-  echo "round $((r + 1)): old=$a (core $old_core) new=$b (core $((1 - old_core))) new/old=$ratio"
-  ratios+=("$ratio")
+  line="round $r:"
+  for core in 0 1; do
+    a=$(field particle_steps_per_cpu_s "$out/old$core")
+    b=$(field particle_steps_per_cpu_s "$out/new$core")
+    if [[ -z $a || -z $b ]]; then
+      echo "ab_compare: a run failed:" >&2
+      cat "$out/old$core" "$out/new$core" >&2
+      exit 1
+    fi
+    [[ $(field state_hash "$out/old$core") == "$(field state_hash "$out/new$core")" ]] ||
+      hashes=different
+    ratio=$(awk -v a="$a" -v b="$b" 'BEGIN { print b / a }')
+    line+=" core $core old=$a new=$b new/old=$ratio"
+    ratios+=("$ratio")
+  done
+  echo "$line"
 done
-printf '%s\n' "${ratios[@]}" | awk -v hashes="$hashes" \
-  -v case="$case" -v steps="$steps" '
-  { r[NR] = $1 }
+printf '%s\n' "${ratios[@]}" | awk -v hashes="$hashes" -v case="$case" -v steps="$steps" '
+  { r[NR] = $1; sum += $1 }
   END {
-    pairs = ""; sum = 0; sumsq = 0; n = 0
-    for (k = 1; k < NR; k += 2) {
-      g = sqrt(r[k] * r[k + 1]); pairs = pairs sprintf(" %.4f", g)
-      sum += g; sumsq += g * g; ++n
-    }
-    mean = sum / n
-    var = n > 1 ? (sumsq - n * mean * mean) / (n - 1) : 0
-    sd = var > 0 ? sqrt(var) : 0
-    printf "ab_compare %s steps=%d core_paired_ratios=%s", case, steps, pairs
+    mean = sum / NR
+    for (k = 1; k <= NR; ++k) { all = all sprintf(" %.4f", r[k]); ss += (r[k] - mean) ^ 2 }
+    sd = NR > 1 ? sqrt(ss / (NR - 1)) : 0
+    printf "ab_compare %s steps=%d ratios=%s", case, steps, all
     printf " mean_new_over_old=%.4f sd=%.4f state_hash=%s\n", mean, sd, hashes
   }'
