@@ -44,15 +44,6 @@ find_package(Boost 1.74 REQUIRED)  # header-only: Boost.Math's Student t (report
 # instructions, so this changes nothing in the default build. (For every target: each
 # translation unit must see the same engine.)
 add_compile_options(-ffp-contract=off)
-# Eigen's fixed-size vector arithmetic always inlined. Eigen marks it EIGEN_STRONG_INLINE, which
-# is a plain `inline` for GCC, and GCC's inliner leaves some of those small assignment loops out of
-# line in the engine's large AVX2 loops (a call per vector sum, 3-4 % of a drum step's
-# instructions). Inlining changes no result: the same operations in the same order. Not in the
-# sanitized build, whose -O1 code only has to be checked, not fast. (For every target, so that
-# every translation unit sees the same Eigen.)
-if(NOT DRUMIX_SANITIZE)
-  add_compile_definitions("EIGEN_STRONG_INLINE=inline __attribute__((always_inline))")
-endif()
 
 # Warnings and sanitizers apply to drumix's own targets only, through this interface library.
 add_library(drumix_build_flags INTERFACE)
