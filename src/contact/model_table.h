@@ -23,11 +23,10 @@
 namespace contact {
 
 // The one table of contact models. Each part of a contact (normal, tangential, rolling, cohesion)
-// has an
-// enum and a type list of rows, one row per model: its enum value and its struct, whose kName is
-// its LIGGGHTS name. The names, the parsers (model_names.h), the engine's dispatch, the contact
-// time that bounds the time step and the test that the schemas' enums equal these names all read
-// the rows, so a model with no row cannot be named, run or silently replaced by another: a
+// has an enum and a type list of rows, one row per model: its enum value and its struct, whose
+// kName is its LIGGGHTS name. The names, the parsers (model_names.h), the engine's dispatch, the
+// contact time that bounds the time step and the test that the schemas' enums equal these names all
+// read the rows, so a model with no row cannot be named, run or silently replaced by another: a
 // dispatch that meets an enum value with no row throws an internal error.
 //
 // Adding a model (docs/architecture.md, "Recipes"): its header, its enum value and row here, its
