@@ -7,13 +7,13 @@
 #   case (default bi_C): LIGGGHTS' stored fill, else drumix's own that bench/ab_compare.sh
 #   fills; STEPS the steps of the shorter run (default 100).
 #
-# Why: on this project's virtual machine a core's speed drifts 20-30 % within minutes, and even
-# two builds timed side by side (bench/ab_compare.sh) resolve only a few per cent. An
-# instruction count is exact and repeats to the instruction. Each binary runs STEPS and
-# 2 x STEPS steps from the same bed; the difference, divided by STEPS, is the cost of a step
-# without the loading and the first build. Fewer instructions is not always less time (a cache
-# miss costs more than many instructions), so time the change with ab_compare.sh as well; but
-# a change that does not lower the count, nor the misses perf shows, will not be faster.
+# Why: on this project's virtual machine a core's speed drifts 20-30 % within minutes, while an
+# instruction count is exact and repeats to the instruction: it shows where a change adds work.
+# Each binary runs STEPS and 2 x STEPS steps from the same bed; the difference, divided by STEPS,
+# is the cost of a step without the loading and the first build. Fewer instructions is not
+# always less time (a cache miss or a stall costs more than many instructions: forcing Eigen
+# inline once took 1 % off the count and added 1 % to the time), so the verdict on a speed
+# change is bench/ab_compare.sh's, which times two builds time-sliced on one core to 0.2 %.
 # Each run takes about 15 s per 100 steps of bi_C (cachegrind runs ~50 times slower). Prints,
 # per binary: instructions per step, per particle-step, and the state hash of the longer run.
 set -euo pipefail
